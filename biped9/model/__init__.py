@@ -1,0 +1,51 @@
+"""The robot model: parameters (Table I), URDF generation, Pinocchio models per support and phase."""
+
+from biped9.model.coordinates import (
+    air_state,
+    joints_from_paper,
+    joints_from_phase_q,
+    paper_from_joints,
+    phase_q,
+    swap_support,
+)
+from biped9.model.foot import FootGeometry, foot_geometry
+from biped9.model.parameters import (
+    LINK_NAMES,
+    SIDES,
+    HeelShape,
+    LinkParameters,
+    PaperCoordinates,
+    RobotParameters,
+    load_parameters,
+    nominal_parameters,
+)
+from biped9.model.phase_model import PHASES, PhaseModel
+from biped9.model.robot import Robot
+from biped9.model.urdf import build_urdf, joint_names, other_side, urdf_xml, write_urdfs
+
+__all__ = [
+    "LINK_NAMES",
+    "PHASES",
+    "SIDES",
+    "FootGeometry",
+    "HeelShape",
+    "LinkParameters",
+    "PaperCoordinates",
+    "PhaseModel",
+    "Robot",
+    "RobotParameters",
+    "air_state",
+    "build_urdf",
+    "foot_geometry",
+    "joint_names",
+    "joints_from_paper",
+    "joints_from_phase_q",
+    "load_parameters",
+    "nominal_parameters",
+    "other_side",
+    "paper_from_joints",
+    "phase_q",
+    "swap_support",
+    "urdf_xml",
+    "write_urdfs",
+]

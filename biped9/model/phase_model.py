@@ -1,0 +1,144 @@
+"""One Pinocchio model of the biped for one support foot and one phase, with its dynamics.
+
+A `PhaseModel` wraps a ``pin.Model`` and its ``pin.Data`` and evaluates, in the model's own
+base frame (the support toe's frame at M for the fixed-base phases, the world for the air
+model), the terms of the paper's equation (2)/(8), D(q) q'' + C(q, q') q' + G(q) = tau:
+D by the CRBA, C as Pinocchio's Coriolis matrix (so D' - 2C is skew, the property eq. (9) uses)
+and G as the generalized gravity. Points are returned in the sagittal plane as (x, z).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+import pinocchio as pin
+
+from biped9.errors import UnknownNameError
+
+PHASES = ("foot_flat", "kick", "air")
+_WORLD = pin.ReferenceFrame.LOCAL_WORLD_ALIGNED
+#: Rows of a 6-D spatial quantity that live in the sagittal plane: x, z (linear) and pitch.
+_PLANE_LINEAR = [0, 2]
+
+
+@dataclass
+class PhaseModel:
+    """A Pinocchio model for one (support, phase), built once and evaluated many times.
+
+    Attributes:
+        support: the support foot, "left" or "right".
+        phase: "foot_flat" (7 dof), "kick" (8 dof) or "air" (11 dof: x, z, pitch of the support
+            toe's frame at M, then the 8 joints).
+        model: the Pinocchio model.
+        data: its data (the model's scratch space; not thread-safe).
+        joint_names: names of the actuated joints, in the order of q (after the root for "air").
+    """
+
+    support: str
+    phase: str
+    model: pin.Model
+    data: pin.Data = field(repr=False)
+    joint_names: tuple[str, ...]
+
+    @property
+    def nq(self) -> int:
+        """Size of the configuration vector."""
+        return int(self.model.nq)
+
+    @property
+    def nv(self) -> int:
+        """Size of the velocity vector."""
+        return int(self.model.nv)
+
+    @property
+    def frame_names(self) -> tuple[str, ...]:
+        """All frame names of the model."""
+        return tuple(f.name for f in self.model.frames)
+
+    def frame_id(self, name: str) -> int:
+        """Pinocchio's index of frame ``name``.
+
+        Raises:
+            UnknownNameError: listing the frames, for a name the model does not have.
+        """
+        if not self.model.existFrame(name):
+            raise UnknownNameError("frame", name, self.frame_names)
+        return int(self.model.getFrameId(name))
+
+    # --- the terms of eq. (2): D, C, G --------------------------------------------------------
+    def mass_matrix(self, q: np.ndarray) -> np.ndarray:
+        """D(q): (nv, nv) joint-space inertia matrix, by the CRBA (symmetric)."""
+        return pin.crba(self.model, self.data, q)
+
+    def coriolis_matrix(self, q: np.ndarray, v: np.ndarray) -> np.ndarray:
+        """C(q, v): (nv, nv) Coriolis matrix with D' - 2C skew-symmetric (paper eq. 9)."""
+        return pin.computeCoriolisMatrix(self.model, self.data, q, v)
+
+    def gravity(self, q: np.ndarray) -> np.ndarray:
+        """G(q): (nv,) generalized gravity [N m]."""
+        return pin.computeGeneralizedGravity(self.model, self.data, q)
+
+    def nonlinear_effects(self, q: np.ndarray, v: np.ndarray) -> np.ndarray:
+        """C(q, v) v + G(q): (nv,) by the RNEA."""
+        return pin.nonLinearEffects(self.model, self.data, q, v)
+
+    def forward_dynamics(self, q: np.ndarray, v: np.ndarray, tau: np.ndarray) -> np.ndarray:
+        """q'' = D^-1 (tau - C v - G): (nv,) by the ABA."""
+        return pin.aba(self.model, self.data, q, v, tau)
+
+    def inverse_dynamics(self, q: np.ndarray, v: np.ndarray, a: np.ndarray) -> np.ndarray:
+        """tau = D a + C v + G: (nv,) by the RNEA."""
+        return pin.rnea(self.model, self.data, q, v, a)
+
+    # --- kinematics ---------------------------------------------------------------------------
+    def frame_position(self, q: np.ndarray, name: str) -> np.ndarray:
+        """(x, z) of frame ``name`` [m]."""
+        fid = self.frame_id(name)
+        pin.forwardKinematics(self.model, self.data, q)
+        return pin.updateFramePlacement(self.model, self.data, fid).translation[_PLANE_LINEAR]
+
+    def frame_pitch(self, q: np.ndarray, name: str) -> float:
+        """Pitch of frame ``name`` about +y [rad] (0 when the link is as in the upright pose)."""
+        fid = self.frame_id(name)
+        pin.forwardKinematics(self.model, self.data, q)
+        R = pin.updateFramePlacement(self.model, self.data, fid).rotation
+        return float(np.arctan2(R[0, 2], R[0, 0]))
+
+    def frame_velocity(self, q: np.ndarray, v: np.ndarray, name: str) -> np.ndarray:
+        """(x', z', pitch') of frame ``name``: its origin's velocity and its pitch rate."""
+        fid = self.frame_id(name)
+        pin.forwardKinematics(self.model, self.data, q, v)
+        twist = pin.getFrameVelocity(self.model, self.data, fid, _WORLD)
+        return np.array([twist.linear[0], twist.linear[2], twist.angular[1]])
+
+    def contact_jacobian(self, q: np.ndarray, name: str) -> np.ndarray:
+        """J: (2, nv) with (x', z') of the point ``name`` = J v (the paper's J_a of eq. 3-6)."""
+        fid = self.frame_id(name)
+        J = pin.computeFrameJacobian(self.model, self.data, q, fid, _WORLD)
+        return J[_PLANE_LINEAR]
+
+    def center_of_mass(self, q: np.ndarray) -> np.ndarray:
+        """(x, z) of the whole robot's c.o.g., the fixed base's toe included [m]."""
+        tree_com = pin.centerOfMass(self.model, self.data, q)
+        base = self.model.inertias[0]  # the support toe, merged into the universe when fixed
+        tree_mass = self.data.mass[0]
+        com = (tree_mass * tree_com + base.mass * base.lever) / (tree_mass + base.mass)
+        return com[_PLANE_LINEAR]
+
+    def energy(self, q: np.ndarray, v: np.ndarray) -> tuple[float, float]:
+        """(kinetic, potential) energy [J]; potential is m g z_cog (zero at the base height)."""
+        kinetic = pin.computeKineticEnergy(self.model, self.data, q, v)
+        potential = pin.computePotentialEnergy(self.model, self.data, q)
+        return float(kinetic), float(potential)
+
+    @property
+    def total_mass(self) -> float:
+        """Mass of all bodies, the base's included [kg]."""
+        return float(sum(inertia.mass for inertia in self.model.inertias))
+
+
+def check_phase(phase: str) -> None:
+    """Raise `UnknownNameError` unless ``phase`` is one of `PHASES`."""
+    if phase not in PHASES:
+        raise UnknownNameError("phase", phase, PHASES)
