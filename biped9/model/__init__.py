@@ -19,7 +19,7 @@ from biped9.model.parameters import (
     load_parameters,
     nominal_parameters,
 )
-from biped9.model.phase_model import PHASES, PhaseModel
+from biped9.model.phase_model import PHASES, PhaseModel, RigidBodyDynamics
 from biped9.model.robot import Robot
 from biped9.model.urdf import build_urdf, joint_names, other_side, urdf_xml, write_urdfs
 
@@ -32,6 +32,7 @@ __all__ = [
     "LinkParameters",
     "PaperCoordinates",
     "PhaseModel",
+    "RigidBodyDynamics",
     "Robot",
     "RobotParameters",
     "air_state",

@@ -1,7 +1,8 @@
-"""One Pinocchio model of the biped for one support foot and one phase, with its dynamics.
+"""Rigid-body dynamics of a Pinocchio model, and the biped's model for one support and phase.
 
-A `PhaseModel` wraps a ``pin.Model`` and its ``pin.Data`` and evaluates, in the model's own
-base frame (the support toe's frame at M for the fixed-base phases, the world for the air
+`RigidBodyDynamics` wraps any ``pin.Model`` and its ``pin.Data`` (the controllers take it, so they
+run on any fixed-base robot); `PhaseModel` adds what the biped's phase models carry. Both
+evaluate, in the model's own base frame (the support toe's frame at M for the fixed-base phases, the world for the air
 model), the terms of the paper's equation (2)/(8), D(q) q'' + C(q, q') q' + G(q) = tau:
 D by the CRBA, C as Pinocchio's Coriolis matrix (so D' - 2C is skew, the property eq. (9) uses)
 and G as the generalized gravity. Points are returned in the sagittal plane as (x, z).
@@ -22,24 +23,17 @@ _WORLD = pin.ReferenceFrame.LOCAL_WORLD_ALIGNED
 _PLANE_LINEAR = [0, 2]
 
 
-@dataclass
-class PhaseModel:
-    """A Pinocchio model for one (support, phase), built once and evaluated many times.
+class RigidBodyDynamics:
+    """D, C, G, forward/inverse dynamics and planar kinematics of one Pinocchio model.
 
-    Attributes:
-        support: the support foot, "left" or "right".
-        phase: "foot_flat" (7 dof), "kick" (8 dof) or "air" (11 dof: x, z, pitch of the support
-            toe's frame at M, then the 8 joints).
-        model: the Pinocchio model.
-        data: its data (the model's scratch space; not thread-safe).
-        joint_names: names of the actuated joints, in the order of q (after the root for "air").
+    Args:
+        model: the Pinocchio model (not modified).
+        data: its data; a new one when omitted (scratch space, not thread-safe).
     """
 
-    support: str
-    phase: str
-    model: pin.Model
-    data: pin.Data = field(repr=False)
-    joint_names: tuple[str, ...]
+    def __init__(self, model: pin.Model, data: pin.Data | None = None) -> None:
+        self.model = model
+        self.data = data if data is not None else model.createData()
 
     @property
     def nq(self) -> int:
@@ -136,6 +130,26 @@ class PhaseModel:
     def total_mass(self) -> float:
         """Mass of all bodies, the base's included [kg]."""
         return float(sum(inertia.mass for inertia in self.model.inertias))
+
+
+@dataclass
+class PhaseModel(RigidBodyDynamics):
+    """The biped's Pinocchio model for one (support, phase), built once and evaluated many times.
+
+    Attributes:
+        support: the support foot, "left" or "right".
+        phase: "foot_flat" (7 dof), "kick" (8 dof) or "air" (11 dof: x, z, pitch of the support
+            toe's frame at M, then the 8 joints).
+        model: the Pinocchio model.
+        data: its data (the model's scratch space; not thread-safe).
+        joint_names: names of the actuated joints, in the order of q (after the root for "air").
+    """
+
+    support: str
+    phase: str
+    model: pin.Model
+    data: pin.Data = field(repr=False)
+    joint_names: tuple[str, ...]
 
 
 def check_phase(phase: str) -> None:
