@@ -1,0 +1,1 @@
+"""Dynamics beyond the phase models: the ground reaction that a fixed-base phase needs."""

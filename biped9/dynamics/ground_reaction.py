@@ -1,0 +1,98 @@
+"""The ground reaction that a fixed-base phase needs at the support foot, and its feasibility.
+
+The paper's fixed-base phases assume the ground holds any wrench. The wrench a motion needs is
+the air model's inverse dynamics at the root with the root held: the first three generalized
+forces of the RNEA are (F_x, F_z, M_y) applied at the support toe's frame at M. The ground can
+give it only if F_z > 0, |F_x| <= mu F_z and the centre of pressure x_p = -M_y / F_z (from M)
+lies under the support: [A, B] with the foot flat, [M, B] during the kick.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import pinocchio as pin
+
+from biped9.model.robot import Robot
+
+
+@dataclass(frozen=True)
+class SupportPolygon:
+    """The interval under the support foot where the CoP may be, x from M [m]."""
+
+    low: float
+    high: float
+
+    @property
+    def length(self) -> float:
+        """Length of the interval [m]."""
+        return self.high - self.low
+
+
+def support_polygon(robot: Robot, support: str, phase: str) -> SupportPolygon:
+    """[A, B] with the foot flat, [M, B] in the kick, relative to the support M."""
+    foot = robot.foot(support)
+    low = float(foot.A[0]) if phase == "foot_flat" else 0.0
+    return SupportPolygon(low, float(foot.B[0]))
+
+
+@dataclass(frozen=True)
+class GroundReaction:
+    """The ground wrench at the support foot, and how far it is from infeasible.
+
+    Attributes:
+        force: (F_x, F_z) [N].
+        moment: M_y about M [N m].
+        cop: centre of pressure, x from M [m] (nan if F_z <= 0).
+        friction_ratio: |F_x| / F_z (inf if F_z <= 0).
+        cop_margin: signed distance of the CoP inside the support polygon [m] (< 0: outside).
+    """
+
+    force: np.ndarray
+    moment: float
+    cop: float
+    friction_ratio: float
+    cop_margin: float
+
+    def feasible(self, mu: float) -> bool:
+        """Whether the ground can give this wrench with friction coefficient ``mu``."""
+        return bool(self.force[1] > 0.0 and self.friction_ratio <= mu and self.cop_margin >= 0.0)
+
+
+class GroundReactionModel:
+    """Evaluates the ground reaction of the support-rooted robot (one per robot and support).
+
+    Args:
+        robot: the robot whose ground reaction is wanted (the true one in simulation).
+        support: the support foot.
+    """
+
+    def __init__(self, robot: Robot, support: str) -> None:
+        air = robot.model(support, "air")
+        self._model, self._data = air.model, air.data
+        self._q, self._v, self._a = np.zeros(11), np.zeros(11), np.zeros(11)
+        self.polygons = {
+            phase: support_polygon(robot, support, phase) for phase in ("foot_flat", "kick")
+        }
+
+    def wrench(self, j: np.ndarray, jd: np.ndarray, jdd: np.ndarray) -> np.ndarray:
+        """(F_x, F_z, M_y about M) for joint angles, rates, accelerations (8,) each."""
+        self._q[3:], self._v[3:], self._a[3:] = j, jd, jdd
+        return pin.rnea(self._model, self._data, self._q, self._v, self._a)[:3].copy()
+
+    def reaction(
+        self, j: np.ndarray, jd: np.ndarray, jdd: np.ndarray, phase: str
+    ) -> GroundReaction:
+        """The `GroundReaction` of a motion in ``phase`` ("foot_flat" or "kick")."""
+        Fx, Fz, My = self.wrench(j, jd, jdd)
+        polygon = self.polygons[phase]
+        if Fz > 0.0:
+            cop = -My / Fz
+            ratio = abs(Fx) / Fz
+            margin = min(cop - polygon.low, polygon.high - cop)
+        else:
+            cop, ratio, margin = float("nan"), float("inf"), float("-inf")
+        return GroundReaction(
+            np.array([Fx, Fz]), float(My), float(cop), float(ratio), float(margin)
+        )

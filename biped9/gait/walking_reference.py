@@ -1,0 +1,153 @@
+"""The references of a whole walk: a first step from upright, then steady steps.
+
+Each step starts from the relabelled touchdown pose of the last and from the nominal robot's
+post-impact rates there, so the references agree with the nominal hybrid dynamics: positions are
+continuous across steps and the rates jump exactly as the impact maps say (eqs. 4, 6). Condition
+(8), "the same reference signals at each step", holds once the steps have converged: after the
+first few steps the touchdown rate changes by less than ``tolerance`` and the last step is reused.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, replace
+
+import numpy as np
+
+from biped9.gait.pattern import GaitPattern
+from biped9.gait.step_reference import StepReference
+from biped9.gait.synthesis import synthesize_step
+from biped9.gait.touchdown import TouchdownPose, solve_touchdown
+from biped9.model.coordinates import air_state, swap_support
+from biped9.model.parameters import RobotParameters
+from biped9.model.robot import Robot
+from biped9.model.urdf import other_side
+from biped9.phases.impact import touchdown_impact
+
+
+@dataclass(frozen=True)
+class WalkingReference:
+    """The nominal references of a walk.
+
+    Attributes:
+        first: the first step, from upright (support ``first.support``).
+        steady: the steady step (its support is the other foot; later steps alternate) and
+            the step reused from the third step on.
+        second: the second step (from the first step's impact).
+        touchdown: the solved touchdown pose.
+        pattern: the walking pattern.
+    """
+
+    first: StepReference
+    second: StepReference
+    steady: StepReference
+    touchdown: TouchdownPose
+    pattern: GaitPattern
+
+    def step(self, index: int) -> StepReference:
+        """The reference of step ``index`` (0-based), in step-local time from 0.
+
+        The curves live in the support-rooted chain, so they serve either foot; the support
+        alternates from the first step's.
+        """
+        if index < 0:
+            raise ValueError(f"step index must be >= 0, got {index}")
+        if index < 2:
+            return (self.first, self.second)[index]
+        support = self.first.support if index % 2 == 0 else self.second.support
+        return replace(self.steady, support=support)
+
+    def start_state(self, index: int) -> tuple[np.ndarray, np.ndarray]:
+        """(j, j') of the reference at the start of step ``index``."""
+        j, jd, _ = self.step(index).evaluate(0.0)
+        return j, jd
+
+
+def post_impact_start(
+    robot: Robot, step: StepReference, impact_mode: str
+) -> tuple[np.ndarray, np.ndarray]:
+    """The next step's start (j, j') from a step's touchdown, through the nominal impact map."""
+    j, jd, _ = step.evaluate(step.duration)
+    q_air, v_air = air_state(np.zeros(3), j, np.zeros(3), jd)
+    impact = touchdown_impact(robot, step.support, q_air, v_air, impact_mode)
+    q_new, v_new = swap_support(robot, step.support, q_air, impact.v_post)
+    return q_new[3:], v_new[3:]
+
+
+def build_walking_reference(
+    robot: Robot,
+    pattern: GaitPattern | None = None,
+    first_support: str = "left",
+    impact_mode: str = "paper",
+    tolerance: float = 1e-3,
+    max_steps: int = 8,
+) -> WalkingReference:
+    """Synthesize the first step, the second, and iterate to the steady step.
+
+    Args:
+        robot: the nominal robot.
+        pattern: the walking pattern (default: `GaitPattern()`).
+        first_support: the support foot of the first step.
+        impact_mode: the impact map the references anticipate ("paper" or "flat").
+        tolerance: touchdown-rate change [rad/s] below which the steps have converged.
+        max_steps: steps synthesized at most while converging.
+    """
+    pattern = pattern if pattern is not None else GaitPattern()
+    touchdown = solve_touchdown(robot, pattern, first_support)
+    first = synthesize_step(
+        robot,
+        pattern,
+        first_support,
+        0.0,
+        pattern.first_step_duration,
+        np.zeros(8),
+        np.zeros(8),
+        touchdown.joints,
+        first_step=True,
+    )
+    steps = [first]
+    support = first_support
+    last_rate = first.evaluate(first.duration)[1][0]
+    for _ in range(max_steps):
+        support = other_side(support)
+        j0, jd0 = post_impact_start(robot, steps[-1], impact_mode)
+        step = synthesize_step(
+            robot,
+            pattern,
+            support,
+            0.0,
+            pattern.step_duration,
+            j0,
+            jd0,
+            touchdown.joints,
+            first_step=False,
+        )
+        steps.append(step)
+        rate = step.evaluate(step.duration)[1][0]
+        if len(steps) > 2 and abs(rate - last_rate) < tolerance:
+            break
+        last_rate = rate
+    return WalkingReference(
+        first=first, second=steps[1], steady=steps[-1], touchdown=touchdown, pattern=pattern
+    )
+
+
+def cached_walking_reference(
+    params: RobotParameters,
+    pattern: GaitPattern,
+    first_support: str = "left",
+    impact_mode: str = "paper",
+) -> WalkingReference:
+    """`build_walking_reference` for the robot of ``params``, built once per process.
+
+    A sweep runs thousands of closed loops against the same nominal references; synthesizing
+    them takes a few seconds, so a worker builds them once.
+    """
+    key = (repr(params), pattern, first_support, impact_mode)
+    if key not in _CACHE:
+        if len(_CACHE) >= 8:
+            _CACHE.pop(next(iter(_CACHE)))
+        _CACHE[key] = build_walking_reference(Robot(params), pattern, first_support, impact_mode)
+    return _CACHE[key]
+
+
+_CACHE: dict[tuple[str, GaitPattern, str, str], WalkingReference] = {}

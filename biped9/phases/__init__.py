@@ -1,0 +1,1 @@
+"""Phases, events and impacts of the walk (Sections 3.2, 3.3)."""

@@ -1,0 +1,1 @@
+"""The closed-loop walk: phase scheduler, impacts, zero-order-hold control, metrics."""

@@ -1,0 +1,69 @@
+"""The inputs of one closed-loop walk, as plain data (a sweep maps the walk over a table of them)."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+from biped9.control.base import CONTROLLER_NAMES, ControllerSettings
+from biped9.errors import ParameterError, UnknownNameError
+from biped9.gait.pattern import GaitPattern
+from biped9.model.parameters import RobotParameters
+from biped9.phases.impact import IMPACT_MODES
+
+CONTACT_MODES = ("report", "strict")
+KICK_TRIGGERS = ("reference", "swing-ahead")
+
+
+@dataclass(frozen=True)
+class WalkConfig:
+    """Everything a walk depends on; the walk is a pure function of it.
+
+    Attributes:
+        steps: number of steps to walk.
+        controller: "smc", "smc-sign", "computed-torque" or "pd".
+        settings: the controller's settings (lambda, Phi, eta, the assumed bounds).
+        true_params: the plant's parameters (None: the nominal robot).
+        nominal_params: the controller's parameters (None: Table I).
+        pattern: the walking pattern of the references.
+        dt_control: control period, zero-order hold [s] (paper: 2 ms).
+        substeps: RK4 plant steps per control period.
+        impact: impact map, "paper" (toe, then heel, eqs. 4, 6) or "flat".
+        contact: "report" (record infeasible ground reactions and go on) or "strict" (stop).
+        friction: friction coefficient mu of the ground.
+        kick_trigger: "reference" (the heel rises at the reference's kick time) or
+            "swing-ahead" (when the swing ankle passes in front of the support ankle).
+        record: keep the trajectory (otherwise only the metrics).
+    """
+
+    steps: int = 5
+    controller: str = "smc"
+    settings: ControllerSettings = field(default_factory=ControllerSettings)
+    true_params: RobotParameters | None = None
+    nominal_params: RobotParameters | None = None
+    pattern: GaitPattern = field(default_factory=GaitPattern)
+    dt_control: float = 0.002
+    substeps: int = 4
+    impact: str = "paper"
+    contact: str = "report"
+    friction: float = 0.8
+    kick_trigger: str = "reference"
+    record: bool = True
+
+    def __post_init__(self) -> None:
+        if not isinstance(self.steps, int) or self.steps < 1:
+            raise ParameterError(f"steps must be a positive integer, got {self.steps!r}")
+        if self.controller not in CONTROLLER_NAMES:
+            raise UnknownNameError("controller", self.controller, CONTROLLER_NAMES)
+        if not self.dt_control > 0.0 or self.dt_control > 0.05:
+            raise ParameterError(f"dt_control must be in (0, 0.05] s, got {self.dt_control!r}")
+        if not isinstance(self.substeps, int) or self.substeps < 1:
+            raise ParameterError(f"substeps must be a positive integer, got {self.substeps!r}")
+        for name, value, valid in (
+            ("impact mode", self.impact, IMPACT_MODES),
+            ("contact mode", self.contact, CONTACT_MODES),
+            ("kick trigger", self.kick_trigger, KICK_TRIGGERS),
+        ):
+            if value not in valid:
+                raise UnknownNameError(name, value, valid)
+        if not self.friction > 0.0:
+            raise ParameterError(f"friction must be > 0, got {self.friction!r}")

@@ -1,0 +1,94 @@
+"""A walk's trajectory: what happened at every control tick, as arrays, and its file format."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, fields
+from pathlib import Path
+
+import numpy as np
+
+from biped9.errors import Biped9Error
+
+#: Marks a biped9 trajectory file.
+FORMAT = "biped9-trajectory-1"
+
+
+class TrajectoryFileError(Biped9Error, ValueError):
+    """A file is not a biped9 trajectory (or cannot be read)."""
+
+
+@dataclass(frozen=True)
+class Trajectory:
+    """The samples of a walk, one per control tick (N ticks).
+
+    Attributes:
+        t: (N,) time [s].
+        step: (N,) step index (0-based).
+        support: (N,) support foot, "left" / "right".
+        phase: (N,) "foot_flat" / "kick".
+        joints: (N, 8) joint angles j, support-rooted chain order [rad].
+        rates: (N, 8) joint rates [rad/s].
+        joints_ref: (N, 8) reference angles [rad].
+        rates_ref: (N, 8) reference rates [rad/s].
+        torque: (N, 8) applied torques (0 for the locked support metatarsal in foot flat) [N m].
+        tracked: (N, 8) True where the joint is tracked (not locked) in that tick's phase.
+        wrench: (N, 3) ground reaction (F_x, F_z, M_y about the support M) [N, N, N m].
+        cop: (N,) centre of pressure, x from the support M [m].
+        cop_margin: (N,) signed distance of the CoP inside the support [m].
+        friction_ratio: (N,) |F_x| / F_z.
+        q_world: (N, 11) the whole robot in the left-rooted air model (x, z, pitch of the
+            left toe's frame, then its 8 joints), for plots and animation.
+        sliding_violations: (N,) joints whose model error exceeded K - eta (SMC only, else 0).
+    """
+
+    t: np.ndarray
+    step: np.ndarray
+    support: np.ndarray
+    phase: np.ndarray
+    joints: np.ndarray
+    rates: np.ndarray
+    joints_ref: np.ndarray
+    rates_ref: np.ndarray
+    torque: np.ndarray
+    tracked: np.ndarray
+    wrench: np.ndarray
+    cop: np.ndarray
+    cop_margin: np.ndarray
+    friction_ratio: np.ndarray
+    q_world: np.ndarray
+    sliding_violations: np.ndarray
+
+    @property
+    def error(self) -> np.ndarray:
+        """(N, 8) tracking error j - j_ref [rad] (0 where not tracked)."""
+        return np.where(self.tracked, self.joints - self.joints_ref, 0.0)
+
+    def save(self, path: str | Path) -> Path:
+        """Write the trajectory to a ``.npz`` file (read back with `load_trajectory`)."""
+        path = Path(path)
+        arrays = {f.name: np.asarray(getattr(self, f.name)) for f in fields(self)}
+        np.savez_compressed(path, format=np.array(FORMAT), **arrays)
+        return path if path.suffix == ".npz" else path.with_name(path.name + ".npz")
+
+
+def load_trajectory(path: str | Path) -> Trajectory:
+    """Read a trajectory written by `Trajectory.save`.
+
+    Raises:
+        TrajectoryFileError: if the file is missing, unreadable or not a biped9 trajectory.
+    """
+    path = Path(path)
+    try:
+        with np.load(path, allow_pickle=False) as data:
+            if "format" not in data or str(data["format"]) != FORMAT:
+                raise TrajectoryFileError(f"{path}: not a biped9 trajectory (no '{FORMAT}' marker)")
+            missing = [f.name for f in fields(Trajectory) if f.name not in data]
+            if missing:
+                raise TrajectoryFileError(
+                    f"{path}: not a biped9 trajectory (missing {', '.join(missing)})"
+                )
+            return Trajectory(**{f.name: data[f.name] for f in fields(Trajectory)})
+    except (OSError, ValueError) as error:
+        if isinstance(error, TrajectoryFileError):
+            raise
+        raise TrajectoryFileError(f"{path}: cannot read a biped9 trajectory ({error})") from None
