@@ -1,0 +1,77 @@
+"""Decentralized PD: the simplest baseline, no model terms in the loop."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from biped9.control.base import Controller, Gain, PerModel, check_gain, check_state, gain_vector
+from biped9.control.reference import Reference
+from biped9.model import RigidBodyDynamics
+
+
+class PDController(Controller):
+    """tau = -Kp q~ - Kd q~', with constant diagonal gains (the decentralized controller).
+
+    The "simple decentralized controller" the paper's Section 4 contrasts with global control:
+    each joint on its own, no gravity or coupling compensation, so it leaves a steady error
+    under gravity. Unless given, the gains are fixed once per model, at the model's first call,
+    from the nominal inertia each joint sees there: Kp_i = lambda^2 D^_ii(q), Kd_i = 2 lambda
+    D^_ii(q) (critically damped for the joint alone). They do not change afterwards and no model
+    term is evaluated in the loop; `reset` forgets them.
+
+    Args:
+        lambda_: bandwidth lambda [rad/s] for the default gains, scalar or (nv,); > 0.
+        kp: explicit Kp [N m/rad], scalar or (nv,), >= 0 (default: from lambda_, as above).
+        kd: explicit Kd [N m s/rad], scalar or (nv,), >= 0 (default: from lambda_, as above).
+
+    Raises:
+        ParameterError: for a gain that is not finite, or negative (or zero, for lambda_).
+    """
+
+    def __init__(
+        self, lambda_: Gain = 20.0, kp: Gain | None = None, kd: Gain | None = None
+    ) -> None:
+        self.lambda_ = check_gain("lambda_", lambda_)
+        self.kp = None if kp is None else check_gain("kp", kp, strictly_positive=False)
+        self.kd = None if kd is None else check_gain("kd", kd, strictly_positive=False)
+        self._per_model: PerModel[tuple[np.ndarray, np.ndarray]] = PerModel()
+
+    def __repr__(self) -> str:
+        return f"PDController(lambda_={self.lambda_}, kp={self.kp}, kd={self.kd})"
+
+    def gains(
+        self, model: RigidBodyDynamics, q: np.ndarray | None = None
+    ) -> tuple[np.ndarray, np.ndarray]:
+        """(Kp, Kd), (nv,) each, for ``model``; fixed at ``q`` on the model's first use.
+
+        Args:
+            model: the nominal model.
+            q: (nq,) joint angles where D^_ii is read if the gains are not fixed yet (default:
+                the model's neutral configuration); ignored once they are.
+
+        Raises:
+            ShapeError: for a per-joint gain of another length than the model's nv.
+        """
+
+        def build(model: RigidBodyDynamics) -> tuple[np.ndarray, np.ndarray]:
+            nv = model.nv
+            at = np.zeros(model.nq) if q is None else np.asarray(q, dtype=float)
+            lam = gain_vector("lambda_", self.lambda_, nv)
+            inertia = np.diag(model.mass_matrix(at))
+            kp = lam**2 * inertia if self.kp is None else gain_vector("kp", self.kp, nv)
+            kd = 2.0 * lam * inertia if self.kd is None else gain_vector("kd", self.kd, nv)
+            return kp, kd
+
+        return self._per_model.get(model, build)
+
+    def torque(
+        self, t: float, model: RigidBodyDynamics, q: np.ndarray, v: np.ndarray, ref: Reference
+    ) -> np.ndarray:
+        """Joint torques -Kp q~ - Kd q~'; see `Controller.torque`."""
+        q, v = check_state(model, q, v, ref)
+        kp, kd = self.gains(model, q)
+        return -kp * (q - ref.q) - kd * (v - ref.qd)
+
+    def reset(self) -> None:
+        """Forget the gains fixed at first calls."""
+        self._per_model.clear()

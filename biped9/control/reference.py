@@ -1,0 +1,64 @@
+"""The desired motion handed to a controller at one instant: q_d, q_d', q_d''."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from biped9.errors import ShapeError
+
+_FIELDS = ("q", "qd", "qdd")
+
+
+@dataclass(frozen=True, eq=False)
+class Reference:
+    """Desired joint positions, velocities and accelerations at one instant (paper eq. 10-13).
+
+    The arrays are copied to read-only float arrays, so a reference cannot change after it is
+    handed to a controller.
+
+    Attributes:
+        q: (nv,) desired joint angles q_d [rad].
+        qd: (nv,) desired joint velocities q_d' [rad/s].
+        qdd: (nv,) desired joint accelerations q_d'' [rad/s^2].
+
+    Raises:
+        ShapeError: unless the three are 1-D and of the same shape.
+
+    Example:
+        >>> ref = Reference(q=[0.1, 0.2], qd=[0.0, 0.0], qdd=[0.0, 0.0])
+        >>> ref.nv
+        2
+    """
+
+    q: np.ndarray
+    qd: np.ndarray
+    qdd: np.ndarray
+
+    def __post_init__(self) -> None:
+        for name in _FIELDS:
+            array = np.array(getattr(self, name), dtype=float)
+            array.flags.writeable = False
+            object.__setattr__(self, name, array)
+        if self.q.ndim != 1:
+            raise ShapeError(f"expected reference q of shape (nv,), got {self.q.shape}")
+        for name in _FIELDS[1:]:
+            shape = getattr(self, name).shape
+            if shape != self.q.shape:
+                raise ShapeError(f"expected reference {name} of shape {self.q.shape}, got {shape}")
+
+    @property
+    def nv(self) -> int:
+        """Number of joints the reference is for."""
+        return int(self.q.shape[0])
+
+    @classmethod
+    def hold(cls, q: np.ndarray) -> Reference:
+        """A set point: hold ``q`` (zero desired velocity and acceleration).
+
+        Args:
+            q: (nv,) joint angles to hold [rad].
+        """
+        q = np.asarray(q, dtype=float)
+        return cls(q=q, qd=np.zeros_like(q), qdd=np.zeros_like(q))

@@ -1,0 +1,194 @@
+"""The robust sliding-mode controller of Section 4 (eqs. 10-22), and the check of its premise."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import NamedTuple
+
+import numpy as np
+
+from biped9.control.base import Controller, Gain, PerModel, check_gain, check_state, gain_vector
+from biped9.control.bounds import ModelErrorBound, UncertaintyBounds
+from biped9.control.reference import Reference
+from biped9.errors import ShapeError, UnknownNameError, check_shape
+from biped9.model import RigidBodyDynamics
+
+SWITCHINGS = ("sat", "sign")
+
+
+@dataclass(frozen=True, eq=False)
+class SlidingModeState:
+    """What one call of `SlidingModeController.torque` computed, for reporting.
+
+    Attributes:
+        s: (nv,) sliding variable s = q~' + Lambda q~ (eq. 11) [rad/s].
+        K: (nv,) switching gain of eq. (18) [N m]: the model-error bound plus eta.
+        qd_r: (nv,) reference velocity q_r' = q_d' - Lambda q~ (eq. 13) [rad/s].
+        qdd_r: (nv,) reference acceleration q_r'' = q_d'' - Lambda q~' [rad/s^2].
+        eta: (nv,) the margin eta in K [N m] (K - eta is the model-error bound).
+    """
+
+    s: np.ndarray
+    K: np.ndarray
+    qd_r: np.ndarray
+    qdd_r: np.ndarray
+    eta: np.ndarray
+
+    def premise_violations(self, error: np.ndarray) -> int:
+        """How many joints have |error_i| > K_i - eta_i (see `premise_violations`)."""
+        return premise_violations(error, self.K, self.eta)
+
+
+class _ModelTerms(NamedTuple):
+    bound: ModelErrorBound
+    lambda_: np.ndarray
+    phi: np.ndarray
+    eta: np.ndarray
+
+
+class SlidingModeController(Controller):
+    """tau = D^ q_r'' + C^ q_r' + G^ - Kbar sat(s / Phi) (eq. 21), or - K sgn(s) (eq. 16).
+
+    With q~ = q - q_d (eq. 10), s = q~' + Lambda q~ (eq. 11), q_r' = q_d' - Lambda q~ (eq. 13) and
+    q_r'' = q_d'' - Lambda q~', the nominal part is tau^ = D^ q_r'' + C^ q_r' + G^ (eq. 17), with
+    D^, C^, G^ of the nominal model passed in. K_i = bound_i + eta_i (eq. 18), where bound_i
+    bounds |[D~ q_r'' + C~ q_r' + G~]_i| from the uncertainty bounds and the current state
+    (`ModelErrorBound.torque_error`), never tuned by hand.
+
+    With switching="sat", Kbar = K - Phi as printed in eq. (22), clamped at 0. (In Slotine and
+    Li's derivation of the boundary layer the subtracted term is Phi', the layer's rate of
+    change, which is zero for a constant Phi; we follow the paper as printed.) With
+    switching="sign", tau = tau^ - K sgn(s) (eq. 16) and phi is unused.
+
+    After each call, `state` holds s, K, q_r', q_r'' of that call.
+
+    Args:
+        lambda_: Lambda (diagonal) [rad/s], scalar or (nv,); > 0.
+        phi: boundary-layer thickness Phi [rad/s], scalar or (nv,); > 0.
+        eta: margin eta [N m], scalar or (nv,); >= 0 (the paper: > 0).
+        bounds: relative parameter bounds (default: the paper's 45 %, 45 %, 10 %, 20 %).
+        switching: "sat" (eq. 21) or "sign" (eq. 16).
+
+    Raises:
+        ParameterError: for a negative, zero (lambda_, phi) or non-finite gain.
+        UnknownNameError: for an unknown switching.
+    """
+
+    def __init__(
+        self,
+        lambda_: Gain = 20.0,
+        phi: Gain = 0.1,
+        eta: Gain = 0.1,
+        bounds: UncertaintyBounds | None = None,
+        switching: str = "sat",
+    ) -> None:
+        if switching not in SWITCHINGS:
+            raise UnknownNameError("switching", switching, SWITCHINGS)
+        self.lambda_ = check_gain("lambda_", lambda_)
+        self.phi = check_gain("phi", phi)
+        self.eta = check_gain("eta", eta, strictly_positive=False)
+        self.bounds = bounds if bounds is not None else UncertaintyBounds()
+        self.switching = switching
+        self.state: SlidingModeState | None = None
+        self._per_model: PerModel[_ModelTerms] = PerModel()
+
+    def __repr__(self) -> str:
+        return (
+            f"SlidingModeController(lambda_={self.lambda_}, phi={self.phi}, eta={self.eta}, "
+            f"bounds={self.bounds}, switching={self.switching!r})"
+        )
+
+    def _terms(self, model: RigidBodyDynamics) -> _ModelTerms:
+        nv = model.nv
+        return _ModelTerms(
+            ModelErrorBound(model.model, self.bounds),
+            gain_vector("lambda_", self.lambda_, nv),
+            gain_vector("phi", self.phi, nv),
+            gain_vector("eta", self.eta, nv),
+        )
+
+    def torque(
+        self, t: float, model: RigidBodyDynamics, q: np.ndarray, v: np.ndarray, ref: Reference
+    ) -> np.ndarray:
+        """Joint torques of eq. (21) (or eq. 16); see `Controller.torque`."""
+        q, v = check_state(model, q, v, ref)
+        terms = self._per_model.get(model, self._terms)
+        lam = terms.lambda_
+        q_err = q - ref.q
+        v_err = v - ref.qd
+        qd_r = ref.qd - lam * q_err
+        qdd_r = ref.qdd - lam * v_err
+        s = v_err + lam * q_err
+        # eq. (17) by the RNEA: D^ q_r'' + C^ q_r' + G^ = (D^ q_r'' + C^ q' + G^) - C^ s
+        tau_hat = model.inverse_dynamics(q, v, qdd_r) - model.coriolis_matrix(q, v) @ s
+        K = terms.bound.torque_error_abs(q, np.abs(v), np.abs(qd_r), np.abs(qdd_r)) + terms.eta
+        if self.switching == "sat":
+            K_bar = np.maximum(K - terms.phi, 0.0)
+            tau = tau_hat - K_bar * np.minimum(np.maximum(s / terms.phi, -1.0), 1.0)  # sat
+        else:
+            tau = tau_hat - K * np.sign(s)
+        self.state = SlidingModeState(s, K, qd_r, qdd_r, terms.eta)
+        return tau
+
+    def reset(self) -> None:
+        """Forget the last state (the per-model precomputations are kept: they are pure)."""
+        self.state = None
+
+
+def model_error(
+    true: RigidBodyDynamics,
+    nominal: RigidBodyDynamics,
+    q: np.ndarray,
+    v: np.ndarray,
+    qd_r: np.ndarray,
+    qdd_r: np.ndarray,
+) -> np.ndarray:
+    """D~ q_r'' + C~ q_r' + G~ with D~ = D^ - D, C~ = C^ - C, G~ = G^ - G (paper Section 4).
+
+    The quantity eq. (18) asks K - eta to bound; in simulation the true model is known.
+
+    Args:
+        true: the plant's model (D, C, G).
+        nominal: the controller's model (D^, C^, G^), with the same joints.
+        q: (nq,) joint angles [rad].
+        v: (nv,) joint velocities [rad/s].
+        qd_r: (nv,) reference velocity [rad/s].
+        qdd_r: (nv,) reference acceleration [rad/s^2].
+
+    Returns:
+        (nv,) the torque error [N m].
+
+    Raises:
+        ShapeError: for models of different sizes or arrays that do not fit them.
+    """
+    if (true.nq, true.nv) != (nominal.nq, nominal.nv):
+        raise ShapeError(
+            f"expected models of the same size, got nv={true.nv} (true) and "
+            f"nv={nominal.nv} (nominal)"
+        )
+    q = np.asarray(q, dtype=float)
+    check_shape("q", q, (nominal.nq,))
+    arrays = {"v": v, "qd_r": qd_r, "qdd_r": qdd_r}
+    for name, array in arrays.items():
+        check_shape(name, np.asarray(array), (nominal.nv,))
+    D_err = nominal.mass_matrix(q) - true.mass_matrix(q)
+    C_err = nominal.coriolis_matrix(q, v) - true.coriolis_matrix(q, v)
+    G_err = nominal.gravity(q) - true.gravity(q)
+    return D_err @ qdd_r + C_err @ qd_r + G_err
+
+
+def premise_violations(error: np.ndarray, K: np.ndarray, eta: np.ndarray | float) -> int:
+    """How many joints break the premise of the sliding condition: |error_i| > K_i - eta_i.
+
+    Eq. (18) needs K_i - eta_i >= |[D~ q_r'' + C~ q_r' + G~]_i|; where it fails, eq. (19) is not
+    guaranteed (the plant is outside the uncertainty box the gains were computed for).
+
+    Args:
+        error: (nv,) the model error, from `model_error`.
+        K: (nv,) the gains of that call (`SlidingModeState.K`).
+        eta: the margins, scalar or (nv,).
+
+    Returns:
+        the number of joints where the premise fails.
+    """
+    return int(np.count_nonzero(np.abs(error) > np.asarray(K) - eta))

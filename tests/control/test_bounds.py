@@ -1,0 +1,249 @@
+"""The model-error bounds of eq. (18) are bounds: checked against Pinocchio on perturbed models."""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+
+import numpy as np
+import pinocchio as pin
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from biped9.control import ModelErrorBound, UncertaintyBounds, UnsupportedModelError
+from biped9.errors import ParameterError, ShapeError
+from biped9.model import RigidBodyDynamics, Robot
+
+CHAINS = ["kick", "foot_flat", "double_pendulum"]
+#: Rounding slack of a bound check, relative to the size of the terms compared.
+RTOL = 1e-9
+
+unit = st.floats(-1.0, 1.0, allow_nan=False)
+box = st.builds(
+    UncertaintyBounds,
+    mass=st.floats(0.0, 0.6),
+    inertia=st.floats(0.0, 0.6),
+    length=st.floats(0.0, 0.2),
+    com=st.floats(0.0, 0.3),
+)
+
+
+def _assert_bounded(error: np.ndarray, bound: np.ndarray, scale: float) -> None:
+    excess = np.abs(error) - bound
+    assert excess.max() <= RTOL * scale, f"bound exceeded by {excess.max():.3e}"
+
+
+def _check(
+    nominal: RigidBodyDynamics,
+    true: RigidBodyDynamics,
+    bound: ModelErrorBound,
+    q: np.ndarray,
+    v: np.ndarray,
+    w: np.ndarray,
+) -> None:
+    D_hat, D = nominal.mass_matrix(q), true.mass_matrix(q)
+    _assert_bounded(D_hat - D, bound.mass_matrix(q), np.abs(D).max())
+    G_hat, G = nominal.gravity(q), true.gravity(q)
+    _assert_bounded(G_hat - G, bound.gravity(q), np.abs(G).max() + 1.0)
+    C_err_w = (nominal.coriolis_matrix(q, v) - true.coriolis_matrix(q, v)) @ w
+    dC = bound.coriolis_matrix(q, v)
+    _assert_bounded(C_err_w, dC @ np.abs(w), np.abs(D).max() * np.abs(v).max() * np.abs(w).max())
+
+
+@pytest.mark.parametrize("name", CHAINS)
+@settings(max_examples=60, deadline=None)
+@given(data=st.data(), bounds=box)
+def test_bounds_hold_for_every_model_in_the_box(
+    chains: dict[str, RigidBodyDynamics],
+    perturb: Callable[..., RigidBodyDynamics],
+    name: str,
+    data: st.DataObject,
+    bounds: UncertaintyBounds,
+) -> None:
+    nominal = chains[name]
+    n = nominal.nv
+    vector = st.lists(unit, min_size=n, max_size=n).map(np.array)
+    true = perturb(
+        nominal.model,
+        mass=1 + bounds.mass * data.draw(vector),
+        inertia=1 + bounds.inertia * data.draw(vector),
+        length=1 + bounds.length * data.draw(vector),
+        com=1 + bounds.com * data.draw(vector),
+    )
+    q = np.pi * data.draw(vector)
+    v = 5.0 * data.draw(vector)
+    w = 5.0 * data.draw(vector)
+    _check(nominal, true, ModelErrorBound(nominal.model, bounds), q, v, w)
+
+
+@pytest.mark.parametrize("name", CHAINS)
+def test_bounds_hold_at_the_corners_of_the_box(
+    chains: dict[str, RigidBodyDynamics], perturb: Callable[..., RigidBodyDynamics], name: str
+) -> None:
+    # the errors are multilinear in the relative errors: their extremes are at the corners
+    nominal = chains[name]
+    n = nominal.nv
+    b = UncertaintyBounds()
+    bound = ModelErrorBound(nominal.model, b)
+    rng = np.random.default_rng(7)
+    for _ in range(20):
+        signs = rng.choice([-1.0, 1.0], size=(4, n))
+        true = perturb(
+            nominal.model,
+            mass=1 + b.mass * signs[0],
+            inertia=1 + b.inertia * signs[1],
+            length=1 + b.length * signs[2],
+            com=1 + b.com * signs[3],
+        )
+        q, v, w = rng.uniform(-np.pi, np.pi, n), rng.normal(0, 3, n), rng.normal(0, 3, n)
+        _check(nominal, true, bound, q, v, w)
+
+
+@pytest.mark.parametrize("name", CHAINS)
+def test_derivative_bound_holds(
+    chains: dict[str, RigidBodyDynamics], perturb: Callable[..., RigidBodyDynamics], name: str
+) -> None:
+    # |d D~_ij / d q_l| <= dD'_ij for every l, by central differences
+    nominal = chains[name]
+    n = nominal.nv
+    true = perturb(nominal.model, mass=1.45, inertia=0.55, length=0.9, com=1.2)
+    bound = ModelErrorBound(nominal.model)
+    rng = np.random.default_rng(3)
+    h = 1e-6
+    for _ in range(5):
+        q = rng.uniform(-np.pi, np.pi, n)
+        dDp = bound.mass_matrix_derivative(q)
+        for l in range(n):
+            e = np.zeros(n)
+            e[l] = h
+            D_err_plus = nominal.mass_matrix(q + e) - true.mass_matrix(q + e)
+            D_err_minus = nominal.mass_matrix(q - e) - true.mass_matrix(q - e)
+            derivative = (D_err_plus - D_err_minus) / (2 * h)
+            _assert_bounded(derivative, dDp, 1e3 * np.abs(nominal.mass_matrix(q)).max())
+
+
+def test_last_joint_matches_the_papers_formula(double_pendulum: RigidBodyDynamics) -> None:
+    # the paper: |D~| <= eI I + m d^2 [(1 + em)(1 + ed)^2 - 1] for a joint carrying one body
+    b = UncertaintyBounds()
+    body = double_pendulum.model.inertias[2]
+    I_axis = body.inertia[0, 0]  # the joints turn about x
+    d2 = body.lever[1] ** 2 + body.lever[2] ** 2  # the lever in the plane of motion
+    expected = b.inertia * I_axis + body.mass * d2 * ((1 + b.mass) * (1 + b.com) ** 2 - 1)
+    bound = ModelErrorBound(double_pendulum.model, b)
+    for q in ([0.0, 0.0], [0.3, -1.2]):
+        assert bound.mass_matrix(np.array(q))[1, 1] == pytest.approx(expected, rel=1e-12)
+
+
+@pytest.mark.parametrize("name", CHAINS)
+def test_bound_of_the_last_joint_is_reached(
+    chains: dict[str, RigidBodyDynamics], perturb: Callable[..., RigidBodyDynamics], name: str
+) -> None:
+    # every parameter at the top of the box: the last diagonal entry's error equals its bound
+    nominal = chains[name]
+    b = UncertaintyBounds()
+    true = perturb(
+        nominal.model, mass=1 + b.mass, inertia=1 + b.inertia, length=1 + b.length, com=1 + b.com
+    )
+    q = np.linspace(-1.0, 1.0, nominal.nv)
+    error = true.mass_matrix(q)[-1, -1] - nominal.mass_matrix(q)[-1, -1]
+    assert error == pytest.approx(ModelErrorBound(nominal.model, b).mass_matrix(q)[-1, -1])
+
+
+def test_no_uncertainty_no_bound(kick: RigidBodyDynamics) -> None:
+    bound = ModelErrorBound(kick.model, UncertaintyBounds(0.0, 0.0, 0.0, 0.0))
+    q, v = np.full(8, 0.3), np.full(8, -2.0)
+    assert not bound.mass_matrix(q).any()
+    assert not bound.coriolis_matrix(q, v).any()
+    assert not bound.gravity(q).any()
+    assert not bound.torque_error(q, v, v, v).any()
+
+
+def test_torque_error_combines_the_entry_bounds(kick: RigidBodyDynamics) -> None:
+    bound = ModelErrorBound(kick.model)
+    rng = np.random.default_rng(0)
+    q, v, qd_r, qdd_r = (rng.normal(size=8) for _ in range(4))
+    expected = (
+        bound.mass_matrix(q) @ np.abs(qdd_r)
+        + bound.coriolis_matrix(q, v) @ np.abs(qd_r)
+        + bound.gravity(q)
+    )
+    np.testing.assert_allclose(bound.torque_error(q, v, qd_r, qdd_r), expected, rtol=1e-12)
+    dC = bound.coriolis_matrix(q, v)
+    np.testing.assert_allclose(dC, dC.T)
+
+
+def test_bounds_are_symmetric_and_nonnegative(kick: RigidBodyDynamics) -> None:
+    bound = ModelErrorBound(kick.model)
+    q = np.linspace(-2, 2, 8)
+    dD = bound.mass_matrix(q)
+    np.testing.assert_allclose(dD, dD.T)
+    assert (dD >= 0).all() and (bound.gravity(q) >= 0).all()
+
+
+def test_uncertainty_bounds_default_to_the_papers() -> None:
+    assert UncertaintyBounds() == UncertaintyBounds(mass=0.45, inertia=0.45, length=0.1, com=0.2)
+
+
+@pytest.mark.parametrize("field", ["mass", "inertia", "length", "com"])
+@pytest.mark.parametrize("value", [-0.1, float("nan"), float("inf")])
+def test_uncertainty_bounds_must_be_finite_and_nonnegative(field: str, value: float) -> None:
+    with pytest.raises(ParameterError, match=f"uncertainty bound {field} must be finite"):
+        UncertaintyBounds(**{field: value})
+
+
+def test_uncertainty_bounds_must_be_numbers() -> None:
+    with pytest.raises(ParameterError, match="uncertainty bound com must be a number"):
+        UncertaintyBounds(com="a lot")  # type: ignore[arg-type]
+
+
+def test_shapes_are_checked(kick: RigidBodyDynamics) -> None:
+    bound = ModelErrorBound(kick.model)
+    with pytest.raises(ShapeError, match=r"expected q of shape \(8,\), got \(7,\)"):
+        bound.mass_matrix(np.zeros(7))
+    with pytest.raises(ShapeError, match=r"expected qd_r of shape \(8,\), got \(3,\)"):
+        bound.torque_error(np.zeros(8), np.zeros(8), np.zeros(3), np.zeros(8))
+
+
+def _model(*joints: tuple[pin.JointModel, int, np.ndarray]) -> pin.Model:
+    model = pin.Model()
+    for k, (joint, parent, offset) in enumerate(joints):
+        jid = model.addJoint(parent, joint, pin.SE3(np.eye(3), offset), f"j{k}")
+        model.appendBodyToJoint(jid, pin.Inertia.FromSphere(1.0, 0.1), pin.SE3.Identity())
+    return model
+
+
+def test_air_model_is_refused(robot: Robot) -> None:
+    # the floating root of the flight phase: not a fixed-base chain
+    with pytest.raises(UnsupportedModelError, match=r"root_x.* is not revolute"):
+        ModelErrorBound(robot.model("left", "air").model)
+
+
+def test_unsupported_models_are_refused() -> None:
+    z = np.array([0.0, 0.0, 0.3])
+    branching = _model(
+        (pin.JointModelRY(), 0, z), (pin.JointModelRY(), 1, z), (pin.JointModelRY(), 1, z)
+    )
+    with pytest.raises(UnsupportedModelError, match="not a serial chain"):
+        ModelErrorBound(branching)
+    skew = _model((pin.JointModelRY(), 0, z), (pin.JointModelRX(), 1, z))
+    with pytest.raises(UnsupportedModelError, match="joint axes are not parallel"):
+        ModelErrorBound(skew)
+    prismatic = _model((pin.JointModelRY(), 0, z), (pin.JointModelPZ(), 1, z))
+    with pytest.raises(UnsupportedModelError, match=r"'j1' \(JointModelPZ\) is not revolute"):
+        ModelErrorBound(prismatic)
+
+
+def test_antiparallel_axes_are_accepted(perturb: Callable[..., RigidBodyDynamics]) -> None:
+    z = np.array([0.0, 0.0, 0.3])
+    model = _model(
+        (pin.JointModelRY(), 0, z),
+        (pin.JointModelRevoluteUnaligned(np.array([0.0, -1.0, 0.0])), 1, z),
+        (pin.JointModelRY(), 2, z),
+    )
+    for k in range(1, 4):  # move the c.o.g.s off the joint axes
+        model.inertias[k] = pin.Inertia(1.0 + k, np.array([0.05, 0.0, 0.2]), np.eye(3) * 0.01 * k)
+    nominal = RigidBodyDynamics(model)
+    true = perturb(model, mass=1.45, inertia=1.45, length=1.1, com=0.8)
+    _check(
+        nominal, true, ModelErrorBound(model), np.array([0.3, 1.0, -0.4]), np.ones(3), np.ones(3)
+    )
