@@ -135,13 +135,15 @@ def build_step(
     trunk = settle(3, t_knee)
     thigh = QuinticSpline([Knot(0.0, start[4], rate0[4]), Knot(t_hold, end[4]), Knot(T, end[4])])
     thigh_mid, thigh_rate_mid, _ = thigh(t_mid)
-    thigh_lift, thigh_rate_lift, _ = thigh(p.swing_lift_time * T)
+    # from upright the swing foot rests flat beside the support: it lifts more gently
+    t_lift = (2.5 if first_step else 1.0) * p.swing_lift_time * T
+    thigh_lift, thigh_rate_lift, _ = thigh(t_lift)
     # the knee flexes first so the toe leaves the ground (the hip still drops after the impact)
     shin = QuinticSpline(
         [
             Knot(0.0, start[5], rate0[5]),
             Knot(
-                p.swing_lift_time * T, float(thigh_lift) + p.swing_lift_knee, float(thigh_rate_lift)
+                t_lift, float(thigh_lift) + p.swing_lift_knee, float(thigh_rate_lift)
             ),
             Knot(t_mid, float(thigh_mid) + p.swing_mid_knee, float(thigh_rate_mid)),
             Knot(t_hold, end[5]),

@@ -29,19 +29,25 @@ class WalkingReference:
     """The nominal references of a walk.
 
     Attributes:
-        first: the first step, from upright (support ``first.support``).
-        steady: the steady step (its support is the other foot; later steps alternate) and
-            the step reused from the third step on.
-        second: the second step (from the first step's impact).
+        steps: the synthesized steps: the first from upright, then each from the last one's
+            touchdown until the steps converged; the last is reused from then on.
         touchdown: the solved touchdown pose.
         pattern: the walking pattern.
     """
 
-    first: StepReference
-    second: StepReference
-    steady: StepReference
+    steps: tuple[StepReference, ...]
     touchdown: TouchdownPose
     pattern: GaitPattern
+
+    @property
+    def first(self) -> StepReference:
+        """The first step, from upright."""
+        return self.steps[0]
+
+    @property
+    def steady(self) -> StepReference:
+        """The converged step, reused for every step after the synthesized ones."""
+        return self.steps[-1]
 
     def step(self, index: int) -> StepReference:
         """The reference of step ``index`` (0-based), in step-local time from 0.
@@ -51,10 +57,9 @@ class WalkingReference:
         """
         if index < 0:
             raise ValueError(f"step index must be >= 0, got {index}")
-        if index < 2:
-            return (self.first, self.second)[index]
-        support = self.first.support if index % 2 == 0 else self.second.support
-        return replace(self.steady, support=support)
+        step = self.steps[min(index, len(self.steps) - 1)]
+        support = self.first.support if index % 2 == 0 else other_side(self.first.support)
+        return step if step.support == support else replace(step, support=support)
 
     def start_state(self, index: int) -> tuple[np.ndarray, np.ndarray]:
         """(j, j') of the reference at the start of step ``index``."""
@@ -126,9 +131,7 @@ def build_walking_reference(
         if len(steps) > 2 and abs(rate - last_rate) < tolerance:
             break
         last_rate = rate
-    return WalkingReference(
-        first=first, second=steps[1], steady=steps[-1], touchdown=touchdown, pattern=pattern
-    )
+    return WalkingReference(steps=tuple(steps), touchdown=touchdown, pattern=pattern)
 
 
 def cached_walking_reference(
