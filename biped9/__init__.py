@@ -5,16 +5,29 @@ sliding-mode controller under parameter uncertainty.
 """
 
 from biped9.errors import Biped9Error, ParameterError, ShapeError, UnknownNameError
-from biped9.model import Robot, RobotParameters, load_parameters, nominal_parameters
+from biped9.model import (
+    PAPER_ERRORS,
+    ParameterErrors,
+    Robot,
+    RobotParameters,
+    draw_parameters,
+    load_parameters,
+    nominal_parameters,
+    save_parameters,
+)
 
 __all__ = [
+    "PAPER_ERRORS",
     "Biped9Error",
     "ParameterError",
+    "ParameterErrors",
     "Robot",
     "RobotParameters",
     "ShapeError",
     "UnknownNameError",
+    "draw_parameters",
     "load_parameters",
     "nominal_parameters",
+    "save_parameters",
 ]
 __version__ = "0.1.0"

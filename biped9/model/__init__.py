@@ -1,4 +1,4 @@
-"""The robot model: parameters (Table I), URDF generation, Pinocchio models per support and phase."""
+"""The robot model: parameters (Table I), URDFs, Pinocchio models per support and phase."""
 
 from biped9.model.coordinates import (
     air_state,
@@ -18,25 +18,40 @@ from biped9.model.parameters import (
     RobotParameters,
     load_parameters,
     nominal_parameters,
+    save_parameters,
+    validate,
+)
+from biped9.model.perturb import (
+    DRAWS,
+    PAPER_ERRORS,
+    ParameterErrors,
+    draw_factors,
+    draw_parameters,
+    scale_parameters,
 )
 from biped9.model.phase_model import PHASES, PhaseModel, RigidBodyDynamics
 from biped9.model.robot import Robot
 from biped9.model.urdf import build_urdf, joint_names, other_side, urdf_xml, write_urdfs
 
 __all__ = [
+    "DRAWS",
     "LINK_NAMES",
+    "PAPER_ERRORS",
     "PHASES",
     "SIDES",
     "FootGeometry",
     "HeelShape",
     "LinkParameters",
     "PaperCoordinates",
+    "ParameterErrors",
     "PhaseModel",
     "RigidBodyDynamics",
     "Robot",
     "RobotParameters",
     "air_state",
     "build_urdf",
+    "draw_factors",
+    "draw_parameters",
     "foot_geometry",
     "joint_names",
     "joints_from_paper",
@@ -46,7 +61,10 @@ __all__ = [
     "other_side",
     "paper_from_joints",
     "phase_q",
+    "save_parameters",
+    "scale_parameters",
     "swap_support",
     "urdf_xml",
+    "validate",
     "write_urdfs",
 ]

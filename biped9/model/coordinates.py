@@ -74,9 +74,16 @@ def air_state(
     Returns:
         q: (11,), v: (11,).
     """
-    for name, value, n in (("toe_pose", toe_pose, 3), ("j", j, 8), ("toe_velocity", toe_velocity, 3), ("jd", jd, 8)):
+    for name, value, n in (
+        ("toe_pose", toe_pose, 3),
+        ("j", j, 8),
+        ("toe_velocity", toe_velocity, 3),
+        ("jd", jd, 8),
+    ):
         check_shape(name, np.asarray(value), (n,))
-    return np.concatenate((toe_pose, j)).astype(float), np.concatenate((toe_velocity, jd)).astype(float)
+    return np.concatenate((toe_pose, j)).astype(float), np.concatenate((toe_velocity, jd)).astype(
+        float
+    )
 
 
 def swap_support(

@@ -76,4 +76,3 @@ def foot_geometry(params: RobotParameters, side: str) -> FootGeometry:
         heel_com=heel_com,
         toe_com=np.array([toe.com, 0.0]),
     )
-

@@ -130,14 +130,21 @@ def _table(data: dict[str, Any], key: str, where: str) -> dict[str, Any]:
     return table
 
 
-def _check_keys(table: dict[str, Any], expected: tuple[str, ...], where: str) -> None:
+def _check_keys(
+    table: dict[str, Any],
+    expected: tuple[str, ...],
+    where: str,
+    kind: str = "field",
+    optional: tuple[str, ...] = (),
+) -> None:
     missing = [k for k in expected if k not in table]
     if missing:
-        raise ParameterError(f"{where}: missing field(s) {', '.join(missing)}")
-    unknown = [k for k in table if k not in expected]
+        raise ParameterError(f"{where}: missing {kind}(s) {', '.join(missing)}")
+    unknown = [k for k in table if k not in expected + optional]
     if unknown:
         raise ParameterError(
-            f"{where}: unknown field(s) {', '.join(unknown)}; fields are: {', '.join(expected)}"
+            f"{where}: unknown {kind}(s) {', '.join(unknown)}; "
+            f"{kind}s are: {', '.join(expected + optional)}"
         )
 
 
@@ -145,7 +152,19 @@ def _link_from_table(table: dict[str, Any], name: str) -> LinkParameters:
     where = f"link {name!r}"
     _check_keys(table, LINK_FIELDS, where)
     values = {f: _number(table[f], f"{where}, field {f!r}") for f in LINK_FIELDS}
-    return LinkParameters(**values)
+    link = LinkParameters(**values)
+    _check_link(name, link)
+    return link
+
+
+def _check_link(name: str, link: LinkParameters) -> None:
+    for f in fields(LinkParameters):
+        value = getattr(link, f.name)
+        where = f"link {name!r}, field {f.name!r}"
+        if not isinstance(value, int | float) or not math.isfinite(value):
+            raise ParameterError(f"{where}: expected a finite number, got {value!r}")
+        if value <= 0.0:
+            raise ParameterError(f"{where}: must be > 0, got {value!r}")
 
 
 def validate(params: RobotParameters) -> RobotParameters:
@@ -163,24 +182,21 @@ def validate(params: RobotParameters) -> RobotParameters:
             f"links are: {', '.join(LINK_NAMES)}"
         )
     for name, link in params.links.items():
-        for f in fields(LinkParameters):
-            value = getattr(link, f.name)
-            where = f"link {name!r}, field {f.name!r}"
-            if not math.isfinite(value):
-                raise ParameterError(f"{where}: expected a finite number, got {value!r}")
-            if value <= 0.0:
-                raise ParameterError(f"{where}: must be > 0, got {value!r}")
+        _check_link(name, link)
     heel = params.heel
     for f in fields(HeelShape):
         value = getattr(heel, f.name)
-        if f.name == "com_angle":
-            continue
         if not math.isfinite(value) or value <= 0.0:
-            raise ParameterError(f"heel, field {f.name!r}: must be a finite number > 0, got {value!r}")
+            raise ParameterError(
+                f"heel, field {f.name!r}: must be a finite number > 0, got {value!r}"
+            )
     if heel.alpha + heel.delta >= math.pi:
         raise ParameterError(
-            f"heel, fields 'alpha' and 'delta': their sum must be < pi, got {heel.alpha + heel.delta!r}"
+            "heel, fields 'alpha' and 'delta': their sum must be < pi, "
+            f"got {heel.alpha + heel.delta!r}"
         )
+    if heel.com_angle >= math.pi:
+        raise ParameterError(f"heel, field 'com_angle': must be < pi, got {heel.com_angle!r}")
     pc = params.paper_coordinates
     if len(pc.offset) != 8 or len(pc.sign) != 8 or any(s not in (-1, 1) for s in pc.sign):
         raise ParameterError(
@@ -190,19 +206,79 @@ def validate(params: RobotParameters) -> RobotParameters:
     return params
 
 
+def _heel_side_am(alpha: float, delta: float, heel_length: float) -> float:
+    """|AM|, the heel triangle's side on the sole, by the law of sines [m]."""
+    return heel_length * math.sin(alpha + delta) / math.sin(alpha)
+
+
 def _heel_com_angle(heel: dict[str, float], link: LinkParameters) -> float:
     """Angle at M between M->A and M->c.o.g. of a c.o.g. d from M and d' from A (law of cosines)."""
-    if min(heel["alpha"], heel["delta"], link.length) <= 0.0:
-        raise ParameterError("heel: alpha, delta and the heel length must be > 0")
-    am = link.length * math.sin(heel["alpha"] + heel["delta"]) / math.sin(heel["alpha"])
+    if heel["alpha"] + heel["delta"] >= math.pi:
+        raise ParameterError(
+            "heel, fields 'alpha' and 'delta': their sum must be < pi, "
+            f"got {heel['alpha'] + heel['delta']!r}"
+        )
+    am = _heel_side_am(heel["alpha"], heel["delta"], link.length)
     d_m, d_a = link.com, heel["com_from_heel_point"]
-    cos_beta = (d_m**2 + am**2 - d_a**2) / (2.0 * d_m * am) if d_m > 0 else 2.0
-    if not -1.0 <= cos_beta <= 1.0:
+    cos_beta = (d_m**2 + am**2 - d_a**2) / (2.0 * d_m * am)
+    if not -1.0 < cos_beta < 1.0:
         raise ParameterError(
             f"heel, field 'com_from_heel_point': the c.o.g. distances d={d_m:.4g} (from M) and "
-            f"d'={d_a:.4g} (from A) cannot meet across |AM|={am:.4g}"
+            f"d'={d_a:.4g} (from A) cannot meet above the sole across |AM|={am:.4g}"
         )
     return math.acos(cos_beta)
+
+
+def heel_com_from_heel_point(heel: HeelShape, left_heel: LinkParameters) -> float:
+    """The d' (distance of the heel's c.o.g. from A) that ``heel.com_angle`` and d imply [m].
+
+    The inverse of the loader's law of cosines, for a left heel whose d or length changed.
+    """
+    am = _heel_side_am(heel.alpha, heel.delta, left_heel.length)
+    d = left_heel.com
+    return math.sqrt(d**2 + am**2 - 2.0 * d * am * math.cos(heel.com_angle))
+
+
+#: Agreement asked of an explicit ``com_angle`` with the one d and d' give [rad].
+_COM_ANGLE_TOLERANCE = 1e-9
+
+
+def _heel_from_table(heel_table: dict[str, Any], left_heel: LinkParameters) -> HeelShape:
+    _check_keys(heel_table, HEEL_FIELDS, "heel", optional=("com_angle",))
+    values = {f: _number(heel_table[f], f"heel, field {f!r}") for f in HEEL_FIELDS}
+    for name, value in values.items():
+        if value <= 0.0:
+            raise ParameterError(f"heel, field {name!r}: must be > 0, got {value!r}")
+    com_angle = _heel_com_angle(values, left_heel)
+    if "com_angle" in heel_table:
+        # written by save_parameters so that a saved robot reads back bit for bit
+        given = _number(heel_table["com_angle"], "heel, field 'com_angle'")
+        if abs(given - com_angle) > _COM_ANGLE_TOLERANCE:
+            raise ParameterError(
+                f"heel, field 'com_angle': {given!r} disagrees with the {com_angle!r} that "
+                "com_from_heel_point and the left heel's com give; remove com_angle to derive it"
+            )
+        com_angle = given
+    return HeelShape(**values, com_angle=com_angle)
+
+
+def _sign(value: Any) -> int:
+    if isinstance(value, bool) or value not in (-1, 1):
+        raise ParameterError(f"paper_coordinates, field 'sign': expected 1 or -1, got {value!r}")
+    return int(value)
+
+
+def _paper_coordinates_from_table(table: dict[str, Any]) -> PaperCoordinates:
+    _check_keys(table, ("offset", "sign"), "paper_coordinates")
+    for key in ("offset", "sign"):
+        if not isinstance(table[key], list) or len(table[key]) != 8:
+            raise ParameterError(
+                f"paper_coordinates, field {key!r}: expected a list of 8 numbers, "
+                f"got {table[key]!r}"
+            )
+    offset = tuple(_number(v, "paper_coordinates, field 'offset'") for v in table["offset"])
+    sign = tuple(_sign(v) for v in table["sign"])
+    return PaperCoordinates(offset, sign)
 
 
 def parameters_from_dict(data: dict[str, Any], source: str = "parameters") -> RobotParameters:
@@ -216,26 +292,20 @@ def parameters_from_dict(data: dict[str, Any], source: str = "parameters") -> Ro
         ParameterError: on a missing, unknown, non-numeric, non-finite or unphysical entry.
     """
     try:
-        _check_keys(data, ("heel", "paper_coordinates", "links"), source)
+        _check_keys(data, ("heel", "paper_coordinates", "links"), source, kind="table")
         links_table = _table(data, "links", source)
-        _check_keys(links_table, LINK_NAMES, f"{source}: [links]")
+        _check_keys(links_table, LINK_NAMES, "[links]", kind="link")
         links = {
-            name: _link_from_table(_table(links_table, name, f"{source}: [links]"), name)
+            name: _link_from_table(_table(links_table, name, "[links]"), name)
             for name in LINK_NAMES
         }
-        heel_table = _table(data, "heel", source)
-        _check_keys(heel_table, HEEL_FIELDS, "heel")
-        heel_values = {f: _number(heel_table[f], f"heel, field {f!r}") for f in HEEL_FIELDS}
-        heel = HeelShape(**heel_values, com_angle=_heel_com_angle(heel_values, links["left_heel"]))
-        pc_table = _table(data, "paper_coordinates", source)
-        _check_keys(pc_table, ("offset", "sign"), "paper_coordinates")
-        offset = tuple(_number(v, "paper_coordinates, field 'offset'") for v in pc_table["offset"])
-        sign = tuple(int(_number(v, "paper_coordinates, field 'sign'")) for v in pc_table["sign"])
+        heel = _heel_from_table(_table(data, "heel", source), links["left_heel"])
+        coordinates = _paper_coordinates_from_table(_table(data, "paper_coordinates", source))
+        return validate(RobotParameters(links, heel, coordinates))
     except ParameterError as error:
         if str(error).startswith(source):
             raise
         raise ParameterError(f"{source}: {error}") from None
-    return validate(RobotParameters(links, heel, PaperCoordinates(offset, sign)))
 
 
 def load_parameters(path: str | Path) -> RobotParameters:
@@ -247,13 +317,76 @@ def load_parameters(path: str | Path) -> RobotParameters:
     path = Path(path)
     try:
         text = path.read_text()
-    except OSError as error:
-        raise ParameterError(f"cannot read parameter file {str(path)!r}: {error.strerror}") from None
+    except (OSError, UnicodeDecodeError) as error:
+        reason = error.strerror if isinstance(error, OSError) else "not UTF-8 text"
+        raise ParameterError(f"cannot read parameter file {str(path)!r}: {reason}") from None
     try:
         data = tomllib.loads(text)
     except tomllib.TOMLDecodeError as error:
         raise ParameterError(f"{path}: not valid TOML: {error}") from None
     return parameters_from_dict(data, source=str(path))
+
+
+def _toml_float(value: float) -> str:
+    """A float as TOML, exactly (Python's repr is the shortest text that reads back the same)."""
+    text = repr(float(value))
+    return text if any(c in text for c in ".e") else text + ".0"
+
+
+def parameters_toml(params: RobotParameters) -> str:
+    """The TOML text of ``params`` in the layout of ``table1.toml``.
+
+    `load_parameters` reads it back identically: every float is written exactly, and the heel's
+    ``com_angle`` with it (checked against d and d' on reading).
+
+    Raises:
+        ParameterError: if ``params`` is not valid.
+    """
+    validate(params)
+    heel = params.heel
+    pc = params.paper_coordinates
+    lines = [
+        "# biped9 robot parameters (layout of biped9/data/table1.toml); SI units, angles in rad.",
+        "",
+        "[heel]",
+        *(f"{f} = {_toml_float(getattr(heel, f))}" for f in (*HEEL_FIELDS, "com_angle")),
+        "",
+        "[paper_coordinates]",
+        f"offset = [{', '.join(_toml_float(v) for v in pc.offset)}]",
+        f"sign = [{', '.join(str(int(s)) for s in pc.sign)}]",
+    ]
+    for name in LINK_NAMES:
+        link = params.links[name]
+        lines += ["", f"[links.{name}]"]
+        lines += [f"{f} = {_toml_float(getattr(link, f))}" for f in LINK_FIELDS]
+    return "\n".join(lines) + "\n"
+
+
+def save_parameters(params: RobotParameters, path: str | Path) -> Path:
+    """Write ``params`` to a TOML parameter file that `load_parameters` reads back identically.
+
+    For example the true (perturbed) robot of a run, for a later ``--true-params FILE``.
+
+    Args:
+        params: the robot.
+        path: the file to write (its directory must exist).
+
+    Returns:
+        the path written.
+
+    Raises:
+        ParameterError: if ``params`` is invalid (nothing is written) or the file cannot be
+            written.
+    """
+    text = parameters_toml(params)
+    path = Path(path)
+    try:
+        path.write_text(text)
+    except OSError as error:
+        raise ParameterError(
+            f"cannot write parameter file {str(path)!r}: {error.strerror}"
+        ) from None
+    return path
 
 
 def nominal_parameters() -> RobotParameters:

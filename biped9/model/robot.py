@@ -13,16 +13,21 @@ from biped9.model.phase_model import PhaseModel, check_phase
 from biped9.model.urdf import check_side, joint_names, urdf_xml
 
 
-def _planar_root() -> pin.JointModelComposite:
-    """A floating root in the sagittal plane: x, z translations then pitch about y.
+def _air_model(urdf: str) -> pin.Model:
+    """The tree of ``urdf`` on a floating root in the sagittal plane: x, z, then pitch about y.
 
+    The root is a chain of three joints (``root_x``, ``root_z``: prismatic, massless bodies;
+    ``root_pitch``: revolute, carrying the support toe), not a ``JointModelComposite``: with the
+    composite root, Pinocchio 4.1.0's ``computeCoriolisMatrix`` is wrong (C v + G differs from
+    the RNEA by hundreds of N m, and D' - 2C is not skew), while D, the RNEA and the ABA agree.
     (Pinocchio's JointModelPlanar moves in x-y about z, the wrong plane for x forward, z up.)
     """
-    root = pin.JointModelComposite()
-    root.addJoint(pin.JointModelPX())
-    root.addJoint(pin.JointModelPZ())
-    root.addJoint(pin.JointModelRY())
-    return root
+    base = pin.Model()
+    joint_x = base.addJoint(0, pin.JointModelPX(), pin.SE3.Identity(), "root_x")
+    joint_z = base.addJoint(joint_x, pin.JointModelPZ(), pin.SE3.Identity(), "root_z")
+    frame = base.addFrame(pin.Frame("root_xz", joint_z, pin.SE3.Identity(), pin.FrameType.OP_FRAME))
+    tree = pin.buildModelFromXML(urdf, pin.JointModelRY(), "root_pitch")
+    return pin.appendModel(base, tree, frame, pin.SE3.Identity())
 
 
 class Robot:
@@ -82,7 +87,7 @@ class Robot:
     def _build(self, support: str, phase: str) -> PhaseModel:
         names = joint_names(support)
         if phase == "air":
-            model = pin.buildModelFromXML(self.urdf(support), _planar_root())
+            model = _air_model(self.urdf(support))
         else:
             model = pin.buildModelFromXML(self.urdf(support))
             if phase == "foot_flat":

@@ -26,7 +26,11 @@ JOINT_KINDS = ("mtp", "ankle", "knee", "hip")
 #: Half the visual distance between the legs along y [m]; the model itself is planar.
 _LEG_VISUAL_OFFSET = 0.11
 _LIMB_WIDTH = 0.07
-_COLORS = {"left": (0.85, 0.33, 0.10, 1.0), "right": (0.00, 0.45, 0.74, 1.0), "trunk": (0.5, 0.5, 0.5, 1.0)}
+_COLORS = {
+    "left": (0.85, 0.33, 0.10, 1.0),
+    "right": (0.00, 0.45, 0.74, 1.0),
+    "trunk": (0.5, 0.5, 0.5, 1.0),
+}
 
 
 def other_side(side: str) -> str:
@@ -72,29 +76,71 @@ def _chain(params: RobotParameters, support: str) -> list[_LinkSpec]:
     link = params.link
     zero = np.zeros(2)
     specs = [
-        _LinkSpec(f"{support}_toe", zero, s_foot.toe_com, {"M": zero, "B": s_foot.B},
-                  ((zero, s_foot.B),), support),
-        _LinkSpec(f"{support}_heel", s_foot.K, s_foot.heel_com, {"K": s_foot.K, "A": s_foot.A},
-                  ((s_foot.K, s_foot.A), (s_foot.A, zero), (zero, s_foot.K)), support),
+        _LinkSpec(
+            f"{support}_toe",
+            zero,
+            s_foot.toe_com,
+            {"M": zero, "B": s_foot.B},
+            ((zero, s_foot.B),),
+            support,
+        ),
+        _LinkSpec(
+            f"{support}_heel",
+            s_foot.K,
+            s_foot.heel_com,
+            {"K": s_foot.K, "A": s_foot.A},
+            ((s_foot.K, s_foot.A), (s_foot.A, zero), (zero, s_foot.K)),
+            support,
+        ),
     ]
     for kind in ("shin", "thigh"):
         p = link(f"{support}_{kind}")
-        specs.append(_LinkSpec(f"{support}_{kind}", p.length * up, p.com * up, {},
-                               ((zero, p.length * up),), support))
+        specs.append(
+            _LinkSpec(
+                f"{support}_{kind}",
+                p.length * up,
+                p.com * up,
+                {},
+                ((zero, p.length * up),),
+                support,
+            )
+        )
     trunk = link("trunk")
-    specs.append(_LinkSpec("trunk", zero, trunk.com * up, {"hip": zero, "top": trunk.length * up},
-                           ((zero, trunk.length * up),), "trunk"))
+    specs.append(
+        _LinkSpec(
+            "trunk",
+            zero,
+            trunk.com * up,
+            {"hip": zero, "top": trunk.length * up},
+            ((zero, trunk.length * up),),
+            "trunk",
+        )
+    )
     for kind in ("thigh", "shin"):
         p = link(f"{swing}_{kind}")
         end = -p.length * up
-        specs.append(_LinkSpec(f"{swing}_{kind}", end, end + p.com * up, {},
-                               ((zero, end),), swing))
+        specs.append(_LinkSpec(f"{swing}_{kind}", end, end + p.com * up, {}, ((zero, end),), swing))
     K = w_foot.K
-    specs.append(_LinkSpec(f"{swing}_heel", -K, w_foot.heel_com - K,
-                           {"K": zero, "A": w_foot.A - K},
-                           ((zero, w_foot.A - K), (w_foot.A - K, -K), (-K, zero)), swing))
-    specs.append(_LinkSpec(f"{swing}_toe", zero, w_foot.toe_com, {"M": zero, "B": w_foot.B},
-                           ((zero, w_foot.B),), swing))
+    specs.append(
+        _LinkSpec(
+            f"{swing}_heel",
+            -K,
+            w_foot.heel_com - K,
+            {"K": zero, "A": w_foot.A - K},
+            ((zero, w_foot.A - K), (w_foot.A - K, -K), (-K, zero)),
+            swing,
+        )
+    )
+    specs.append(
+        _LinkSpec(
+            f"{swing}_toe",
+            zero,
+            w_foot.toe_com,
+            {"M": zero, "B": w_foot.B},
+            ((zero, w_foot.B),),
+            swing,
+        )
+    )
     return specs
 
 
@@ -130,30 +176,53 @@ def build_urdf(params: RobotParameters, support: str) -> yourdfpy.URDF:
     """
     check_side(support)
     specs = _chain(params, support)
-    materials = {name: yourdfpy.Material(name=name, color=yourdfpy.Color(np.array(rgba)))
-                 for name, rgba in _COLORS.items()}
+    materials = {
+        name: yourdfpy.Material(name=name, color=yourdfpy.Color(np.array(rgba)))
+        for name, rgba in _COLORS.items()
+    }
     y_of = {"left": _LEG_VISUAL_OFFSET, "right": -_LEG_VISUAL_OFFSET, "trunk": 0.0}
     links, joints = [], []
     names = joint_names(support)
     for i, spec in enumerate(specs):
         p = params.link(spec.name)
-        inertial = yourdfpy.Inertial(origin=_origin(spec.com_xz), mass=p.mass,
-                                     inertia=np.eye(3) * p.inertia)
-        visuals = [_bar(a, b, y_of[spec.side], materials[spec.side]) for a, b in spec.visual_segments]
+        inertial = yourdfpy.Inertial(
+            origin=_origin(spec.com_xz), mass=p.mass, inertia=np.eye(3) * p.inertia
+        )
+        visuals = [
+            _bar(a, b, y_of[spec.side], materials[spec.side]) for a, b in spec.visual_segments
+        ]
         links.append(yourdfpy.Link(name=spec.name, inertial=inertial, visuals=visuals))
         for point, xz in spec.points.items():
             prefix = "" if spec.side == "trunk" else f"{spec.side}_"
             frame = f"{prefix}{point}" if spec.side != "trunk" else f"trunk_{point}"
             links.append(yourdfpy.Link(name=frame))
-            joints.append(yourdfpy.Joint(name=f"{frame}_fixed", type="fixed", parent=spec.name,
-                                         child=frame, origin=_origin(xz)))
+            joints.append(
+                yourdfpy.Joint(
+                    name=f"{frame}_fixed",
+                    type="fixed",
+                    parent=spec.name,
+                    child=frame,
+                    origin=_origin(xz),
+                )
+            )
         if i < len(names):
-            joints.append(yourdfpy.Joint(
-                name=names[i], type="revolute", parent=spec.name, child=specs[i + 1].name,
-                origin=_origin(spec.child_joint_xz), axis=np.array([0.0, 1.0, 0.0]),
-                limit=yourdfpy.Limit(effort=5000.0, velocity=100.0, lower=-np.pi, upper=np.pi)))
-    robot = yourdfpy.Robot(name=f"biped9_{support}_support", links=links, joints=joints,
-                           materials=list(materials.values()))
+            joints.append(
+                yourdfpy.Joint(
+                    name=names[i],
+                    type="revolute",
+                    parent=spec.name,
+                    child=specs[i + 1].name,
+                    origin=_origin(spec.child_joint_xz),
+                    axis=np.array([0.0, 1.0, 0.0]),
+                    limit=yourdfpy.Limit(effort=5000.0, velocity=100.0, lower=-np.pi, upper=np.pi),
+                )
+            )
+    robot = yourdfpy.Robot(
+        name=f"biped9_{support}_support",
+        links=links,
+        joints=joints,
+        materials=list(materials.values()),
+    )
     return yourdfpy.URDF(robot=robot, build_scene_graph=False, load_meshes=False)
 
 

@@ -1,0 +1,98 @@
+"""The ``biped9`` command: subcommands, errors as one line and exit code 2."""
+
+from __future__ import annotations
+
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+from biped9.cli import main as cli_main
+from biped9.cli.main import COMMANDS, build_parser, main
+
+
+def run_cli(*args: str, cwd: Path | None = None) -> subprocess.CompletedProcess[str]:
+    return subprocess.run(
+        [sys.executable, "-m", "biped9.cli.main", *args],
+        capture_output=True,
+        text=True,
+        cwd=cwd,
+        timeout=120,
+        check=False,
+    )
+
+
+def test_every_command_module_registers_itself() -> None:
+    parser = build_parser()
+    for module in COMMANDS:
+        assert callable(module.add_parser) and callable(module.run)
+    names = set(parser._subparsers._group_actions[0].choices)  # type: ignore[union-attr]
+    assert {"info", "urdf"} <= names
+
+
+def test_library_error_is_one_line_on_stderr(tmp_path: Path) -> None:
+    result = run_cli("info", "--params", str(tmp_path / "missing.toml"))
+    assert result.returncode == 2
+    assert result.stdout == ""
+    lines = result.stderr.splitlines()
+    assert len(lines) == 1
+    assert lines[0].startswith("biped9: error: cannot read parameter file")
+    assert "Traceback" not in result.stderr
+
+
+def test_bad_parameter_file_names_the_field(tmp_path: Path) -> None:
+    path = tmp_path / "bad.toml"
+    from biped9.model import nominal_parameters, save_parameters
+
+    save_parameters(nominal_parameters(), path)
+    path.write_text(path.read_text().replace("mass = 49.0", "mass = -49.0"))
+    code = main(["info", "--params", str(path)])
+    assert code == 2
+
+
+def test_error_via_main(capsys: pytest.CaptureFixture[str], tmp_path: Path) -> None:
+    bad = tmp_path / "bad.toml"
+    bad.write_text("not = [toml")
+    assert main(["urdf", "--params", str(bad), "--out", str(tmp_path / "out")]) == 2
+    captured = capsys.readouterr()
+    assert captured.err.startswith("biped9: error: ") and "not valid TOML" in captured.err
+    assert captured.err.count("\n") == 1
+    assert not (tmp_path / "out").exists()  # nothing written
+
+
+def test_usage_errors_exit_2(capsys: pytest.CaptureFixture[str]) -> None:
+    with pytest.raises(SystemExit) as exit_info:
+        main([])
+    assert exit_info.value.code == 2
+    with pytest.raises(SystemExit) as exit_info:
+        main(["fly"])
+    assert exit_info.value.code == 2
+    assert "invalid choice: 'fly'" in capsys.readouterr().err
+
+
+def test_version(capsys: pytest.CaptureFixture[str]) -> None:
+    with pytest.raises(SystemExit) as exit_info:
+        main(["--version"])
+    assert exit_info.value.code == 0
+    assert capsys.readouterr().out.startswith("biped9 ")
+
+
+def test_keyboard_interrupt(monkeypatch: pytest.MonkeyPatch, capsys) -> None:
+    def interrupted(args: object) -> int:
+        raise KeyboardInterrupt
+
+    monkeypatch.setattr(cli_main.info_command, "run", interrupted)
+    assert main(["info"]) == 130
+    assert "interrupted" in capsys.readouterr().err
+
+
+def test_console_script_is_installed() -> None:
+    script = Path(sys.executable).with_name("biped9")
+    if not script.exists():
+        pytest.skip("no biped9 console script next to this Python")
+    result = subprocess.run(
+        [str(script), "info"], capture_output=True, text=True, timeout=120, check=False
+    )
+    assert result.returncode == 0, result.stderr
+    assert "total mass: 75.76 kg" in result.stdout
