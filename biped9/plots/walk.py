@@ -1,0 +1,180 @@
+"""Figures of a walk in the paper's units and joint names (Figs. 6-10).
+
+The paper's joint coordinates q1..q8 are support-relative (q1 the support metatarsal ... q8 the
+swing metatarsal), so its curves jump at each support exchange, as the paper's do.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+
+from biped9.model.coordinates import paper_from_joints, paper_rates_from_joint_rates
+from biped9.model.parameters import PaperCoordinates
+from biped9.model.robot import Robot
+from biped9.sim.trajectory import Trajectory
+
+#: The paper's joint names, q1..q8.
+PAPER_JOINT_NAMES = (
+    "q1 support metatarsal",
+    "q2 support ankle",
+    "q3 support knee",
+    "q4 support hip",
+    "q5 swing hip",
+    "q6 swing knee",
+    "q7 swing ankle",
+    "q8 swing metatarsal",
+)
+
+
+def _pyplot() -> Any:
+    import matplotlib
+
+    if matplotlib.get_backend().lower() not in ("agg", "module://matplotlib_inline.backend_inline"):
+        try:
+            import IPython  # noqa: F401  (in a notebook keep the inline backend)
+        except ImportError:
+            matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    return plt
+
+
+def _joint_grid(title: str) -> tuple[Any, np.ndarray]:
+    plt = _pyplot()
+    fig, axes = plt.subplots(4, 2, figsize=(11, 9), sharex=True)
+    fig.suptitle(title)
+    return fig, axes.T.ravel()  # q1..q4 down the left column, q5..q8 down the right
+
+
+def _step_lines(ax: Any, trajectory: Trajectory) -> None:
+    starts = trajectory.t[np.flatnonzero(np.diff(trajectory.step)) + 1]
+    for t in starts:
+        ax.axvline(t, color="0.8", lw=0.8, zorder=0)
+
+
+def plot_angles(
+    trajectory: Trajectory,
+    coordinates: PaperCoordinates,
+    title: str = "Joint angles and references (cf. Fig. 6)",
+) -> Any:
+    """q_i (solid) and the references qr_i (dashed) [rad] vs time, the paper's Fig. 6."""
+    fig, axes = _joint_grid(title)
+    q = paper_from_joints(trajectory.joints, coordinates)
+    qr = paper_from_joints(trajectory.joints_ref, coordinates)
+    for i, ax in enumerate(axes):
+        ax.plot(trajectory.t, q[:, i], lw=1.2, label="q")
+        ax.plot(trajectory.t, qr[:, i], "--", lw=1.0, label="qr")
+        ax.set_ylabel(f"{PAPER_JOINT_NAMES[i]}\n[rad]", fontsize=8)
+        _step_lines(ax, trajectory)
+    axes[0].legend(fontsize=8)
+    for ax in (axes[3], axes[7]):
+        ax.set_xlabel("t [s]")
+    fig.tight_layout()
+    return fig
+
+
+def plot_errors(
+    trajectory: Trajectory,
+    coordinates: PaperCoordinates,
+    title: str = "Tracking errors (cf. Fig. 7)",
+) -> Any:
+    """q_i - qr_i [rad] vs time (the paper's Figs. 7 and 10); untracked samples are blank."""
+    fig, axes = _joint_grid(title)
+    error = paper_rates_from_joint_rates(trajectory.joints - trajectory.joints_ref, coordinates)
+    error = np.where(trajectory.tracked, error, np.nan)
+    for i, ax in enumerate(axes):
+        ax.plot(trajectory.t, error[:, i], lw=1.0)
+        ax.axhline(0.0, color="0.5", lw=0.6)
+        ax.set_ylabel(f"{PAPER_JOINT_NAMES[i]}\nerror [rad]", fontsize=8)
+        _step_lines(ax, trajectory)
+    for ax in (axes[3], axes[7]):
+        ax.set_xlabel("t [s]")
+    fig.tight_layout()
+    return fig
+
+
+def plot_torques(
+    trajectory: Trajectory,
+    coordinates: PaperCoordinates,
+    title: str = "Driving torques (cf. Fig. 8)",
+) -> Any:
+    """tau_i [N m] vs time, in the paper's joint sense (the sign of q_i), the paper's Fig. 8."""
+    fig, axes = _joint_grid(title)
+    torque = paper_rates_from_joint_rates(trajectory.torque, coordinates)
+    torque = np.where(trajectory.tracked, torque, np.nan)
+    for i, ax in enumerate(axes):
+        ax.plot(trajectory.t, torque[:, i], lw=0.8)
+        ax.set_ylabel(f"{PAPER_JOINT_NAMES[i]}\ntorque [N m]", fontsize=8)
+        _step_lines(ax, trajectory)
+    for ax in (axes[3], axes[7]):
+        ax.set_xlabel("t [s]")
+    fig.tight_layout()
+    return fig
+
+
+#: The points a stick figure joins, per leg, from the toe tip up to the hip.
+_LEG_POINTS = ("B", "M", "A", "K")
+
+
+def plot_stick(
+    trajectory: Trajectory,
+    robot: Robot,
+    every_s: float = 0.1,
+    title: str = "Stick diagram (cf. Fig. 9)",
+) -> Any:
+    """The robot drawn every ``every_s`` seconds in the sagittal plane, the paper's Fig. 9."""
+    plt = _pyplot()
+    air = robot.model("left", "air")
+    frames = {
+        f"{side}_{p}": air.frame_id(f"{side}_{p}")
+        for side in ("left", "right")
+        for p in _LEG_POINTS
+    }
+    import pinocchio as pin
+
+    knees = {side: air.model.getJointId(f"{side}_knee") for side in ("left", "right")}
+    hip, top = air.frame_id("trunk_hip"), air.frame_id("trunk_top")
+    fig, ax = plt.subplots(figsize=(12, 4))
+    times = np.arange(trajectory.t[0], trajectory.t[-1], every_s)
+    indices = np.searchsorted(trajectory.t, times)
+    colors = {"left": "tab:orange", "right": "tab:blue"}
+    for index in indices:
+        q = trajectory.q_world[index]
+        pin.framesForwardKinematics(air.model, air.data, q)
+        for side in ("left", "right"):
+            points = [air.data.oMf[frames[f"{side}_{p}"]].translation for p in _LEG_POINTS]
+            points += [air.data.oMi[knees[side]].translation, air.data.oMf[hip].translation]
+            xz = np.array(points)[:, [0, 2]]
+            ax.plot(xz[:, 0], xz[:, 1], color=colors[side], lw=0.7)
+        trunk = np.array([air.data.oMf[hip].translation, air.data.oMf[top].translation])[:, [0, 2]]
+        ax.plot(trunk[:, 0], trunk[:, 1], color="0.3", lw=0.9)
+    ax.axhline(0.0, color="k", lw=1.0)
+    ax.set_aspect("equal")
+    ax.set_xlabel("x [m]")
+    ax.set_ylabel("z [m]")
+    ax.set_title(title)
+    fig.tight_layout()
+    return fig
+
+
+def plot_ground_reaction(
+    trajectory: Trajectory, title: str = "Ground reaction at the support foot"
+) -> Any:
+    """Normal force, friction ratio and the CoP's margin inside the support vs time."""
+    plt = _pyplot()
+    fig, axes = plt.subplots(3, 1, figsize=(10, 6), sharex=True)
+    fig.suptitle(title)
+    axes[0].plot(trajectory.t, trajectory.wrench[:, 1])
+    axes[0].set_ylabel("F_z [N]")
+    axes[1].plot(trajectory.t, trajectory.friction_ratio)
+    axes[1].set_ylabel("|F_x| / F_z")
+    axes[2].plot(trajectory.t, trajectory.cop_margin * 1000.0)
+    axes[2].axhline(0.0, color="r", lw=0.8)
+    axes[2].set_ylabel("CoP margin [mm]")
+    axes[2].set_xlabel("t [s]")
+    for ax in axes:
+        _step_lines(ax, trajectory)
+    fig.tight_layout()
+    return fig
