@@ -10,7 +10,7 @@ import numpy as np
 from biped9.control.base import Controller, Gain, PerModel, check_gain, check_state, gain_vector
 from biped9.control.bounds import ModelErrorBound, UncertaintyBounds
 from biped9.control.reference import Reference
-from biped9.errors import ShapeError, UnknownNameError, check_shape
+from biped9.errors import ParameterError, ShapeError, UnknownNameError, check_shape
 from biped9.model import RigidBodyDynamics
 
 SWITCHINGS = ("sat", "sign")
@@ -57,8 +57,11 @@ class SlidingModeController(Controller):
 
     With switching="sat", Kbar = K - Phi as printed in eq. (22), clamped at 0. (In Slotine and
     Li's derivation of the boundary layer the subtracted term is Phi', the layer's rate of
-    change, which is zero for a constant Phi; we follow the paper as printed.) With
-    switching="sign", tau = tau^ - K sgn(s) (eq. 16) and phi is unused.
+    change, which is zero for a constant Phi; we follow the paper as printed. Note that K is a
+    torque [N m] and Phi a rate [rad/s]: the subtraction only goes unnoticed while Phi << K, as
+    for the human-sized biped; on a small robot whose K is comparable to Phi, K_bar vanishes and
+    so does the robust term.) With switching="sign", tau = tau^ - K sgn(s) (eq. 16) and phi is
+    unused.
 
     After each call, `state` holds s, K, q_r', q_r'' of that call.
 
@@ -70,7 +73,8 @@ class SlidingModeController(Controller):
         switching: "sat" (eq. 21) or "sign" (eq. 16).
 
     Raises:
-        ParameterError: for a negative, zero (lambda_, phi) or non-finite gain.
+        ParameterError: for a negative, zero (lambda_, phi) or non-finite gain, or bounds that
+            are not `UncertaintyBounds`.
         UnknownNameError: for an unknown switching.
     """
 
@@ -88,6 +92,8 @@ class SlidingModeController(Controller):
         self.phi = check_gain("phi", phi)
         self.eta = check_gain("eta", eta, strictly_positive=False)
         self.bounds = bounds if bounds is not None else UncertaintyBounds()
+        if not isinstance(self.bounds, UncertaintyBounds):
+            raise ParameterError(f"bounds must be UncertaintyBounds, got {bounds!r}")
         self.switching = switching
         self.state: SlidingModeState | None = None
         self._per_model: PerModel[_ModelTerms] = PerModel()

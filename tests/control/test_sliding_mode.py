@@ -280,6 +280,11 @@ def test_bad_gains_are_refused(kwargs: dict[str, object], message: str) -> None:
         SlidingModeController(**kwargs)  # type: ignore[arg-type]
 
 
+def test_bounds_must_be_uncertainty_bounds() -> None:
+    with pytest.raises(ParameterError, match=r"bounds must be UncertaintyBounds, got 0\.45"):
+        SlidingModeController(bounds=0.45)  # type: ignore[arg-type]
+
+
 def test_unknown_switching() -> None:
     with pytest.raises(UnknownNameError, match="unknown switching 'tanh'; switchings are: sat"):
         SlidingModeController(switching="tanh")
