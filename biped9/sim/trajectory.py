@@ -79,7 +79,10 @@ def load_trajectory(path: str | Path) -> Trajectory:
     """
     path = Path(path)
     try:
-        with np.load(path, allow_pickle=False) as data:
+        loaded = np.load(path, allow_pickle=False)
+        if not isinstance(loaded, np.lib.npyio.NpzFile):  # a single .npy array
+            raise TrajectoryFileError(f"{path}: not a biped9 trajectory (not an npz archive)")
+        with loaded as data:
             if "format" not in data or str(data["format"]) != FORMAT:
                 raise TrajectoryFileError(f"{path}: not a biped9 trajectory (no '{FORMAT}' marker)")
             missing = [f.name for f in fields(Trajectory) if f.name not in data]
