@@ -1,7 +1,8 @@
-"""The inputs of one closed-loop walk, as plain data (a sweep maps the walk over a table of them)."""
+"""The inputs of one closed-loop walk as plain data (a sweep maps the walk over a table of them)."""
 
 from __future__ import annotations
 
+import numbers
 from dataclasses import dataclass, field
 
 from biped9.control.base import CONTROLLER_NAMES, ControllerSettings
@@ -50,14 +51,16 @@ class WalkConfig:
     record: bool = True
 
     def __post_init__(self) -> None:
-        if not isinstance(self.steps, int) or self.steps < 1:
-            raise ParameterError(f"steps must be a positive integer, got {self.steps!r}")
+        for name in ("steps", "substeps"):
+            value = getattr(self, name)
+            # numpy integers too (a sweep's table gives them); bool is not a count
+            if not isinstance(value, numbers.Integral) or isinstance(value, bool) or value < 1:
+                raise ParameterError(f"{name} must be a positive integer, got {value!r}")
+            object.__setattr__(self, name, int(value))
         if self.controller not in CONTROLLER_NAMES:
             raise UnknownNameError("controller", self.controller, CONTROLLER_NAMES)
         if not self.dt_control > 0.0 or self.dt_control > 0.05:
             raise ParameterError(f"dt_control must be in (0, 0.05] s, got {self.dt_control!r}")
-        if not isinstance(self.substeps, int) or self.substeps < 1:
-            raise ParameterError(f"substeps must be a positive integer, got {self.substeps!r}")
         for name, value, valid in (
             ("impact mode", self.impact, IMPACT_MODES),
             ("contact mode", self.contact, CONTACT_MODES),
