@@ -1,0 +1,119 @@
+"""The references of a whole walk: continuous across steps, rates through the impact maps, and
+the steps converging to one steady step."""
+
+from __future__ import annotations
+
+import itertools
+
+import numpy as np
+import pytest
+
+from biped9.gait.pattern import GaitPattern
+from biped9.gait.walking_reference import (
+    WalkingReference,
+    cached_walking_reference,
+    post_impact_start,
+)
+from biped9.model import Robot, RobotParameters, other_side
+
+#: The build's convergence tolerance on the touchdown rate [rad/s].
+TOLERANCE = 1e-3
+
+
+def touchdown_rates(walking: WalkingReference) -> np.ndarray:
+    """Support metatarsal rate at touchdown of every synthesized step [rad/s]."""
+    return np.array([s.evaluate(s.t_start + s.duration)[1][0] for s in walking.steps])
+
+
+def test_first_step_from_upright_at_rest(walking: WalkingReference) -> None:
+    j, jd = walking.start_state(0)
+    np.testing.assert_array_equal(j, np.zeros(8))
+    np.testing.assert_array_equal(jd, np.zeros(8))
+    assert walking.first is walking.steps[0]
+    assert walking.steady is walking.steps[-1]
+
+
+def test_supports_alternate(walking: WalkingReference) -> None:
+    supports = [walking.step(k).support for k in range(2 * len(walking.steps) + 1)]
+    assert supports[0] == "left"
+    assert all(other_side(a) == b for a, b in itertools.pairwise(supports))
+    # beyond the synthesized steps the steady step's curves are reused
+    assert walking.step(len(walking.steps) + 3).curves is walking.steady.curves
+
+
+def test_negative_step_index_raises(walking: WalkingReference) -> None:
+    with pytest.raises(ValueError, match=r"step index must be >= 0, got -1"):
+        walking.step(-1)
+
+
+@pytest.mark.parametrize("k", range(8))
+def test_next_step_starts_from_the_relabelled_touchdown(
+    robot: Robot, walking: WalkingReference, k: int
+) -> None:
+    """Start pose of step k+1 = touchdown pose of step k in the reversed chain, j' = -j[::-1];
+    its start rates = the nominal post-impact rates (eqs. 4, 6), relabelled the same way."""
+    if k + 1 >= len(walking.steps):
+        pytest.skip(f"only {len(walking.steps)} steps synthesized")
+    step, following = walking.step(k), walking.step(k + 1)
+    j_end = step.evaluate(step.t_start + step.duration)[0]
+    j_next, jd_next = walking.start_state(k + 1)
+    np.testing.assert_allclose(j_next, -j_end[::-1], atol=1e-14)
+    j_post, jd_post = post_impact_start(robot, step, "paper")
+    np.testing.assert_allclose(j_post, -j_end[::-1], atol=1e-14)
+    np.testing.assert_allclose(jd_next, jd_post, atol=1e-13)
+    assert following.support == other_side(step.support)
+
+
+def test_reused_steady_step_is_continuous_to_the_convergence_residual(
+    robot: Robot, walking: WalkingReference
+) -> None:
+    """After the synthesized steps the steady one repeats: its start was made from the step
+    before it, so the seam is continuous only up to how far the steps have converged
+    (measured 3.5e-5 rad, 4.0e-3 rad/s)."""
+    n = len(walking.steps)
+    step = walking.step(n - 1)
+    j_end = step.evaluate(step.t_start + step.duration)[0]
+    j_next, jd_next = walking.start_state(n)
+    _, jd_post = post_impact_start(robot, step, "paper")
+    np.testing.assert_allclose(j_next, -j_end[::-1], atol=1e-4)
+    np.testing.assert_allclose(jd_next, jd_post, atol=1e-2)
+
+
+def test_impact_modes_give_the_same_next_start(robot: Robot, walking: WalkingReference) -> None:
+    """The paper's toe-then-heel impacts (and the settling) end where the flat-foot impact does."""
+    for step in walking.steps[:3]:
+        paper = post_impact_start(robot, step, "paper")
+        flat = post_impact_start(robot, step, "flat")
+        np.testing.assert_allclose(paper[0], flat[0], atol=1e-15)
+        np.testing.assert_allclose(paper[1], flat[1], atol=1e-12)
+
+
+def test_steady_steps_agree(walking: WalkingReference) -> None:
+    """The later steps repeat one another (condition 8): touchdown rates within 0.6 %, durations
+    within 6 ms (measured spread 5.2e-3 rad/s at ~0.92 rad/s, 1.876-1.882 s)."""
+    rates = touchdown_rates(walking)[-5:]
+    durations = np.array([s.duration for s in walking.steps[-5:]])
+    assert np.ptp(rates) < 6e-3
+    assert np.ptp(durations) < 6.5e-3
+    assert rates.mean() == pytest.approx(0.918, abs=0.01)
+
+
+@pytest.mark.xfail(
+    strict=True,
+    reason=(
+        "not converged: the synthesis ends each step at the first 2 ms sample with the sole on "
+        "the ground, and that quantization makes the touchdown rate jitter by a few 1e-3 rad/s "
+        "from step to step, so after max_steps=8 the last change is still 1.007e-3 > 1e-3 "
+        "rad/s; build_walking_reference returns the unconverged step without saying so"
+    ),
+)
+def test_steps_converged_to_the_build_tolerance(walking: WalkingReference) -> None:
+    rates = touchdown_rates(walking)
+    assert abs(rates[-1] - rates[-2]) < TOLERANCE
+
+
+def test_cached_reference_is_built_once(
+    nominal: RobotParameters, walking: WalkingReference
+) -> None:
+    assert cached_walking_reference(nominal, GaitPattern()) is walking
+    assert cached_walking_reference(nominal, GaitPattern(), "left", "paper") is walking

@@ -1,0 +1,83 @@
+"""The plant's RK4: energy kept with zero torque, fourth-order convergence with the step."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from biped9.model import PhaseModel, Robot
+from biped9.sim.config import WalkConfig
+from biped9.sim.integrator import rk4_step
+
+#: The simulator's plant step: the control period over the RK4 substeps (0.5 ms).
+H_SIM = WalkConfig().dt_control / WalkConfig().substeps
+#: The touchdown pose (kick 19.9 deg, swing leg 27/27 deg) and the chain hanging from the toe.
+TOUCHDOWN = np.array([0.3469, 0.0, 0.0, -0.3469, -0.471, 0.471, 0.0, 0.0])
+HANGING = np.array([np.pi, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0])
+
+
+@pytest.fixture(scope="module")
+def kick(robot: Robot) -> PhaseModel:
+    return robot.model("left", "kick")
+
+
+def integrate(
+    model: PhaseModel, q: np.ndarray, v: np.ndarray, h: float, duration: float
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """(q, v) after ``duration`` with zero torque, and the total energy at every step."""
+    tau = np.zeros(model.nv)
+    energy = [sum(model.energy(q, v))]
+    for _ in range(round(duration / h)):
+        q, v = rk4_step(model, q, v, tau, h)
+        energy.append(sum(model.energy(q, v)))
+    return q, v, np.array(energy)
+
+
+def test_simulator_step() -> None:
+    assert pytest.approx(5e-4) == H_SIM
+
+
+def test_energy_kept_while_falling_from_the_touchdown_pose(kick: PhaseModel) -> None:
+    """1 s of unpowered collapse from rest: the light feet whip up to ~150 rad/s and the kinetic
+    energy to ~1300 J, yet the total drifts by 0.12 J (1e-4 of it)."""
+    q, v, energy = integrate(kick, TOUCHDOWN, np.zeros(8), H_SIM, 1.0)
+    kinetic = kick.energy(q, v)[0]
+    assert kinetic > 1000.0  # it did fall: the test is not trivial
+    drift = np.abs(energy - energy[0]).max()
+    assert drift < 0.25
+    assert drift < 2e-4 * kinetic
+
+
+def test_energy_kept_swinging_hanging_from_the_toe(kick: PhaseModel) -> None:
+    """A bounded motion: the chain hanging from the toe, set swinging (~60 J kinetic)."""
+    v0 = np.random.default_rng(1).uniform(-1.0, 1.0, 8)
+    _, _, energy = integrate(kick, HANGING, v0, H_SIM, 1.0)
+    drift = np.abs(energy - energy[0]).max()
+    assert drift < 1e-3  # measured 1.2e-4 J
+    # and it is the integrator's: doubling the step makes it an order of magnitude worse
+    _, _, coarse = integrate(kick, HANGING, v0, 2 * H_SIM, 1.0)
+    assert np.abs(coarse - coarse[0]).max() > 8 * drift
+
+
+def test_fourth_order_convergence(kick: PhaseModel) -> None:
+    """Halving h divides the error at t = 0.1 s by 2^4 = 16 (measured 16.01)."""
+    duration = 0.1
+    q_ref, v_ref, _ = integrate(kick, TOUCHDOWN, np.zeros(8), duration / 4096, duration)
+    errors = []
+    for h in (2e-3, 1e-3, 5e-4):
+        q, v, _ = integrate(kick, TOUCHDOWN, np.zeros(8), h, duration)
+        errors.append(np.abs(np.concatenate((q - q_ref, v - v_ref))).max())
+    ratios = np.array(errors[:-1]) / np.array(errors[1:])
+    np.testing.assert_allclose(ratios, 16.0, rtol=0.05)
+    order = np.log2(ratios)
+    assert np.all(np.abs(order - 4.0) < 0.1)
+    assert errors[-1] < 1e-9  # at the simulator's step
+
+
+def test_torque_is_held_over_the_step(kick: PhaseModel) -> None:
+    """With the gravity torque held, the robot stays where it is (the torque enters every stage)."""
+    q = TOUCHDOWN.copy()
+    tau = kick.gravity(q)
+    q_next, v_next = rk4_step(kick, q, np.zeros(8), tau, H_SIM)
+    np.testing.assert_allclose(q_next, q, atol=1e-14)
+    np.testing.assert_allclose(v_next, 0.0, atol=1e-12)
