@@ -1,0 +1,112 @@
+"""Figures of an uncertainty sweep: success rate and tracking error against the error level.
+
+Both take the table of `biped9.sweep.summarize` (one line per level x controller). The
+worst case's joint errors over time (the paper's Fig. 10) are `biped9.plots.walk.plot_errors`
+of its re-run trajectory.
+"""
+
+from __future__ import annotations
+
+from typing import TYPE_CHECKING
+
+import numpy as np
+import pandas as pd
+
+if TYPE_CHECKING:
+    from matplotlib.axes import Axes
+
+#: A colour per controller, the same in every figure.
+CONTROLLER_COLORS = {
+    "smc": "#0072bd",
+    "smc-sign": "#4dbeee",
+    "computed-torque": "#d95319",
+    "pd": "#77ac30",
+}
+
+
+def _axes(ax: Axes | None) -> Axes:
+    if ax is not None:
+        return ax
+    import matplotlib.pyplot as plt
+
+    _, ax = plt.subplots(figsize=(6.4, 4.0))
+    return ax
+
+
+def _by_controller(summary: pd.DataFrame) -> list[tuple[str, pd.DataFrame]]:
+    order = list(dict.fromkeys(summary["controller"]))
+    return [(c, summary[summary["controller"] == c].sort_values("level")) for c in order]
+
+
+def _level_axis(ax: Axes) -> None:
+    ax.set_xlabel("parameter error level e [%]")
+    ax.grid(True, color="0.9", lw=0.6)
+
+
+def plot_success_rate(summary: pd.DataFrame, ax: Axes | None = None) -> Axes:
+    """Success rate (status ok) [%] vs level, one line per controller, Wilson 95 % bars.
+
+    Args:
+        summary: `biped9.sweep.summarize` of the rows.
+        ax: the axes to draw in; a new figure when omitted.
+
+    Returns:
+        the axes.
+    """
+    ax = _axes(ax)
+    groups = _by_controller(summary)
+    span = 100.0 * float(np.ptp(summary["level"])) or 100.0
+    for i, (controller, lines) in enumerate(groups):
+        # controllers side by side at each level, so equal rates do not hide each other
+        dodge = (i - (len(groups) - 1) / 2) * 0.012 * span
+        x = 100.0 * lines["level"].to_numpy() + dodge
+        rate = 100.0 * lines["success_rate"].to_numpy()
+        low = 100.0 * lines["success_ci_low"].to_numpy()
+        high = 100.0 * lines["success_ci_high"].to_numpy()
+        ax.errorbar(
+            x,
+            rate,
+            yerr=np.vstack([rate - low, high - rate]),
+            marker="o",
+            capsize=3,
+            elinewidth=0.8,
+            label=f"{controller}",
+            color=CONTROLLER_COLORS.get(controller),
+        )
+    ax.set_ylim(-5, 105)
+    ax.set_ylabel("walked (status ok) [%]")
+    ax.set_title("Success rate vs parameter error")
+    _level_axis(ax)
+    ax.legend(fontsize=8)
+    return ax
+
+
+def plot_error_vs_level(summary: pd.DataFrame, ax: Axes | None = None) -> Axes:
+    """Run mean |tracking error| [rad] vs level per controller: median (solid), p90 (dashed).
+
+    Args:
+        summary: `biped9.sweep.summarize` of the rows.
+        ax: the axes to draw in; a new figure when omitted.
+
+    Returns:
+        the axes (log scale when every value is positive).
+    """
+    ax = _axes(ax)
+    positive = True
+    for controller, lines in _by_controller(summary):
+        x = 100.0 * lines["level"].to_numpy()
+        median = lines["mean_error_median_rad"].to_numpy(dtype=float)
+        p90 = lines["mean_error_p90_rad"].to_numpy(dtype=float)
+        color = CONTROLLER_COLORS.get(controller)
+        ax.plot(x, median, marker="o", color=color, label=f"{controller} median")
+        ax.plot(x, p90, ls="--", lw=1.0, color=color, label=f"{controller} p90")
+        finite = np.concatenate([median, p90])
+        finite = finite[np.isfinite(finite)]
+        positive = positive and bool(finite.size) and bool(np.all(finite > 0))
+    if positive:
+        ax.set_yscale("log")
+    ax.set_ylabel("mean |q - qr| over the run [rad]")
+    ax.set_title("Tracking error vs parameter error")
+    _level_axis(ax)
+    ax.legend(fontsize=7)
+    return ax

@@ -1,0 +1,125 @@
+"""Write a finished sweep's summary: tables (markdown + CSV) and figures, into its directory.
+
+Files: ``summary.csv`` (every statistic of `summarize`), ``summary.md`` (the table a reader
+compares, with the worst case), ``plots/success_rate.png``, ``plots/error_vs_level.png`` and
+``plots/worst_case_errors.png``: the worst case (`worst_case`) re-run with its trajectory
+recorded and its joint tracking errors plotted against time, as the paper's Fig. 10 does at
+200 % error. The re-run goes to the sweep's executor when given (a warm worker), else runs here.
+"""
+
+from __future__ import annotations
+
+import json
+from collections.abc import Sequence
+from pathlib import Path
+from typing import Any
+
+import pandas as pd
+
+from biped9.sweep.case import SweepCase
+from biped9.sweep.row import record_case
+from biped9.sweep.runner import as_executor
+from biped9.sweep.summary import summarize, summary_markdown, worst_case
+
+SUMMARY_CSV = "summary.csv"
+SUMMARY_MD = "summary.md"
+PLOTS = "plots"
+
+
+def _save(fig: Any, path: Path) -> Path:
+    fig.savefig(path, dpi=120)
+    return path
+
+
+def _new_axes() -> tuple[Any, Any]:
+    from matplotlib.figure import Figure
+
+    fig = Figure(figsize=(6.4, 4.0), layout="constrained")
+    return fig, fig.add_subplot()
+
+
+def write_summary(
+    out_dir: str | Path,
+    rows: pd.DataFrame,
+    cases: Sequence[SweepCase] = (),
+    executor: Any = None,
+    plots: bool = True,
+) -> dict[str, Path]:
+    """Write the summary tables and, with ``plots``, the figures into ``out_dir``.
+
+    Args:
+        out_dir: the sweep directory.
+        rows: the sweep's rows.
+        cases: the sweep's cases (to re-run the worst one; no Fig. 10 plot without them).
+        executor: where to re-run the worst case (`run_sweep`'s kinds), default: here.
+        plots: also draw the figures (and re-run the worst case).
+
+    Returns:
+        the files written, by name ("summary.csv", "summary.md", "success_rate", ...).
+    """
+    out_dir = Path(out_dir)
+    summary = summarize(rows)
+    written: dict[str, Path] = {}
+    path = out_dir / SUMMARY_CSV
+    summary.to_csv(path, index=False)
+    written[SUMMARY_CSV] = path
+
+    worst_id = worst_case(rows)
+    worst = next((c for c in cases if c.case_id == worst_id), None)
+    text = ["# Sweep summary", "", f"{len(rows)} cases in `{out_dir}`.", ""]
+    text.append(summary_markdown(summary))
+    if worst_id is not None:
+        row = rows.set_index("case_id").loc[worst_id]
+        text += [
+            f"Worst case: `{worst_id}` ({row['controller']}, level {row['level']:g}, draw "
+            f"{row['draw']}): status {row['status']}, mean |error| "
+            f"{row.get('mean_abs_error_rad', float('nan')):.4g} rad"
+            + (f" — {row['reason']}" if row["reason"] else ""),
+            "",
+        ]
+    if plots:
+        folder = out_dir / PLOTS
+        folder.mkdir(exist_ok=True)
+        from biped9.plots.sweep import plot_error_vs_level, plot_success_rate
+
+        for name, plot in (
+            ("success_rate", plot_success_rate),
+            ("error_vs_level", plot_error_vs_level),
+        ):
+            fig, ax = _new_axes()
+            plot(summary, ax)
+            written[name] = _save(fig, folder / f"{name}.png")
+        figure = _worst_case_figure(folder, worst, executor) if worst is not None else None
+        if figure is not None:
+            written["worst_case_errors"] = figure
+            text += [f"![worst case tracking errors]({PLOTS}/{figure.name})", ""]
+    path = out_dir / SUMMARY_MD
+    path.write_text("\n".join(text))
+    written[SUMMARY_MD] = path
+    return written
+
+
+def _worst_case_figure(folder: Path, case: SweepCase, executor: Any) -> Path | None:
+    """Re-run ``case`` with its trajectory and plot its tracking errors (cf. Fig. 10)."""
+    if executor is None:
+        trajectory = record_case(case)
+    else:
+        trajectory = as_executor(executor).submit(record_case, case).result()
+    if trajectory is None or len(trajectory.t) == 0:
+        return None
+    from biped9.plots.walk import plot_errors
+
+    coordinates = case.true_parameters().paper_coordinates
+    vary = ", ".join(case.vary)
+    fig = plot_errors(
+        trajectory,
+        coordinates,
+        title=f"Tracking errors of the worst case {case.case_id}: {case.controller}, "
+        f"{vary} off by up to {100 * case.level:g} % ({case.draw}) (cf. Fig. 10)",
+    )
+    path = _save(fig, folder / "worst_case_errors.png")
+    import matplotlib.pyplot as plt
+
+    plt.close(fig)
+    (folder / "worst_case.json").write_text(json.dumps(case.to_dict(), indent=2) + "\n")
+    return path

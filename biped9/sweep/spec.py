@@ -1,0 +1,159 @@
+"""A sweep's grid: levels x controllers x samples, and the cases it expands to.
+
+Seeds: sample ``k`` of a sweep seeded ``s`` draws its robot with the seed
+``SeedSequence([s, k])`` gives, at every level and for every controller. So the controllers
+meet the same robots (a paired comparison), and across levels sample ``k`` keeps the same
+direction in parameter space, scaled by the level (common random numbers: the curves over the
+levels are smoother than with independent robots).
+
+Draws: "auto" is uniform in [1 - e, 1 + e] (the paper's box) below e = 1, and log-uniform in
+[1/(1 + e), 1 + e] from e = 1 on, where the box would reach zero or negative masses and lengths.
+The log-uniform factor is symmetric in ratio (x 3 and / 3 are as likely at e = 2), stays
+physical at any level, and is recorded per row (column ``draw``).
+
+Level 0, and the deterministic draws "upper" and "lower", give the same robot for every seed:
+such a level runs one case per controller (sample 0) instead of ``samples`` identical ones.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+
+from biped9.control.base import CONTROLLER_NAMES, ControllerSettings
+from biped9.errors import UnknownNameError
+from biped9.sweep.case import (
+    DETERMINISTIC_DRAWS,
+    VARY_GROUPS,
+    SweepCase,
+    check_draw,
+    check_level,
+    check_vary,
+    check_walk_options,
+)
+from biped9.sweep.errors import SweepError
+
+#: Draw choices of a sweep: the draws of `biped9.model.DRAWS`, and "auto".
+SWEEP_DRAWS = ("auto", "uniform", "log-uniform", "upper", "lower")
+
+
+def sample_seed(seed: int, sample: int) -> int:
+    """The seed of sample ``sample`` of a sweep seeded ``seed`` (a 32-bit integer)."""
+    return int(np.random.SeedSequence([seed, sample]).generate_state(1)[0])
+
+
+def resolve_draw(draw: str, level: float) -> str:
+    """The draw used at ``level``: "auto" is "uniform" below 1 and "log-uniform" from 1 on.
+
+    Raises:
+        UnknownNameError: for a draw not in `SWEEP_DRAWS`.
+        SweepError: for a draw that is not physical at ``level`` (see `check_draw`).
+    """
+    if draw not in SWEEP_DRAWS:
+        raise UnknownNameError("draw", draw, SWEEP_DRAWS)
+    if draw == "auto":
+        return "log-uniform" if level >= 1.0 else "uniform"
+    return check_draw(draw, level)
+
+
+def level_label(level: float) -> str:
+    """The level as it appears in case ids and tables: 0.45 -> "0.45", 2.0 -> "2"."""
+    return format(level, "g")
+
+
+@dataclass(frozen=True)
+class SweepSpec:
+    """The definition of a sweep; `cases` expands it, the manifest records `to_dict`.
+
+    Attributes:
+        levels: relative errors e (fractions >= 0), e.g. (0, 0.2, 0.45, 1, 2).
+        controllers: controller names (`CONTROLLER_NAMES`).
+        samples: robots drawn per level (one at level 0 or with a deterministic draw).
+        seed: the sweep's seed (see `sample_seed`).
+        steps: steps per walk.
+        settings: the controllers' settings (gains, assumed bounds).
+        draw: one of `SWEEP_DRAWS` (default "auto").
+        vary: the parameter groups the levels apply to.
+        dt_control: control period [s].
+
+    Raises:
+        SweepError, UnknownNameError: for an invalid field, naming it and the valid choices.
+    """
+
+    levels: tuple[float, ...] = (0.0, 0.2, 0.45, 1.0, 2.0)
+    controllers: tuple[str, ...] = ("smc", "computed-torque", "pd")
+    samples: int = 10
+    seed: int = 0
+    steps: int = 5
+    settings: ControllerSettings = field(default_factory=ControllerSettings)
+    draw: str = "auto"
+    vary: tuple[str, ...] = VARY_GROUPS
+    dt_control: float = 0.002
+
+    def __post_init__(self) -> None:
+        levels = tuple(check_level(level) for level in self.levels)
+        if not levels:
+            raise SweepError("levels: expected at least one level, got none")
+        labels = [level_label(level) for level in levels]
+        if len(set(labels)) != len(labels):
+            raise SweepError(f"levels: a level is repeated in {', '.join(labels)}")
+        object.__setattr__(self, "levels", levels)
+        controllers = tuple(self.controllers)
+        if not controllers:
+            raise SweepError("controllers: expected at least one controller, got none")
+        for name in controllers:
+            if name not in CONTROLLER_NAMES:
+                raise UnknownNameError("controller", name, CONTROLLER_NAMES)
+        if len(set(controllers)) != len(controllers):
+            raise SweepError(f"controllers: a controller is repeated in {', '.join(controllers)}")
+        object.__setattr__(self, "controllers", controllers)
+        for name, low in (("samples", 1), ("seed", 0)):
+            value = getattr(self, name)
+            if isinstance(value, bool) or not isinstance(value, int) or value < low:
+                raise SweepError(f"{name} must be an integer >= {low}, got {value!r}")
+        object.__setattr__(self, "vary", check_vary(self.vary))
+        for level in levels:
+            resolve_draw(self.draw, level)
+        check_walk_options(self.steps, controllers[0], self.settings, self.dt_control)
+
+    def samples_at(self, level: float) -> int:
+        """How many robots are drawn at ``level`` (1 where every seed gives the same robot)."""
+        draw = resolve_draw(self.draw, level)
+        return 1 if level == 0.0 or draw in DETERMINISTIC_DRAWS else self.samples
+
+    def cases(self) -> tuple[SweepCase, ...]:
+        """The cases, level by level, sample by sample, controller by controller.
+
+        Case ids read ``e<level>-<controller>-<sample>``, e.g. ``e0.45-smc-0003``.
+        """
+        cases = []
+        for level in self.levels:
+            draw = resolve_draw(self.draw, level)
+            for sample in range(self.samples_at(level)):
+                seed = sample_seed(self.seed, sample)
+                for controller in self.controllers:
+                    cases.append(
+                        SweepCase(
+                            case_id=f"e{level_label(level)}-{controller}-{sample:04d}",
+                            level=level,
+                            controller=controller,
+                            sample=sample,
+                            seed=seed,
+                            steps=self.steps,
+                            settings=self.settings,
+                            draw=draw,
+                            vary=self.vary,
+                            dt_control=self.dt_control,
+                        )
+                    )
+        return tuple(cases)
+
+    def to_dict(self) -> dict[str, Any]:
+        """The definition as JSON-ready data (what the manifest records and compares)."""
+        data = dataclasses.asdict(self)
+        for name in ("levels", "controllers", "vary"):
+            data[name] = list(data[name])
+        return data

@@ -1,0 +1,122 @@
+"""Benchmark: sweep throughput, cases per minute, at 1 and 2 local workers, and the speed-up.
+
+Each case is a full closed-loop walk of ``--steps`` steps (default 5) through the real sweep
+machinery (`run_sweep` on `local_pool`, rows written to Parquet). By default the cases are the
+nominal robot under computed torque, the closed loop that walks all five steps today, so every
+case costs a whole walk; ``--controller`` and ``--level`` change that (perturbed robots that
+fall early are cheap and say little about the cost of a sweep of walking robots).
+
+For each worker count it reports: the end-to-end rate (pool start, each worker's one-off
+warm-up of the nominal references, all cases), the steady rate (after every worker has finished
+its first case, from the rows' completion times), the cost of a case in a warm worker (median
+wall time) and per simulated second, and the projected time of a 1,000-case sweep. Target (the
+sweep issue): 1,000 five-step cases in <= 3 min on 2 cores, >= 1.8x from 1 to 2 workers.
+
+Usage: ``python scripts/bench_sweep.py [--cases 24] [--steps 5] [--workers 1,2]``.
+"""
+
+from __future__ import annotations
+
+import argparse
+import statistics
+import tempfile
+import time
+from collections.abc import Sequence
+from pathlib import Path
+
+from biped9.sweep import SweepCase, load_rows, local_pool, resolve_draw, run_sweep, sample_seed
+
+TARGET_CASES, TARGET_S, TARGET_SPEEDUP = 1000, 180.0, 1.8
+
+
+def bench_cases(n: int, steps: int, controller: str, level: float) -> list[SweepCase]:
+    """``n`` distinct cases (their own ids and seeds) of the same kind."""
+    return [
+        SweepCase(
+            case_id=f"bench-{i:04d}",
+            level=level,
+            controller=controller,
+            sample=i,
+            seed=sample_seed(0, i),
+            steps=steps,
+            draw=resolve_draw("auto", level),
+        )
+        for i in range(n)
+    ]
+
+
+def measure(cases: list[SweepCase], workers: int) -> dict[str, float]:
+    """Run ``cases`` on a fresh pool of ``workers``; the rates and costs of that run."""
+    with tempfile.TemporaryDirectory() as folder:
+        started = time.perf_counter()
+        with local_pool(workers) as pool:
+            run_sweep(cases, pool, folder, progress=False)
+        elapsed = time.perf_counter() - started
+        rows = load_rows(folder)
+        done = sorted(p.stat().st_mtime for p in (Path(folder) / "rows").glob("*.parquet"))
+    first = rows.sort_values("wall_time_s", ascending=False).drop_duplicates("worker")
+    warm = rows.drop(first.index)
+    cost = statistics.median(warm["wall_time_s"]) if len(warm) else float("nan")
+    k = min(workers, len(done) - 1)
+    steady = (len(done) - 1 - k) / (done[-1] - done[k]) * 60 if done[-1] > done[k] else 0.0
+    warm_up = float(first["wall_time_s"].mean() - cost)
+    return {
+        "workers": workers,
+        "elapsed_s": elapsed,
+        "end_to_end_per_min": len(cases) / elapsed * 60,
+        "steady_per_min": steady,
+        "cost_s": cost,
+        "sim_s": float(rows["sim_time_s"].median()),
+        "warm_up_s": warm_up,
+        "statuses": ", ".join(f"{k} {v}" for k, v in rows["status"].value_counts().items()),
+    }
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    parser.add_argument("--cases", type=int, default=24)
+    parser.add_argument("--steps", type=int, default=5)
+    parser.add_argument("--workers", default="1,2", help="worker counts, e.g. 1,2")
+    parser.add_argument("--controller", default="computed-torque")
+    parser.add_argument("--level", type=float, default=0.0)
+    args = parser.parse_args(argv)
+    cases = bench_cases(args.cases, args.steps, args.controller, args.level)
+    print(
+        f"{args.cases} cases: {args.controller}, level {args.level:g}, {args.steps} steps "
+        "(each worker count on a fresh pool)"
+    )
+    print(
+        f"{'workers':>7} {'elapsed':>9} {'end-to-end':>12} {'steady':>12} {'per case':>9} "
+        f"{'sim':>7} {'wall/sim':>9} {'warm-up':>8} {'1000 cases':>11}  statuses"
+    )
+    results = []
+    for workers in (int(w) for w in args.workers.split(",")):
+        r = measure(cases, workers)
+        results.append(r)
+        projected = r["warm_up_s"] + TARGET_CASES / r["steady_per_min"] * 60
+        print(
+            f"{workers:>7} {r['elapsed_s']:>8.1f}s {r['end_to_end_per_min']:>7.1f}/min "
+            f"{r['steady_per_min']:>7.1f}/min {r['cost_s']:>8.3f}s {r['sim_s']:>6.2f}s "
+            f"{r['cost_s'] / r['sim_s']:>9.3f} {r['warm_up_s']:>7.1f}s {projected / 60:>7.1f} min"
+            f"  {r['statuses']}"
+        )
+    if len(results) >= 2:
+        one, two = results[0], results[-1]
+        speedup = two["steady_per_min"] / one["steady_per_min"]
+        speedup_e2e = two["end_to_end_per_min"] / one["end_to_end_per_min"]
+        print(
+            f"speed-up {one['workers']} -> {two['workers']} workers: steady {speedup:.2f}x, "
+            f"end-to-end {speedup_e2e:.2f}x (target >= {TARGET_SPEEDUP}x)"
+        )
+    best = max(results, key=lambda r: r["steady_per_min"])
+    print(
+        f"target: {TARGET_CASES} cases in <= {TARGET_S / 60:.0f} min = "
+        f"{TARGET_CASES / TARGET_S * 60:.0f} cases/min; best steady rate here "
+        f"{best['steady_per_min']:.0f}/min at {best['workers']} workers; a warm case costs "
+        f"{best['cost_s']:.2f} s for {best['sim_s']:.1f} s simulated"
+    )
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

@@ -1,0 +1,84 @@
+from __future__ import annotations
+
+import json
+
+import pytest
+
+from biped9.errors import ParameterError, UnknownNameError
+from biped9.sweep import SweepError, SweepSpec, resolve_draw, sample_seed
+
+
+def test_the_grid_is_levels_x_samples_x_controllers() -> None:
+    spec = SweepSpec(levels=(0.2, 0.45), controllers=("smc", "pd"), samples=3, steps=1)
+    cases = spec.cases()
+    assert len(cases) == 2 * 3 * 2
+    assert len({c.case_id for c in cases}) == len(cases)
+    assert cases[0].case_id == "e0.2-smc-0000"
+    assert cases[-1].case_id == "e0.45-pd-0002"
+
+
+def test_level_zero_and_deterministic_draws_run_one_robot() -> None:
+    spec = SweepSpec(levels=(0.0, 0.45), controllers=("smc", "pd"), samples=4)
+    assert [c.case_id for c in spec.cases()][:2] == ["e0-smc-0000", "e0-pd-0000"]
+    assert len(spec.cases()) == 2 + 4 * 2
+    upper = SweepSpec(levels=(0.45, 2.0), controllers=("smc",), samples=4, draw="upper")
+    assert [c.case_id for c in upper.cases()] == ["e0.45-smc-0000", "e2-smc-0000"]
+
+
+def test_controllers_and_levels_share_the_robots_of_a_sample() -> None:
+    cases = SweepSpec(levels=(0.2, 0.45), controllers=("smc", "pd"), samples=2).cases()
+    seeds = {(c.level, c.sample, c.controller): c.seed for c in cases}
+    for sample in range(2):
+        assert len({s for (_, k, _), s in seeds.items() if k == sample}) == 1
+    assert seeds[(0.2, 0, "smc")] != seeds[(0.2, 1, "smc")]
+    smc, pd = cases[0], cases[1]
+    assert smc.true_parameters() == pd.true_parameters()
+
+
+def test_sample_seeds_depend_on_the_sweep_seed() -> None:
+    assert sample_seed(0, 1) == sample_seed(0, 1)
+    assert len({sample_seed(s, k) for s in range(3) for k in range(3)}) == 9
+
+
+def test_auto_draw_switches_to_log_uniform_at_level_one() -> None:
+    assert resolve_draw("auto", 0.45) == "uniform"
+    assert resolve_draw("auto", 1.0) == "log-uniform"
+    assert resolve_draw("log-uniform", 0.2) == "log-uniform"
+    draws = {c.level: c.draw for c in SweepSpec(levels=(0.45, 1.0, 2.0), samples=1).cases()}
+    assert draws == {0.45: "uniform", 1.0: "log-uniform", 2.0: "log-uniform"}
+
+
+def test_to_dict_is_json_and_complete() -> None:
+    data = json.loads(json.dumps(SweepSpec().to_dict()))
+    assert set(data) == {
+        "levels",
+        "controllers",
+        "samples",
+        "seed",
+        "steps",
+        "settings",
+        "draw",
+        "vary",
+        "dt_control",
+    }
+
+
+@pytest.mark.parametrize(
+    ("fields", "error", "match"),
+    [
+        ({"samples": -3}, SweepError, "samples must be an integer >= 1, got -3"),
+        ({"samples": 0}, SweepError, "samples must be an integer >= 1"),
+        ({"levels": (0.45, -0.1)}, SweepError, "level must be >= 0"),
+        ({"levels": ()}, SweepError, "at least one level"),
+        ({"levels": (0.45, 0.45)}, SweepError, "repeated"),
+        ({"controllers": ("smc", "lqr")}, UnknownNameError, "controllers are: smc"),
+        ({"controllers": ()}, SweepError, "at least one controller"),
+        ({"draw": "uniform", "levels": (2.0,)}, SweepError, "log-uniform"),
+        ({"draw": "gauss"}, UnknownNameError, "draws are: auto"),
+        ({"steps": 0}, ParameterError, "steps"),
+        ({"dt_control": -1.0}, ParameterError, "dt_control"),
+    ],
+)
+def test_invalid_specs_are_refused(fields: dict, error: type, match: str) -> None:
+    with pytest.raises(error, match=match):
+        SweepSpec(**fields)
