@@ -100,6 +100,23 @@ def check_gain(name: str, value: object, *, strictly_positive: bool = True) -> G
     return tuple(float(x) for x in array)
 
 
+#: The boundary-layer choice Kbar_i / Phi_i = lambda_i m_i (see `SlidingModeController`).
+BALANCED = "balanced"
+
+
+def check_phi(value: object) -> Gain | str:
+    """Validate a boundary-layer thickness: a gain (`check_gain`) or "balanced".
+
+    Raises:
+        ParameterError: for a non-positive or non-finite Phi, or another string.
+    """
+    if isinstance(value, str):
+        if value != BALANCED:
+            raise ParameterError(f"phi must be a number > 0 or {BALANCED!r}, got {value!r}")
+        return value
+    return check_gain("phi", value)
+
+
 def gain_vector(name: str, gain: Gain, nv: int) -> np.ndarray:
     """A gain as a read-only (nv,) array.
 
@@ -148,7 +165,9 @@ class ControllerSettings:
         lambda_: control bandwidth lambda [rad/s] (eq. 10), a scalar or one per joint; the paper
             keeps it <= 100 rad/s for 2 ms sampling. Kp = lambda^2, Kd = 2 lambda for the
             computed-torque and PD baselines.
-        phi: boundary-layer thickness Phi [rad/s] (eq. 21), scalar or one per joint.
+        phi: boundary-layer thickness Phi [rad/s] (eq. 21), scalar or one per joint, or
+            "balanced" (default): Kbar_i / Phi_i = lambda_i m_i at every tick (the paper's rule
+            of Section 4, normalized by each joint's effective inertia m_i).
         eta: sliding margin eta [N m] (eq. 18), scalar or one per joint; 0 allowed.
         bounds: the relative parameter bounds the sliding-mode gain K is computed from.
 
@@ -156,14 +175,14 @@ class ControllerSettings:
         ParameterError: for a negative, zero (lambda_, phi) or non-finite gain.
     """
 
-    lambda_: Gain = 20.0
-    phi: Gain = 0.1
+    lambda_: Gain = 100.0
+    phi: Gain | str = BALANCED
     eta: Gain = 0.1
     bounds: UncertaintyBounds = field(default_factory=UncertaintyBounds)
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "lambda_", check_gain("lambda_", self.lambda_))
-        object.__setattr__(self, "phi", check_gain("phi", self.phi))
+        object.__setattr__(self, "phi", check_phi(self.phi))
         object.__setattr__(self, "eta", check_gain("eta", self.eta, strictly_positive=False))
         if not isinstance(self.bounds, UncertaintyBounds):
             raise ParameterError(f"bounds must be UncertaintyBounds, got {self.bounds!r}")

@@ -15,8 +15,8 @@ class PDController(Controller):
     The "simple decentralized controller" the paper's Section 4 contrasts with global control:
     each joint on its own, no gravity or coupling compensation, so it leaves a steady error
     under gravity. Unless given, the gains are fixed once per model, at the model's first call,
-    from the nominal inertia each joint sees there: Kp_i = lambda^2 D^_ii(q), Kd_i = 2 lambda
-    D^_ii(q) (critically damped for the joint alone). They do not change afterwards and no model
+    from the nominal inertia each joint drives there, m_i = 1 / (D^-1)_ii(q): Kp_i = lambda^2 m_i,
+    Kd_i = 2 lambda m_i (critically damped for the joint alone). They do not change afterwards and no model
     term is evaluated in the loop; `reset` forgets them.
 
     Args:
@@ -57,7 +57,9 @@ class PDController(Controller):
             nv = model.nv
             at = np.zeros(model.nq) if q is None else np.asarray(q, dtype=float)
             lam = gain_vector("lambda_", self.lambda_, nv)
-            inertia = np.diag(model.mass_matrix(at))
+            # the inertia each joint drives with the others free, 1 / (D^-1)_ii: D^_ii would
+            # overstate a distal joint's by up to ~170x at 2 ms and make the loop unstable
+            inertia = 1.0 / np.diag(np.linalg.inv(model.mass_matrix(at)))
             kp = lam**2 * inertia if self.kp is None else gain_vector("kp", self.kp, nv)
             kd = 2.0 * lam * inertia if self.kd is None else gain_vector("kd", self.kd, nv)
             return kp, kd

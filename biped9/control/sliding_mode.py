@@ -7,7 +7,16 @@ from typing import NamedTuple
 
 import numpy as np
 
-from biped9.control.base import Controller, Gain, PerModel, check_gain, check_state, gain_vector
+from biped9.control.base import (
+    BALANCED,
+    Controller,
+    Gain,
+    PerModel,
+    check_gain,
+    check_phi,
+    check_state,
+    gain_vector,
+)
 from biped9.control.bounds import ModelErrorBound, UncertaintyBounds
 from biped9.control.reference import Reference
 from biped9.errors import ParameterError, ShapeError, UnknownNameError, check_shape
@@ -42,7 +51,7 @@ class SlidingModeState:
 class _ModelTerms(NamedTuple):
     bound: ModelErrorBound
     lambda_: np.ndarray
-    phi: np.ndarray
+    phi: np.ndarray | None  # None: balanced
     eta: np.ndarray
 
 
@@ -55,7 +64,21 @@ class SlidingModeController(Controller):
     bounds |[D~ q_r'' + C~ q_r' + G~]_i| from the uncertainty bounds and the current state
     (`ModelErrorBound.torque_error`), never tuned by hand.
 
-    With switching="sat", Kbar = K - Phi as printed in eq. (22), clamped at 0. (In Slotine and
+    The boundary layer: by default (phi="balanced") each Phi_i is chosen, at every tick, so that
+    Kbar_i / Phi_i = lambda_i m_i, with m_i = 1 / (D^-1)_ii the effective inertia of joint i:
+    the paper's rule "the maximum value of each Kbar_i/Phi_i approximately equal to the control
+    bandwidth lambda_i" (Section 4), with the gain normalized by the inertia it drives, so that
+    inside the layer the robust term is a damping of bandwidth lambda. A fixed Phi cannot do
+    this on the biped: its joints' effective inertias span 5e-4 (toes) to 1 kg m^2, and a Phi
+    thin enough for the ankle makes the toe's loop K dt / (m Phi) >> 2 unstable at 2 ms; with
+    the balanced layer the in-layer loop D^-1 diag(lambda m) has a spectral radius <= ~3 lambda.
+    Eq. (22) as printed, Kbar = K - Phi, subtracts a rate [rad/s] from a torque [N m]; in Slotine
+    and Li's boundary layer (the paper's ref. [8], Section 7.2) the subtracted term is Phi', and
+    the balance condition Phi' + lambda Phi = k makes Phi ~ k / lambda. With the balanced layer we
+    take that reading, Kbar = K (Phi' neglected tick to tick): subtracting Phi itself would wipe
+    out the robust term of the toe joints, whose Phi ~ K.
+
+    With a fixed phi and switching="sat", Kbar = K - Phi as printed in eq. (22), clamped at 0. (In Slotine and
     Li's derivation of the boundary layer the subtracted term is Phi', the layer's rate of
     change, which is zero for a constant Phi; we follow the paper as printed. Note that K is a
     torque [N m] and Phi a rate [rad/s]: the subtraction only goes unnoticed while Phi << K, as
@@ -67,7 +90,8 @@ class SlidingModeController(Controller):
 
     Args:
         lambda_: Lambda (diagonal) [rad/s], scalar or (nv,); > 0.
-        phi: boundary-layer thickness Phi [rad/s], scalar or (nv,); > 0.
+        phi: boundary-layer thickness Phi [rad/s], scalar or (nv,), > 0; or "balanced" (the
+            default: Kbar_i / Phi_i = lambda_i m_i at every tick, see above).
         eta: margin eta [N m], scalar or (nv,); >= 0 (the paper: > 0).
         bounds: relative parameter bounds (default: the paper's 45 %, 45 %, 10 %, 20 %).
         switching: "sat" (eq. 21) or "sign" (eq. 16).
@@ -81,7 +105,7 @@ class SlidingModeController(Controller):
     def __init__(
         self,
         lambda_: Gain = 20.0,
-        phi: Gain = 0.1,
+        phi: Gain | str = BALANCED,
         eta: Gain = 0.1,
         bounds: UncertaintyBounds | None = None,
         switching: str = "sat",
@@ -89,7 +113,7 @@ class SlidingModeController(Controller):
         if switching not in SWITCHINGS:
             raise UnknownNameError("switching", switching, SWITCHINGS)
         self.lambda_ = check_gain("lambda_", lambda_)
-        self.phi = check_gain("phi", phi)
+        self.phi = check_phi(phi)
         self.eta = check_gain("eta", eta, strictly_positive=False)
         self.bounds = bounds if bounds is not None else UncertaintyBounds()
         if not isinstance(self.bounds, UncertaintyBounds):
@@ -109,7 +133,7 @@ class SlidingModeController(Controller):
         return _ModelTerms(
             ModelErrorBound(model.model, self.bounds),
             gain_vector("lambda_", self.lambda_, nv),
-            gain_vector("phi", self.phi, nv),
+            None if self.phi == BALANCED else gain_vector("phi", self.phi, nv),
             gain_vector("eta", self.eta, nv),
         )
 
@@ -129,8 +153,14 @@ class SlidingModeController(Controller):
         tau_hat = model.inverse_dynamics(q, v, qdd_r) - model.coriolis_matrix(q, v) @ s
         K = terms.bound.torque_error_abs(q, np.abs(v), np.abs(qd_r), np.abs(qdd_r)) + terms.eta
         if self.switching == "sat":
-            K_bar = np.maximum(K - terms.phi, 0.0)
-            tau = tau_hat - K_bar * np.minimum(np.maximum(s / terms.phi, -1.0), 1.0)  # sat
+            if terms.phi is None:  # balanced: Kbar / Phi = lambda m, with Kbar = K - Phi' ~ K
+                inertia = 1.0 / np.diag(np.linalg.inv(model.mass_matrix(q)))
+                phi = K / (lam * inertia)
+                K_bar = K
+            else:
+                phi = terms.phi
+                K_bar = np.maximum(K - phi, 0.0)
+            tau = tau_hat - K_bar * np.minimum(np.maximum(s / phi, -1.0), 1.0)  # sat
         else:
             tau = tau_hat - K * np.sign(s)
         self.state = SlidingModeState(s, K, qd_r, qdd_r, terms.eta)

@@ -176,6 +176,19 @@ def synthesize_step(
         j = TASK_TO_JOINTS @ task
         return min(kick_model.frame_position(j, f"{swing}_{p}")[1] for p in ("A", "B"))
 
+    def rk4(
+        t: float, x: np.ndarray, acc: np.ndarray, h: float, ankle_kick: QuinticSpline | None
+    ) -> np.ndarray:
+        """One RK4 step of the free coordinates (kick, ankle, their rates) over h."""
+        k1 = np.concatenate((x[2:], acc))
+        x2 = x + 0.5 * h * k1
+        k2 = np.concatenate((x2[2:], free_acceleration(t + 0.5 * h, x2, ankle_kick)))
+        x3 = x + 0.5 * h * k2
+        k3 = np.concatenate((x3[2:], free_acceleration(t + 0.5 * h, x3, ankle_kick)))
+        x4 = x + h * k3
+        k4 = np.concatenate((x4[2:], free_acceleration(t + h, x4, ankle_kick)))
+        return x + h / 6.0 * (k1 + 2 * k2 + 2 * k3 + k4)
+
     start_task, rate_task = task_from_joints(start_joints), task_from_joints(start_rates)
     x = np.array([start_task[KICK], start_task[ANKLE], rate_task[KICK], rate_task[ANKLE]])
     samples: list[tuple[float, np.ndarray, np.ndarray]] = []
@@ -201,32 +214,26 @@ def synthesize_step(
                 )
         acc = free_acceleration(t, x, ankle_kick)
         samples.append((t, x.copy(), acc))
-        k1 = np.concatenate((x[2:], acc))
-        k2 = np.concatenate(
-            (
-                x[2:] + 0.5 * dt * k1[2:],
-                free_acceleration(t + 0.5 * dt, x + 0.5 * dt * k1, ankle_kick),
-            )
-        )
-        k3 = np.concatenate(
-            (
-                x[2:] + 0.5 * dt * k2[2:],
-                free_acceleration(t + 0.5 * dt, x + 0.5 * dt * k2, ankle_kick),
-            )
-        )
-        k4 = np.concatenate(
-            (x[2:] + dt * k3[2:], free_acceleration(t + dt, x + dt * k3, ankle_kick))
-        )
-        x = x + dt / 6.0 * (k1 + 2 * k2 + 2 * k3 + k4)
-        t += dt
+        x_next = rk4(t, x, acc, dt, ankle_kick)
         if (
             ankle_kick is not None
-            and x[0] > 0.5 * end_task[KICK]
-            and sole_height(t, x, ankle_kick) <= 0.0
+            and x_next[0] > 0.5 * end_task[KICK]
+            and sole_height(t + dt, x_next, ankle_kick) <= 0.0
         ):
-            touchdown = t
-            samples.append((t, x.copy(), free_acceleration(t, x, ankle_kick)))
+            # locate the touchdown inside the step, so the step's end (and the next step's
+            # start) does not jump with the sampling grid
+            low, high = 0.0, dt
+            for _ in range(40):
+                mid = 0.5 * (low + high)
+                if sole_height(t + mid, rk4(t, x, acc, mid, ankle_kick), ankle_kick) > 0.0:
+                    low = mid
+                else:
+                    high = mid
+            touchdown = t + high
+            x = rk4(t, x, acc, high, ankle_kick)
+            samples.append((touchdown, x.copy(), free_acceleration(touchdown, x, ankle_kick)))
             break
+        x, t = x_next, t + dt
     if touchdown is None:
         raise Biped9Error(
             f"the swing foot did not reach the ground by t={t_start + t_limit:.2f} s "

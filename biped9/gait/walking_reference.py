@@ -9,6 +9,7 @@ first few steps the touchdown rate changes by less than ``tolerance`` and the la
 
 from __future__ import annotations
 
+import warnings
 from dataclasses import dataclass, replace
 
 import numpy as np
@@ -33,11 +34,13 @@ class WalkingReference:
             touchdown until the steps converged; the last is reused from then on.
         touchdown: the solved touchdown pose.
         pattern: the walking pattern.
+        converged: whether the last two steps' touchdown rates agree within the tolerance.
     """
 
     steps: tuple[StepReference, ...]
     touchdown: TouchdownPose
     pattern: GaitPattern
+    converged: bool = True
 
     @property
     def first(self) -> StepReference:
@@ -112,6 +115,7 @@ def build_walking_reference(
     steps = [first]
     support = first_support
     last_rate = first.evaluate(first.duration)[1][0]
+    converged = False
     for _ in range(max_steps):
         support = other_side(support)
         j0, jd0 = post_impact_start(robot, steps[-1], impact_mode)
@@ -129,9 +133,17 @@ def build_walking_reference(
         steps.append(step)
         rate = step.evaluate(step.duration)[1][0]
         if len(steps) > 2 and abs(rate - last_rate) < tolerance:
+            converged = True
             break
         last_rate = rate
-    return WalkingReference(steps=tuple(steps), touchdown=touchdown, pattern=pattern)
+    if not converged:
+        warnings.warn(
+            f"the walking references did not converge in {max_steps} steps (last touchdown-rate "
+            f"change {abs(rate - last_rate):.2e} rad/s > {tolerance:g}); the last step is reused",
+            RuntimeWarning,
+            stacklevel=2,
+        )
+    return WalkingReference(steps=tuple(steps), touchdown=touchdown, pattern=pattern, converged=converged)
 
 
 def cached_walking_reference(

@@ -34,6 +34,8 @@ class StepMetrics:
         old_support_lifts_off: whether the old support toe moved up after the impact.
         residual_base_velocity: norm of the new support foot's velocity after the paper's two
             impacts, removed when the state enters the new fixed-base model [m/s] (nan).
+        liftoff_ground_impulse_ns: impulse the ground gave the swing foot before it lifted off,
+            where the controller pressed it into the ground [N s] (0: it never did).
     """
 
     index: int
@@ -53,6 +55,7 @@ class StepMetrics:
     impact_energy_loss_j: float = float("nan")
     old_support_lifts_off: bool = True
     residual_base_velocity: float = float("nan")
+    liftoff_ground_impulse_ns: float = 0.0
 
 
 @dataclass(frozen=True)

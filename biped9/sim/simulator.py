@@ -14,7 +14,7 @@ from __future__ import annotations
 
 import math
 import time
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 
@@ -28,7 +28,8 @@ from biped9.model.coordinates import air_state, swap_support
 from biped9.model.parameters import nominal_parameters
 from biped9.model.robot import Robot
 from biped9.model.urdf import other_side
-from biped9.phases.impact import ImpactResult, touchdown_impact
+from biped9.model.phase_model import PhaseModel
+from biped9.phases.impact import ImpactResult, impulse_map, touchdown_impact
 from biped9.sim.config import WalkConfig
 from biped9.sim.integrator import rk4_step
 from biped9.sim.metrics import RunMetrics, StepMetrics, step_metrics
@@ -53,6 +54,37 @@ class WalkResult:
     metrics: RunMetrics
     trajectory: Trajectory | None
     impacts: tuple[ImpactResult, ...] = field(default=())
+
+
+def standing_pose(robot: Robot, support: str, j: np.ndarray) -> np.ndarray:
+    """The start pose on ``robot``: the reference's upright pose, with the swing leg bent so its
+    foot is not in the ground.
+
+    A perturbed robot's legs differ in length, so the nominal upright pose (all joints 0) can
+    put its swing sole below the ground. The swing hip and knee then flex by (a, 2a) and the
+    ankle by -a (the foot stays flat) until the sole just touches; a shorter swing leg is left
+    hanging. Returns a copy.
+    """
+    from scipy.optimize import brentq
+
+    kick = robot.model(support, "kick")
+    swing = other_side(support)
+
+    def sole(a: float) -> float:
+        bent = j.copy()
+        bent[4] -= a
+        bent[5] += 2.0 * a
+        bent[6] -= a
+        return min(float(kick.frame_position(bent, f"{swing}_{p}")[1]) for p in ("A", "B"))
+
+    if sole(0.0) >= 0.0:
+        return j.copy()
+    a = brentq(sole, 0.0, 1.0, xtol=1e-10)
+    bent = j.copy()
+    bent[4] -= a
+    bent[5] += 2.0 * a
+    bent[6] -= a
+    return bent
 
 
 class _StepGrid:
@@ -150,6 +182,8 @@ class _Walk:
         self.impacts: list[ImpactResult] = []
         self.steps: list[StepMetrics] = []
         self.status, self.reason, self.contact_violation = "ok", "", ""
+        self.liftoff_impulse = 0.0
+        self.flattening: list[tuple[float, float]] = []
 
     def grid(self, step: StepReference) -> _StepGrid:
         key = id(step.curves)
@@ -163,6 +197,7 @@ class _Walk:
     def run(self, started: float) -> WalkResult:
         support, x_support = "left", 0.0
         j, jd = self.reference.start_state(0)
+        j = standing_pose(self.true, support, j)
         t = 0.0
         for index in range(self.config.steps):
             step_ref = self.reference.step(index)
@@ -203,6 +238,10 @@ class _Walk:
             zB = pin.updateFramePlacement(kick_true.model, kick_true.data, sw_B).translation[2]
             xM = pin.updateFramePlacement(kick_true.model, kick_true.data, sw_M).translation[0]
             return float(min(zA, zB)), float(xM)
+
+        # the support exchange flattens the new support foot, which can leave the old one a little
+        # below the ground line: penetration counts from where the sole starts
+        floor = min(0.0, sole(j)[0]) - LIFT_HEIGHT_M
 
         while True:
             t = t0 + k * self.dt
@@ -275,7 +314,9 @@ class _Walk:
                     break
                 if not lifted:
                     lifted = z_new > LIFT_HEIGHT_M
-                    if z_new < -LIFT_HEIGHT_M:
+                    if z_new < 0.0:
+                        v_new = self.ground_holds(plant, q_new, v_new, swing)
+                    if z_new < floor:
                         self.fail(
                             "scuffed",
                             f"step {index}: swing foot dragged {(-z_new) * 1000:.1f} mm into the ground at lift-off, t={t:.3f} s",
@@ -316,13 +357,36 @@ class _Walk:
             return None
         new_support = other_side(support)
         j_new, jd_new = q_new_air[3:].copy(), v_new_air[3:].copy()
-        # the new support foot is flat on the ground: its toe pitch and metatarsal angle go into
-        # the ankle, so the shin and everything above keep their orientation
+        # The new support foot lies flat on the ground: its toe's pitch and its metatarsal angle
+        # go into the ankle, so the shin and everything above keep their orientation (turning the
+        # whole robot instead, which keeps the joint angles, starts the step with a larger
+        # transient: 82 infeasible ground-reaction ticks instead of 30 on the 45 % robot).
+        self.flattening.append((float(q_new_air[2]), float(j_new[0])))
         j_new[1] += q_new_air[2] + j_new[0]
         j_new[0] = 0.0
         jd_new[1] += v_new_air[2] + jd_new[0]
         jd_new[0] = 0.0
         return new_support, float(q_new_air[0]), j_new, jd_new, t + self.dt
+
+    def ground_holds(self, plant: PhaseModel, q: np.ndarray, v: np.ndarray, swing: str) -> np.ndarray:
+        """Velocity after the ground stops the swing sole's points that press into it.
+
+        There is no double-support model: until the old support foot has lifted, the ground
+        under it is a unilateral, frictionless constraint, applied as a plastic impulse on the
+        points A, B that are below the ground line and moving down (a time-stepping contact).
+        """
+        rows = []
+        for point in ("A", "B"):
+            name = f"{swing}_{point}"
+            if plant.frame_position(q, name)[1] < 0.0:
+                J_z = plant.contact_jacobian(q, name)[1]
+                if J_z @ v < 0.0:
+                    rows.append(J_z)
+        if not rows:
+            return v
+        v_held, impulse = impulse_map(plant.mass_matrix(q), np.array(rows), v)
+        self.liftoff_impulse += float(np.sum(impulse))
+        return v_held
 
     def kick_now(self, k: int, grid: _StepGrid, support: str, j: np.ndarray) -> bool:
         """Whether the support heel rises now (the kick-start event)."""
@@ -382,10 +446,10 @@ class _Walk:
             self.dt,
             impact is not None,
         )
+        metrics = replace(metrics, liftoff_ground_impulse_ns=self.liftoff_impulse)
+        self.liftoff_impulse = 0.0
         if impact is None:
             return metrics
-        from dataclasses import replace
-
         return replace(
             metrics,
             impact_energy_loss_j=impact.energy_loss,

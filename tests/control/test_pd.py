@@ -15,7 +15,9 @@ def test_gains_are_fixed_at_the_first_call(kick: RigidBodyDynamics) -> None:
     q0 = np.linspace(-0.5, 0.5, 8)
     ref = Reference(np.zeros(8), np.zeros(8), np.ones(8))
     pd.torque(0.0, kick, q0, np.zeros(8), ref)
-    inertia = np.diag(kick.mass_matrix(q0))
+    # the inertia each joint drives with the others free
+    inertia = 1.0 / np.diag(np.linalg.inv(kick.mass_matrix(q0)))
+    assert np.all(inertia <= np.diag(kick.mass_matrix(q0)) + 1e-12)
     kp, kd = pd.gains(kick)
     np.testing.assert_allclose(kp, 100.0 * inertia)
     np.testing.assert_allclose(kd, 20.0 * inertia)
@@ -25,7 +27,8 @@ def test_gains_are_fixed_at_the_first_call(kick: RigidBodyDynamics) -> None:
     np.testing.assert_allclose(tau, -kp * q - kd * v)
     pd.reset()
     pd.torque(0.0, kick, q, v, ref)
-    np.testing.assert_allclose(pd.gains(kick)[0], 100.0 * np.diag(kick.mass_matrix(q)))
+    effective = 1.0 / np.diag(np.linalg.inv(kick.mass_matrix(q)))
+    np.testing.assert_allclose(pd.gains(kick)[0], 100.0 * effective)
 
 
 def test_explicit_gains(foot_flat: RigidBodyDynamics) -> None:

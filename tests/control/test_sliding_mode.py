@@ -316,3 +316,23 @@ def test_per_model_gains_follow_the_phase(
         assert tau.shape == (model.nv,)
         assert np.isfinite(tau).all()
         assert smc.state is not None and smc.state.K.shape == (model.nv,)
+
+
+def test_balanced_layer_gives_bandwidth_lambda_inside_the_layer(kick: RigidBodyDynamics) -> None:
+    """Kbar_i / Phi_i = lambda m_i (m_i = 1 / (D^-1)_ii): inside the layer the robust term is
+    -lambda m s, whatever K is."""
+    from biped9.control import SlidingModeController
+
+    lam = 50.0
+    smc = SlidingModeController(lambda_=lam)  # phi="balanced" by default
+    q = np.linspace(-0.3, 0.3, 8)
+    ref = Reference(q, np.zeros(8), np.zeros(8))
+    tau0 = smc.torque(0.0, kick, q, np.zeros(8), ref)
+    m = 1.0 / np.diag(np.linalg.inv(kick.mass_matrix(q)))
+    v = np.full(8, 1e-6)  # a tiny s, well inside the layer
+    tau = smc.torque(0.0, kick, q, v, ref)
+    nominal_change = kick.inverse_dynamics(q, v, np.zeros(8) - lam * v) - kick.coriolis_matrix(
+        q, v
+    ) @ v - kick.inverse_dynamics(q, np.zeros(8), np.zeros(8))
+    robust = tau - tau0 - nominal_change
+    np.testing.assert_allclose(robust, -lam * m * smc.state.s, rtol=1e-3, atol=1e-12)

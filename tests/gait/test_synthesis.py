@@ -116,15 +116,15 @@ def test_cop_between_the_samples(robot: Robot, walking: WalkingReference, index:
 
 
 def test_step_durations(robot: Robot, walking: WalkingReference) -> None:
-    """Touchdown is the first 2 ms sample with the swing sole on the ground."""
+    """Touchdown is located inside the synthesis step: the sole reaches the ground there."""
     first, *steady = walking.steps
     assert first.duration == pytest.approx(FIRST_STEP_S, abs=3 * DT_SYNTHESIS)
     for step in steady:
         assert LATER_STEPS_S[0] < step.duration < LATER_STEPS_S[1]
     for step in walking.steps:
         landing = sole_height(robot, step, step.duration)
-        assert landing <= 0.0 < sole_height(robot, step, step.duration - DT_SYNTHESIS)
-        assert step.duration == pytest.approx(round(step.duration / DT_SYNTHESIS) * DT_SYNTHESIS)
+        assert abs(landing) < 1e-7
+        assert sole_height(robot, step, step.duration - DT_SYNTHESIS) > 0.0
 
 
 def test_landing_pose_is_the_solved_touchdown(walking: WalkingReference) -> None:
