@@ -14,7 +14,7 @@ from collections.abc import Sequence
 from types import ModuleType
 
 from biped9 import __version__
-from biped9.cli import info_command, sweep_command, urdf_command, walk_command
+from biped9.cli import animate_command, info_command, sweep_command, urdf_command, walk_command
 from biped9.errors import Biped9Error
 
 #: The subcommand modules, in the order ``biped9 --help`` lists them.
@@ -23,6 +23,7 @@ COMMANDS: list[ModuleType] = [
     urdf_command,
     walk_command,
     sweep_command,
+    animate_command,
 ]
 
 #: Exit code of a run that failed on a library error (argparse's usage errors use 2 as well).

@@ -1,0 +1,190 @@
+"""``biped9 animate RUN_FILE``: a saved walk in meshcat, in the browser or as one HTML file.
+
+``RUN_FILE`` is the ``trajectory.npz`` that ``biped9 walk --out DIR`` writes (or that ``DIR``).
+Without ``--html`` the walk plays in a live meshcat viewer: its server listens on 127.0.0.1
+only, the command prints the URL it got, opens it in the web browser and serves until Ctrl-C,
+then stops the server. With ``--html FILE`` it writes the standalone page (meshcat's static
+export, opens offline by double-click) and exits; no server is started.
+
+`show` is the live half, also used by ``biped9 walk --animate``.
+"""
+
+from __future__ import annotations
+
+import argparse
+import webbrowser
+import zipfile
+from pathlib import Path
+
+from biped9.cli.options import add_params_option, robot_from_args
+from biped9.errors import Biped9Error
+from biped9.model.parameters import RobotParameters
+from biped9.model.robot import Robot
+from biped9.sim.trajectory import Trajectory, TrajectoryFileError, load_trajectory
+from biped9.viz.animation import CAMERAS, animate, export_html
+from biped9.viz.errors import BrowserNotFoundError
+from biped9.viz.playback import check_trajectory
+from biped9.viz.viewer import Viewer
+
+#: The file ``biped9 walk --out DIR`` writes the trajectory to.
+TRAJECTORY_FILE = "trajectory.npz"
+
+
+def add_parser(subparsers: argparse._SubParsersAction) -> argparse.ArgumentParser:
+    """Register the ``animate`` subcommand."""
+    parser = subparsers.add_parser(
+        "animate",
+        help="show a saved walk in meshcat in the browser, or write it as standalone HTML",
+        description="Play a walk saved by 'biped9 walk --out DIR' in meshcat: in the browser "
+        "(a server on 127.0.0.1; prints the URL and serves until Ctrl-C) or, with --html, as "
+        "one standalone HTML file that opens offline.",
+    )
+    parser.add_argument(
+        "run_file",
+        metavar="RUN_FILE",
+        type=Path,
+        help=f"the {TRAJECTORY_FILE} of 'biped9 walk --out DIR' (or DIR)",
+    )
+    parser.add_argument(
+        "--html",
+        metavar="FILE",
+        type=Path,
+        default=None,
+        help="write the animation as a standalone HTML file and exit (no server, no browser)",
+    )
+    parser.add_argument(
+        "--port",
+        type=int,
+        default=None,
+        help="web port of the viewer (default: 7000 or the next free one)",
+    )
+    parser.add_argument(
+        "--no-browser",
+        action="store_true",
+        help="do not open a browser; print the URL and serve until Ctrl-C",
+    )
+    parser.add_argument(
+        "--camera",
+        choices=CAMERAS,
+        default="follow",
+        help="follow the hip, or frame the whole path (default: follow)",
+    )
+    add_params_option(parser)
+    parser.epilog = (
+        "--params gives the robot the walk was run with (default Table I); a walk of a "
+        "perturbed robot is drawn with these link lengths."
+    )
+    parser.set_defaults(run=run)
+    return parser
+
+
+def load_run(path: Path) -> Trajectory:
+    """The trajectory of ``RUN_FILE``: the file itself, or ``DIR/trajectory.npz``.
+
+    Raises:
+        TrajectoryFileError: for a missing file or one that is not a biped9 trajectory.
+    """
+    path = path / TRAJECTORY_FILE if path.is_dir() else path
+    if path.is_file() and not zipfile.is_zipfile(path):
+        # numpy would try to unpickle it and say so; say what the file should be instead
+        raise TrajectoryFileError(
+            f"{path}: not a biped9 trajectory (not an npz archive; expected the "
+            f"{TRAJECTORY_FILE} of 'biped9 walk --out DIR')"
+        )
+    return load_trajectory(path)
+
+
+def _browser() -> webbrowser.BaseBrowser:
+    """The web browser `webbrowser` would open, or `BrowserNotFoundError`."""
+    try:
+        return webbrowser.get()
+    except webbrowser.Error:
+        raise BrowserNotFoundError(
+            "no web browser found to open the meshcat viewer; use --no-browser and open the "
+            "URL yourself, set BROWSER, or write a file with --html FILE"
+        ) from None
+
+
+def show(
+    trajectory: Trajectory,
+    params: RobotParameters | None = None,
+    *,
+    port: int | None = None,
+    open_browser: bool = True,
+    camera: str = "follow",
+) -> None:
+    """Play ``trajectory`` in a live meshcat viewer until Ctrl-C, then stop its server.
+
+    The server listens on 127.0.0.1 (``port``, or the first free one from 7000 on); the URL
+    it got is printed. Ctrl-C, at any time once the server runs, ends the show normally.
+
+    Args:
+        trajectory: a walk's trajectory (``WalkResult.trajectory`` or `load_trajectory`).
+        params: the parameters of the robot that walked (None: Table I).
+        port: the web port; None takes the first free one from 7000 on.
+        open_browser: open the URL in the web browser.
+        camera: "follow" or "fixed" (see `biped9.viz.animate`).
+
+    Raises:
+        BrowserNotFoundError: with ``open_browser`` and no browser to open (checked before the
+            server starts) or a browser that fails to open the URL.
+        ViewerError: when the server cannot bind ``port`` or start.
+        ShapeError, TrajectoryError, UnknownNameError: for a trajectory that cannot be played.
+        MissingDependencyError: without meshcat (pip install biped9[viz]).
+    """
+    robot = Robot(params)
+    # a bad trajectory or a missing browser fails before a server is started
+    check_trajectory(
+        trajectory.t, trajectory.q_world, trajectory.support, robot.model("left", "air").nq
+    )
+    browser = _browser() if open_browser else None
+    with Viewer(port=port) as viewer:
+        try:
+            animate(
+                robot,
+                trajectory.t,
+                trajectory.q_world,
+                trajectory.support,
+                viewer=viewer,
+                camera=camera,
+            )
+            print(f"meshcat viewer at {viewer.url} (Ctrl-C to stop)", flush=True)
+            if browser is not None and not browser.open(viewer.url, new=2):
+                raise BrowserNotFoundError(
+                    f"the web browser could not open {viewer.url}; open it yourself "
+                    "(--no-browser) or write a file with --html FILE"
+                )
+            viewer.serve_forever()
+        except KeyboardInterrupt:
+            pass  # Ctrl-C is how a show ends; the with block stops the server
+    print("meshcat server stopped", flush=True)
+
+
+def run(args: argparse.Namespace) -> int:
+    """Load the run file, then write the HTML or show it live; 0 when done."""
+    if args.html is not None and (args.port is not None or args.no_browser):
+        raise Biped9Error("--html writes a file and starts no viewer; drop --port/--no-browser")
+    robot = robot_from_args(args)
+    trajectory = load_run(args.run_file)
+    if args.html is None:
+        show(
+            trajectory,
+            robot.params,
+            port=args.port,
+            open_browser=not args.no_browser,
+            camera=args.camera,
+        )
+        return 0
+    try:
+        path = export_html(
+            robot,
+            trajectory.t,
+            trajectory.q_world,
+            trajectory.support,
+            args.html,
+            camera=args.camera,
+        )
+    except OSError as error:
+        raise Biped9Error(f"cannot write {str(args.html)!r}: {error}") from None
+    print(f"wrote {path}")
+    return 0
