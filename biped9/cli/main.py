@@ -14,7 +14,14 @@ from collections.abc import Sequence
 from types import ModuleType
 
 from biped9 import __version__
-from biped9.cli import animate_command, info_command, sweep_command, urdf_command, walk_command
+from biped9.cli import (
+    animate_command,
+    info_command,
+    reproduce_command,
+    sweep_command,
+    urdf_command,
+    walk_command,
+)
 from biped9.errors import Biped9Error
 
 #: The subcommand modules, in the order ``biped9 --help`` lists them.
@@ -22,6 +29,7 @@ COMMANDS: list[ModuleType] = [
     info_command,
     urdf_command,
     walk_command,
+    reproduce_command,
     sweep_command,
     animate_command,
 ]

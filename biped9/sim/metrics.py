@@ -74,6 +74,7 @@ class RunMetrics:
         max_friction_ratio: largest friction ratio of the run.
         min_cop_margin_m: least CoP margin of the run [m].
         contact_violation: first infeasible ground reaction, "" if none.
+        infeasible_contact_ticks: ticks whose ground reaction was infeasible.
         sliding_violation_ticks: ticks where the sliding condition's premise failed.
         control_ticks: control ticks of the run.
     """
@@ -89,6 +90,7 @@ class RunMetrics:
     max_friction_ratio: float
     min_cop_margin_m: float
     contact_violation: str
+    infeasible_contact_ticks: int
     sliding_violation_ticks: int
     control_ticks: int
     extra: dict[str, Any] = field(default_factory=dict)

@@ -21,7 +21,7 @@ import numpy as np
 from biped9.control.base import Controller, make_controller
 from biped9.control.reference import Reference
 from biped9.control.sliding_mode import SlidingModeController, model_error
-from biped9.dynamics.ground_reaction import GroundReactionModel
+from biped9.dynamics.ground_reaction import GroundReaction, GroundReactionModel
 from biped9.gait.step_reference import StepReference
 from biped9.gait.walking_reference import WalkingReference, cached_walking_reference
 from biped9.model.coordinates import air_state, swap_support
@@ -184,6 +184,8 @@ class _Walk:
         self.status, self.reason, self.contact_violation = "ok", "", ""
         self.liftoff_impulse = 0.0
         self.flattening: list[tuple[float, float]] = []
+        self.infeasible_ticks = 0
+        self.worst_violation: tuple[tuple[float, float], str] | None = None
 
     def grid(self, step: StepReference) -> _StepGrid:
         key = id(step.curves)
@@ -246,7 +248,7 @@ class _Walk:
         while True:
             t = t0 + k * self.dt
             if k >= len(grid):
-                self.fail("fell", f"step {index}: no touchdown by t={t:.3f} s")
+                self.fail("fell", f"step {index + 1}: no touchdown by t={t:.3f} s")
                 break
             if phase == "foot_flat" and self.kick_now(k, grid, support, j):
                 phase = "kick"
@@ -268,14 +270,8 @@ class _Walk:
             jdd = np.zeros(8)
             jdd[cut] = a
             reaction = self.ground[support].reaction(j, jd, jdd, phase)
-            if not reaction.feasible(self.config.friction) and not self.contact_violation:
-                self.contact_violation = (
-                    f"step {index} ({phase}) at t={t:.3f} s: F_z={reaction.force[1]:.1f} N, "
-                    f"CoP {reaction.cop:+.3f} m from M (margin {reaction.cop_margin:+.3f} m), "
-                    f"friction ratio {reaction.friction_ratio:.2f}"
-                )
-                if self.config.contact == "strict":
-                    self.fail("infeasible-contact", self.contact_violation)
+            if not reaction.feasible(self.config.friction):
+                self.note_infeasible(index, phase, t, reaction)
             tau_full = np.zeros(8)
             tau_full[cut] = tau
             tracked = np.zeros(8, dtype=bool)
@@ -309,7 +305,7 @@ class _Walk:
                 z_new, x_swing = sole(j_new)
                 if not np.all(np.isfinite(q_new)) or np.abs(v_new).max() > RATE_LIMIT:
                     self.fail(
-                        "diverged", f"step {index}: non-finite or runaway state at t={t:.3f} s"
+                        "diverged", f"step {index + 1}: non-finite or runaway state at t={t:.3f} s"
                     )
                     break
                 if not lifted:
@@ -319,7 +315,7 @@ class _Walk:
                     if z_new < floor:
                         self.fail(
                             "scuffed",
-                            f"step {index}: swing foot dragged {(-z_new) * 1000:.1f} mm into the ground at lift-off, t={t:.3f} s",
+                            f"step {index + 1}: swing foot dragged {(-z_new) * 1000:.1f} mm into the ground at lift-off, t={t:.3f} s",
                         )
                         break
                 elif z_new <= 0.0:
@@ -331,7 +327,7 @@ class _Walk:
                         break
                     self.fail(
                         "scuffed",
-                        f"step {index}: swing foot hit the ground {x_swing:.3f} m from the support M, behind its toe, t={t:.3f} s",
+                        f"step {index + 1}: swing foot hit the ground {x_swing:.3f} m from the support M, behind its toe, t={t:.3f} s",
                     )
                     break
                 q, v = q_new, v_new
@@ -342,7 +338,7 @@ class _Walk:
                 jd = jd.copy()
                 j[cut], jd[cut] = q, v
                 if fallen := self.fallen(support, j):
-                    self.fail("fell", f"step {index}: {fallen} at t={t:.3f} s")
+                    self.fail("fell", f"step {index + 1}: {fallen} at t={t:.3f} s")
                     break
                 k += 1
                 continue
@@ -368,7 +364,27 @@ class _Walk:
         jd_new[0] = 0.0
         return new_support, float(q_new_air[0]), j_new, jd_new, t + self.dt
 
-    def ground_holds(self, plant: PhaseModel, q: np.ndarray, v: np.ndarray, swing: str) -> np.ndarray:
+    def note_infeasible(self, index: int, phase: str, t: float, reaction: GroundReaction) -> None:
+        """Record an infeasible ground reaction: the count, the first and the worst."""
+        self.infeasible_ticks += 1
+        where = (
+            f"step {index + 1} ({phase}) at t={t:.3f} s: F_z={reaction.force[1]:.0f} N, CoP "
+            f"margin {reaction.cop_margin * 1000:+.1f} mm, friction ratio {reaction.friction_ratio:.2f}"
+        )
+        badness = (
+            min(reaction.cop_margin, 0.0 if reaction.force[1] > 0 else -np.inf),
+            -reaction.friction_ratio,
+        )
+        if not self.contact_violation:
+            self.contact_violation = where
+        if self.worst_violation is None or badness < self.worst_violation[0]:
+            self.worst_violation = (badness, where)
+        if self.config.contact == "strict":
+            self.fail("infeasible-contact", where)
+
+    def ground_holds(
+        self, plant: PhaseModel, q: np.ndarray, v: np.ndarray, swing: str
+    ) -> np.ndarray:
         """Velocity after the ground stops the swing sole's points that press into it.
 
         There is no double-support model: until the old support foot has lifted, the ground
@@ -462,7 +478,12 @@ class _Walk:
         completed = sum(1 for s in self.steps if s.touchdown)
         status, reason = self.status, self.reason
         if status == "ok" and self.contact_violation:
-            status, reason = "infeasible-contact", self.contact_violation
+            assert self.worst_violation is not None
+            status = "infeasible-contact"
+            reason = (
+                f"{self.infeasible_ticks} of {len(rows['t'])} ticks need a ground reaction the "
+                f"ground cannot give; first: {self.contact_violation}; worst: {self.worst_violation[1]}"
+            )
         sim_time = float(len(rows["t"]) * self.dt)
         metrics = RunMetrics(
             status=status,
@@ -480,6 +501,7 @@ class _Walk:
             else float("nan"),
             min_cop_margin_m=float(np.min(rows["cop_margin"])) if len(rows["t"]) else float("nan"),
             contact_violation=self.contact_violation,
+            infeasible_contact_ticks=self.infeasible_ticks,
             sliding_violation_ticks=int(np.count_nonzero(rows["sliding_violations"]))
             if len(rows["t"])
             else 0,

@@ -100,6 +100,7 @@ def run_metrics(step: StepMetrics) -> RunMetrics:
         max_friction_ratio=float("inf"),
         min_cop_margin_m=-0.01,
         contact_violation="step 1 (kick)",
+        infeasible_contact_ticks=3,
         sliding_violation_ticks=3,
         control_ticks=2000,
         extra={"old_toe_z": [np.float64(0.009), np.float64(-np.inf)], "lifts": np.bool_(False)},

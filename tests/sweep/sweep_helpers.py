@@ -75,6 +75,7 @@ def fake_result(config: WalkConfig) -> WalkResult:
         max_friction_ratio=0.1,
         min_cop_margin_m=0.01,
         contact_violation="",
+        infeasible_contact_ticks=0,
         sliding_violation_ticks=0,
         control_ticks=1000 * config.steps,
     )
