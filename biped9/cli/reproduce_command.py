@@ -49,10 +49,10 @@ def run(args: argparse.Namespace) -> int:
     rows, results = reproduce(args.out, args.steps, args.long_steps, args.seed)
     print(markdown_table(rows))
     if not args.no_animation:
+        from biped9.experiments.paper import PAPER_ERRORS
         from biped9.model.parameters import nominal_parameters
         from biped9.model.perturb import draw_parameters
         from biped9.model.robot import Robot
-        from biped9.experiments.paper import PAPER_ERRORS
         from biped9.viz import export_html
 
         trajectory = results["45% upper"].trajectory

@@ -14,6 +14,7 @@ from biped9.cli.walk_options import (
     controller_settings,
     true_parameters,
 )
+from biped9.model.parameters import RobotParameters
 from biped9.sim.config import CONTACT_MODES, KICK_TRIGGERS, WalkConfig
 from biped9.sim.metrics import RunMetrics
 from biped9.sim.simulator import WalkResult, walk
@@ -90,8 +91,9 @@ def config_from_args(args: argparse.Namespace, record: bool) -> WalkConfig:
 def format_table(metrics: RunMetrics) -> str:
     """The per-step table and the status line ``biped9 walk`` prints."""
     header = (
-        f"{'step':>4} {'support':>7} {'t0 [s]':>7} {'dur [s]':>7} {'mean err':>9} {'max err':>8} "
-        f"{'peak tau':>9} {'rms tau':>8} {'chatter':>9} {'min Fz':>7} {'max mu':>7} {'CoP mrg':>8} {'SC viol':>7}"
+        f"{'step':>4} {'support':>7} {'t0 [s]':>7} {'dur [s]':>7} {'mean err':>9} "
+        f"{'max err':>8} {'peak tau':>9} {'rms tau':>8} {'chatter':>9} {'min Fz':>7} "
+        f"{'max mu':>7} {'CoP mrg':>8} {'SC viol':>7}"
     )
     units = (
         f"{'':>4} {'':>7} {'':>7} {'':>7} {'[rad]':>9} {'[rad]':>8} {'[N m]':>9} {'[N m]':>8} "
@@ -100,9 +102,10 @@ def format_table(metrics: RunMetrics) -> str:
     lines = [header, units]
     for s in metrics.steps:
         lines.append(
-            f"{s.index + 1:>4} {s.support:>7} {s.t_start:>7.3f} {s.duration:>7.3f} {s.mean_abs_error_rad:>9.4f} "
-            f"{s.max_abs_error_rad:>8.4f} {s.peak_torque_nm:>9.1f} {s.rms_torque_nm:>8.1f} "
-            f"{s.chattering_nm_per_s:>9.0f} {s.min_normal_force_n:>7.0f} {s.max_friction_ratio:>7.2f} "
+            f"{s.index + 1:>4} {s.support:>7} {s.t_start:>7.3f} {s.duration:>7.3f} "
+            f"{s.mean_abs_error_rad:>9.4f} {s.max_abs_error_rad:>8.4f} {s.peak_torque_nm:>9.1f} "
+            f"{s.rms_torque_nm:>8.1f} {s.chattering_nm_per_s:>9.0f} "
+            f"{s.min_normal_force_n:>7.0f} {s.max_friction_ratio:>7.2f} "
             f"{s.min_cop_margin_m * 1000:>8.1f} {s.sliding_violation_ticks:>7d}"
         )
     lines.append("")
@@ -114,7 +117,7 @@ def format_table(metrics: RunMetrics) -> str:
     return "\n".join(lines)
 
 
-def save_outputs(result: WalkResult, out: Path, robot_params) -> list[Path]:  # type: ignore[no-untyped-def]
+def save_outputs(result: WalkResult, out: Path, robot_params: RobotParameters) -> list[Path]:
     """trajectory.npz, metrics.json and the figures of a walk into ``out``."""
     from biped9.model.robot import Robot
     from biped9.plots.walk import (
@@ -151,6 +154,7 @@ def save_outputs(result: WalkResult, out: Path, robot_params) -> list[Path]:  # 
 def run(args: argparse.Namespace) -> int:
     """Walk, print the table (or JSON), save and animate as asked; 0 if the run is ok, else 1."""
     config = config_from_args(args, record=args.out is not None or args.animate)
+    assert config.true_params is not None  # config_from_args always sets the plant
     result = walk(config)
     if args.json:
         print(json.dumps(result.metrics.to_dict()))

@@ -16,7 +16,8 @@ class PDController(Controller):
     each joint on its own, no gravity or coupling compensation, so it leaves a steady error
     under gravity. Unless given, the gains are fixed once per model, at the model's first call,
     from the nominal inertia each joint drives there, m_i = 1 / (D^-1)_ii(q): Kp_i = lambda^2 m_i,
-    Kd_i = 2 lambda m_i (critically damped for the joint alone). They do not change afterwards and no model
+    Kd_i = 2 lambda m_i (critically damped for the joint alone). They do not change afterwards
+    and no model
     term is evaluated in the loop; `reset` forgets them.
 
     Args:

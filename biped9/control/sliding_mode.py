@@ -78,7 +78,8 @@ class SlidingModeController(Controller):
     take that reading, Kbar = K (Phi' neglected tick to tick): subtracting Phi itself would wipe
     out the robust term of the toe joints, whose Phi ~ K.
 
-    With a fixed phi and switching="sat", Kbar = K - Phi as printed in eq. (22), clamped at 0. (In Slotine and
+    With a fixed phi and switching="sat", Kbar = K - Phi as printed in eq. (22), clamped at 0.
+    (In Slotine and
     Li's derivation of the boundary layer the subtracted term is Phi', the layer's rate of
     change, which is zero for a constant Phi; we follow the paper as printed. Note that K is a
     torque [N m] and Phi a rate [rad/s]: the subtraction only goes unnoticed while Phi << K, as
@@ -133,7 +134,7 @@ class SlidingModeController(Controller):
         return _ModelTerms(
             ModelErrorBound(model.model, self.bounds),
             gain_vector("lambda_", self.lambda_, nv),
-            None if self.phi == BALANCED else gain_vector("phi", self.phi, nv),
+            None if isinstance(self.phi, str) else gain_vector("phi", self.phi, nv),
             gain_vector("eta", self.eta, nv),
         )
 

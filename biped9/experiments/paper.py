@@ -19,6 +19,7 @@ from pathlib import Path
 from biped9.model.parameters import RobotParameters, nominal_parameters
 from biped9.model.perturb import ParameterErrors, draw_parameters
 from biped9.sim.config import WalkConfig
+from biped9.sim.metrics import StepMetrics
 from biped9.sim.simulator import WalkResult, walk
 
 #: The paper's mean tracking errors under 45 % uncertainty [rad], steps 1 and 2 (Section 5).
@@ -99,7 +100,7 @@ def table_rows(
         metrics = results[experiment.name].metrics
         steps = metrics.steps
 
-        def step_error(index: int, kind: str) -> str:
+        def step_error(index: int, kind: str, steps: tuple[StepMetrics, ...] = steps) -> str:
             if index >= len(steps):
                 return "-"
             return f"{getattr(steps[index], kind):.4f}"
@@ -153,7 +154,7 @@ def reproduce(
     out.mkdir(parents=True, exist_ok=True)
     chosen = experiments(steps, long_steps, seed)
     own = executor is None
-    pool = ProcessPoolExecutor() if own else executor
+    pool = ProcessPoolExecutor() if executor is None else executor
     try:
         results = dict(zip((e.name for e in chosen), pool.map(run_experiment, chosen), strict=True))
     finally:

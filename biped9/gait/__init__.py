@@ -1,1 +1,1 @@
-"""The walking pattern (Section 2): keyframes, C2 curves, the touchdown pose, per-step references."""
+"""The walking pattern (Section 2): keyframes, C2 curves, touchdown pose, step references."""

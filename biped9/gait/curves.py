@@ -9,6 +9,7 @@ position, velocity and acceleration (a curve that ends at rest holds its positio
 
 from __future__ import annotations
 
+import itertools
 from dataclasses import dataclass
 
 import numpy as np
@@ -62,9 +63,7 @@ class QuinticSpline:
         self.knots = tuple(knots)
         self._t = times
         self._h = np.diff(times)
-        self._c = np.array(
-            [_quintic_coefficients(a, b) for a, b in zip(knots[:-1], knots[1:], strict=True)]
-        )
+        self._c = np.array([_quintic_coefficients(a, b) for a, b in itertools.pairwise(knots)])
 
     @property
     def t_start(self) -> float:

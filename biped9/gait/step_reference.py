@@ -142,9 +142,7 @@ def build_step(
     shin = QuinticSpline(
         [
             Knot(0.0, start[5], rate0[5]),
-            Knot(
-                t_lift, float(thigh_lift) + p.swing_lift_knee, float(thigh_rate_lift)
-            ),
+            Knot(t_lift, float(thigh_lift) + p.swing_lift_knee, float(thigh_rate_lift)),
             Knot(t_mid, float(thigh_mid) + p.swing_mid_knee, float(thigh_rate_mid)),
             Knot(t_hold, end[5]),
             Knot(T, end[5]),

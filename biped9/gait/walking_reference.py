@@ -143,7 +143,9 @@ def build_walking_reference(
             RuntimeWarning,
             stacklevel=2,
         )
-    return WalkingReference(steps=tuple(steps), touchdown=touchdown, pattern=pattern, converged=converged)
+    return WalkingReference(
+        steps=tuple(steps), touchdown=touchdown, pattern=pattern, converged=converged
+    )
 
 
 def cached_walking_reference(

@@ -26,9 +26,9 @@ from biped9.gait.step_reference import StepReference
 from biped9.gait.walking_reference import WalkingReference, cached_walking_reference
 from biped9.model.coordinates import air_state, swap_support
 from biped9.model.parameters import nominal_parameters
+from biped9.model.phase_model import PhaseModel
 from biped9.model.robot import Robot
 from biped9.model.urdf import other_side
-from biped9.model.phase_model import PhaseModel
 from biped9.phases.impact import ImpactResult, impulse_map, touchdown_impact
 from biped9.sim.config import WalkConfig
 from biped9.sim.integrator import rk4_step
@@ -57,8 +57,7 @@ class WalkResult:
 
 
 def standing_pose(robot: Robot, support: str, j: np.ndarray) -> np.ndarray:
-    """The start pose on ``robot``: the reference's upright pose, with the swing leg bent so its
-    foot is not in the ground.
+    """The start pose on ``robot``: the upright pose, the swing leg bent if it is in the ground.
 
     A perturbed robot's legs differ in length, so the nominal upright pose (all joints 0) can
     put its swing sole below the ground. The swing hip and knee then flex by (a, 2a) and the
@@ -91,9 +90,9 @@ class _StepGrid:
     """A step's references sampled on the control grid, k * dt from the step's start."""
 
     def __init__(self, step: StepReference, dt: float) -> None:
-        n = int(math.ceil((step.duration + LANDING_GRACE_S) / dt)) + 1
+        n = math.ceil((step.duration + LANDING_GRACE_S) / dt) + 1
         self.j, self.jd, self.jdd = step.evaluate(np.arange(n) * dt)
-        self.kick_tick = int(math.ceil((step.kick_start - step.t_start) / dt - 1e-9))
+        self.kick_tick = math.ceil((step.kick_start - step.t_start) / dt - 1e-9)
         self.duration = step.duration
 
     def __len__(self) -> int:
@@ -315,7 +314,8 @@ class _Walk:
                     if z_new < floor:
                         self.fail(
                             "scuffed",
-                            f"step {index + 1}: swing foot dragged {(-z_new) * 1000:.1f} mm into the ground at lift-off, t={t:.3f} s",
+                            f"step {index + 1}: swing foot dragged {(-z_new) * 1000:.1f} mm "
+                            f"into the ground at lift-off, t={t:.3f} s",
                         )
                         break
                 elif z_new <= 0.0:
@@ -327,7 +327,8 @@ class _Walk:
                         break
                     self.fail(
                         "scuffed",
-                        f"step {index + 1}: swing foot hit the ground {x_swing:.3f} m from the support M, behind its toe, t={t:.3f} s",
+                        f"step {index + 1}: swing foot hit the ground {x_swing:.3f} m from "
+                        f"the support M, behind its toe, t={t:.3f} s",
                     )
                     break
                 q, v = q_new, v_new
@@ -369,7 +370,8 @@ class _Walk:
         self.infeasible_ticks += 1
         where = (
             f"step {index + 1} ({phase}) at t={t:.3f} s: F_z={reaction.force[1]:.0f} N, CoP "
-            f"margin {reaction.cop_margin * 1000:+.1f} mm, friction ratio {reaction.friction_ratio:.2f}"
+            f"margin {reaction.cop_margin * 1000:+.1f} mm, "
+            f"friction ratio {reaction.friction_ratio:.2f}"
         )
         badness = (
             min(reaction.cop_margin, 0.0 if reaction.force[1] > 0 else -np.inf),
@@ -482,7 +484,8 @@ class _Walk:
             status = "infeasible-contact"
             reason = (
                 f"{self.infeasible_ticks} of {len(rows['t'])} ticks need a ground reaction the "
-                f"ground cannot give; first: {self.contact_violation}; worst: {self.worst_violation[1]}"
+                f"ground cannot give; first: {self.contact_violation}; "
+                f"worst: {self.worst_violation[1]}"
             )
         sim_time = float(len(rows["t"]) * self.dt)
         metrics = RunMetrics(

@@ -67,7 +67,7 @@ class Trajectory:
         """Write the trajectory to a ``.npz`` file (read back with `load_trajectory`)."""
         path = Path(path)
         arrays = {f.name: np.asarray(getattr(self, f.name)) for f in fields(self)}
-        np.savez_compressed(path, format=np.array(FORMAT), **arrays)
+        np.savez_compressed(path, format=np.array(FORMAT), **arrays)  # type: ignore[arg-type]
         return path if path.suffix == ".npz" else path.with_name(path.name + ".npz")
 
 

@@ -331,8 +331,10 @@ def test_balanced_layer_gives_bandwidth_lambda_inside_the_layer(kick: RigidBodyD
     m = 1.0 / np.diag(np.linalg.inv(kick.mass_matrix(q)))
     v = np.full(8, 1e-6)  # a tiny s, well inside the layer
     tau = smc.torque(0.0, kick, q, v, ref)
-    nominal_change = kick.inverse_dynamics(q, v, np.zeros(8) - lam * v) - kick.coriolis_matrix(
-        q, v
-    ) @ v - kick.inverse_dynamics(q, np.zeros(8), np.zeros(8))
+    nominal_change = (
+        kick.inverse_dynamics(q, v, np.zeros(8) - lam * v)
+        - kick.coriolis_matrix(q, v) @ v
+        - kick.inverse_dynamics(q, np.zeros(8), np.zeros(8))
+    )
     robust = tau - tau0 - nominal_change
     np.testing.assert_allclose(robust, -lam * m * smc.state.s, rtol=1e-3, atol=1e-12)
