@@ -290,7 +290,7 @@ class _Walk:
                 cop=reaction.cop,
                 cop_margin=reaction.cop_margin,
                 friction_ratio=reaction.friction_ratio,
-                q_world=self.world(support, x_support, j),
+                q_world=self.world(support, x_support, j) if self.config.record else None,
                 sliding_violations=violations,
             )
             if self.status != "ok":
