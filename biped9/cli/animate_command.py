@@ -28,6 +28,8 @@ from biped9.viz.viewer import Viewer
 
 #: The file ``biped9 walk --out DIR`` writes the trajectory to.
 TRAJECTORY_FILE = "trajectory.npz"
+#: Where a run file comes from, for the messages.
+_SAVED_RUN = f" (RUN_FILE: the {TRAJECTORY_FILE} of 'biped9 walk --out DIR')"
 
 
 def add_parser(subparsers: argparse._SubParsersAction) -> argparse.ArgumentParser:
@@ -100,8 +102,9 @@ def _browser() -> webbrowser.BaseBrowser:
         return webbrowser.get()
     except webbrowser.Error:
         raise BrowserNotFoundError(
-            "no web browser found to open the meshcat viewer; use --no-browser and open the "
-            "URL yourself, set BROWSER, or write a file with --html FILE"
+            "no web browser found to show the meshcat viewer; set BROWSER, or run "
+            "'biped9 animate RUN_FILE' with --no-browser (and open the URL it prints) or with "
+            f"--html FILE{_SAVED_RUN}"
         ) from None
 
 
@@ -151,8 +154,9 @@ def show(
             print(f"meshcat viewer at {viewer.url} (Ctrl-C to stop)", flush=True)
             if browser is not None and not browser.open(viewer.url, new=2):
                 raise BrowserNotFoundError(
-                    f"the web browser could not open {viewer.url}; open it yourself "
-                    "(--no-browser) or write a file with --html FILE"
+                    f"the web browser could not open {viewer.url}; run 'biped9 animate "
+                    "RUN_FILE' with --no-browser (and open the URL yourself) or with "
+                    f"--html FILE{_SAVED_RUN}"
                 )
             viewer.serve_forever()
         except KeyboardInterrupt:
