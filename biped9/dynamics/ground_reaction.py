@@ -82,11 +82,28 @@ class GroundReactionModel:
         return pin.rnea(self._model, self._data, self._q, self._v, self._a)[:3].copy()
 
     def reaction(
-        self, j: np.ndarray, jd: np.ndarray, jdd: np.ndarray, phase: str
+        self,
+        j: np.ndarray,
+        jd: np.ndarray,
+        jdd: np.ndarray,
+        phase: str,
+        rear_contact_x: float | None = None,
     ) -> GroundReaction:
-        """The `GroundReaction` of a motion in ``phase`` ("foot_flat" or "kick")."""
+        """The `GroundReaction` of a motion in ``phase`` ("foot_flat" or "kick").
+
+        Args:
+            j: (8,) joint angles [rad].
+            jd: (8,) joint rates [rad/s].
+            jdd: (8,) joint accelerations [rad/s^2].
+            phase: "foot_flat" or "kick".
+            rear_contact_x: x (from M) of the other foot's rearmost point while it still rests
+                on the ground (just after an exchange): the ground then pushes on both feet,
+                and the support polygon runs from there to the toe tip.
+        """
         Fx, Fz, My = self.wrench(j, jd, jdd)
         polygon = self.polygons[phase]
+        if rear_contact_x is not None and rear_contact_x < polygon.low:
+            polygon = SupportPolygon(rear_contact_x, polygon.high)
         if Fz > 0.0:
             cop = -My / Fz
             ratio = abs(Fx) / Fz

@@ -26,6 +26,7 @@ class GaitPattern:
         knee_straight_time: when the new support knee is straight again (fraction of the step).
         swing_foot_flat_time: when the swing foot is parallel to the ground (fraction).
         swing_lift_time: when the swing knee has flexed to lift the toe off (fraction).
+        first_swing_lift_time: the same for the first step, from upright (fraction).
         swing_lift_knee: swing knee flexion at lift-off [rad].
         swing_mid_time: mid-swing (fraction).
         swing_mid_knee: swing knee flexion at mid-swing, for ground clearance (paper: > 27 deg).
@@ -37,6 +38,8 @@ class GaitPattern:
             heel can rise (the support ankle is "free" until the kick, condition 3).
         capture_gain: gain of the capture-point law that places the CoP in foot flat.
         ankle_return_time: the support ankle is back at 90 deg this long after the kick starts.
+        kick_cop: where the kick's CoP sits, as a fraction of the toe from M to B: the heel
+            rises as a forward fall braked by the toe (0: unpowered toe joint).
         cop_margin: the references keep the CoP this fraction of the support length inside it.
     """
 
@@ -46,8 +49,9 @@ class GaitPattern:
     step_duration: float = 2.0
     knee_straight_time: float = 0.45
     swing_foot_flat_time: float = 0.25
-    swing_lift_time: float = 0.08
-    swing_lift_knee: float = 0.6
+    swing_lift_time: float = 0.15
+    first_swing_lift_time: float = 0.2
+    swing_lift_knee: float = 0.4
     swing_mid_time: float = 0.4
     swing_mid_knee: float = 0.9
     swing_hold_time: float = 0.7
@@ -55,6 +59,7 @@ class GaitPattern:
     kick_rate_touchdown: float = 1.2
     kick_accel_touchdown: float = 2.0
     com_lead: float = 0.07
+    kick_cop: float = 0.35
     capture_gain: float = 1.0
     ankle_return_time: float = 0.4
     cop_margin: float = 0.15
@@ -68,6 +73,7 @@ class GaitPattern:
         fractions = (
             "swing_foot_flat_time",
             "swing_lift_time",
+            "first_swing_lift_time",
             "swing_mid_time",
             "swing_hold_time",
             "kick_start_time",

@@ -136,7 +136,7 @@ def build_step(
     thigh = QuinticSpline([Knot(0.0, start[4], rate0[4]), Knot(t_hold, end[4]), Knot(T, end[4])])
     thigh_mid, thigh_rate_mid, _ = thigh(t_mid)
     # from upright the swing foot rests flat beside the support: it lifts more gently
-    t_lift = (2.5 if first_step else 1.0) * p.swing_lift_time * T
+    t_lift = (p.first_swing_lift_time if first_step else p.swing_lift_time) * T
     thigh_lift, thigh_rate_lift, _ = thigh(t_lift)
     # the knee flexes first so the toe leaves the ground (the hip still drops after the impact)
     shin = QuinticSpline(

@@ -132,6 +132,8 @@ def synthesize_step(
     t_kick = designed.kick_start - t_start
     end_task = task_from_joints(touchdown_joints)
     air = robot.model(support, "air")
+    # the kick's CoP: this far along the toe from M, margin for model error on both sides
+    kick_cop = pattern.kick_cop * float(robot.foot(support).B[0])
 
     def driven(t: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         values = [curve(t) for curve in curves]
@@ -159,7 +161,7 @@ def synthesize_step(
         task_dd[free] = 0.0
         j, jd = TASK_TO_JOINTS @ task, TASK_TO_JOINTS @ task_d
         base, per_unit = wrench.affine(j, jd, TASK_TO_JOINTS @ task_dd, TASK_TO_JOINTS[:, free])
-        cop = interval.low if ankle_kick is not None else capture_point_cop(j, jd)
+        cop = kick_cop if ankle_kick is not None else capture_point_cop(j, jd)
         a_free = _acceleration_for_cop(
             base, per_unit, float(np.clip(cop, interval.low, interval.high))
         )

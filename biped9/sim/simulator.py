@@ -22,6 +22,7 @@ from biped9.control.base import Controller, make_controller
 from biped9.control.reference import Reference
 from biped9.control.sliding_mode import SlidingModeController, model_error
 from biped9.dynamics.ground_reaction import GroundReaction, GroundReactionModel
+from biped9.gait.curves import Knot, QuinticSpline
 from biped9.gait.step_reference import StepReference
 from biped9.gait.walking_reference import WalkingReference, cached_walking_reference
 from biped9.model.coordinates import air_state, swap_support
@@ -45,6 +46,8 @@ RATE_LIMIT = 500.0
 LIFT_HEIGHT_M = 0.005
 #: Time after the reference's touchdown by which the swing foot must have landed [s].
 LANDING_GRACE_S = 1.0
+#: How long the reference takes to rejoin the nominal one after a step starts [s].
+IMPACT_RECOVERY_S = 0.2
 
 
 @dataclass(frozen=True)
@@ -84,6 +87,39 @@ def standing_pose(robot: Robot, support: str, j: np.ndarray) -> np.ndarray:
     bent[5] += 2.0 * a
     bent[6] -= a
     return bent
+
+
+class _Recovery:
+    """The reference re-based on the measured state at a step's start, blended back to nominal.
+
+    After an impact the true robot's rates differ from the nominal robot's (the references'); the
+    paper (Section 3.2.4): "to recover the motion from a collision, a special effort should then
+    be made by the controller". The step's reference starts at the measured (j, j') and joins the
+    nominal one with quintic blends h0 (1 -> 0) and h1 (slope 1 -> 0) over `IMPACT_RECOVERY_S`,
+    C2 everywhere, so the controller starts each step on its sliding surface.
+    """
+
+    def __init__(self, dj: np.ndarray, djd: np.ndarray, blend: tuple[np.ndarray, ...]) -> None:
+        self.dj, self.djd = dj, djd
+        self.h0, self.h0d, self.h0dd, self.h1, self.h1d, self.h1dd = blend
+
+    def reference(self, k: int, grid: _StepGrid) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """(j_ref, j'_ref, j''_ref) at tick k of the step."""
+        if k >= len(self.h0):
+            return grid.j[k], grid.jd[k], grid.jdd[k]
+        return (
+            grid.j[k] + self.dj * self.h0[k] + self.djd * self.h1[k],
+            grid.jd[k] + self.dj * self.h0d[k] + self.djd * self.h1d[k],
+            grid.jdd[k] + self.dj * self.h0dd[k] + self.djd * self.h1dd[k],
+        )
+
+
+def _recovery_blend(dt: float) -> tuple[np.ndarray, ...]:
+    """h0, h0', h0'', h1, h1', h1'' on the control grid over `IMPACT_RECOVERY_S`."""
+    t = np.arange(math.ceil(IMPACT_RECOVERY_S / dt)) * dt
+    h0 = QuinticSpline([Knot(0.0, 1.0), Knot(IMPACT_RECOVERY_S, 0.0)])(t)
+    h1 = QuinticSpline([Knot(0.0, 0.0, 1.0), Knot(IMPACT_RECOVERY_S, 0.0)])(t)
+    return (*h0, *h1)
 
 
 class _StepGrid:
@@ -184,6 +220,7 @@ class _Walk:
         self.liftoff_impulse = 0.0
         self.flattening: list[tuple[float, float]] = []
         self.infeasible_ticks = 0
+        self.recovery_blend = _recovery_blend(self.dt)
         self.worst_violation: tuple[tuple[float, float], str] | None = None
 
     def grid(self, step: StepReference) -> _StepGrid:
@@ -243,6 +280,7 @@ class _Walk:
         # the support exchange flattens the new support foot, which can leave the old one a little
         # below the ground line: penetration counts from where the sole starts
         floor = min(0.0, sole(j)[0]) - LIFT_HEIGHT_M
+        recovery = _Recovery(j - grid.j[0], jd - grid.jd[0], self.recovery_blend)
 
         while True:
             t = t0 + k * self.dt
@@ -255,7 +293,8 @@ class _Walk:
             nom = self.nominal.model(support, phase)
             plant = self.true.model(support, phase)
             q, v = j[cut].copy(), jd[cut].copy()
-            ref = Reference(grid.j[k][cut], grid.jd[k][cut], grid.jdd[k][cut])
+            ref_j, ref_jd, ref_jdd = recovery.reference(k, grid)
+            ref = Reference(ref_j[cut], ref_jd[cut], ref_jdd[cut])
             tau = self.controller.torque(t, nom, q, v, ref)
             violations = 0
             if (
@@ -268,7 +307,8 @@ class _Walk:
             a = plant.forward_dynamics(q, v, tau)
             jdd = np.zeros(8)
             jdd[cut] = a
-            reaction = self.ground[support].reaction(j, jd, jdd, phase)
+            rear = None if lifted else self.resting_rear_x(kick_true, j, swing)
+            reaction = self.ground[support].reaction(j, jd, jdd, phase, rear)
             if not reaction.feasible(self.config.friction):
                 self.note_infeasible(index, phase, t, reaction)
             tau_full = np.zeros(8)
@@ -282,8 +322,8 @@ class _Walk:
                 phase=phase,
                 joints=j.copy(),
                 rates=jd.copy(),
-                joints_ref=grid.j[k].copy(),
-                rates_ref=grid.jd[k].copy(),
+                joints_ref=ref_j,
+                rates_ref=ref_jd,
                 torque=tau_full,
                 tracked=tracked,
                 wrench=np.array([*reaction.force, reaction.moment]),
@@ -364,6 +404,13 @@ class _Walk:
         jd_new[1] += v_new_air[2] + jd_new[0]
         jd_new[0] = 0.0
         return new_support, float(q_new_air[0]), j_new, jd_new, t + self.dt
+
+    @staticmethod
+    def resting_rear_x(kick: PhaseModel, j: np.ndarray, swing: str) -> float | None:
+        """The x of the rearmost swing-sole point that rests on the ground, if any [m]."""
+        points = [kick.frame_position(j, f"{swing}_{p}") for p in ("A", "B")]
+        resting = [float(p[0]) for p in points if p[1] < LIFT_HEIGHT_M]
+        return min(resting) if resting else None
 
     def note_infeasible(self, index: int, phase: str, t: float, reaction: GroundReaction) -> None:
         """Record an infeasible ground reaction: the count, the first and the worst."""
