@@ -25,9 +25,10 @@ from biped9.model import Robot, other_side
 STEPS = range(4)
 #: Fine sampling of a step [s] (the synthesis samples every 2 ms).
 DT_FINE = 5e-4
-#: How far the swing sole may be below the ground [m]: the synthesis stops at the first 2 ms
-#: sample at or below it, so the last interval dips a fraction of a millimetre.
-GROUND_TOLERANCE_M = 1e-3
+#: How far the swing sole may be below the ground [m]: before lift-off the old support toe sinks
+#: with its post-impact rate (-2 mm/s at B, the impact map's), about 1.3 mm in the reference; in
+#: the walk the ground holds it (the simulator's unilateral ground before lift-off).
+GROUND_TOLERANCE_M = 1.5e-3
 #: The synthesis grid [s].
 DT_SYNTHESIS = 2e-3
 seeds = st.integers(min_value=0, max_value=2**32 - 1)

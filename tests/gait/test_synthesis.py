@@ -25,8 +25,8 @@ FRICTION = 0.8
 #: Measured synthesized durations [s] (the paper plans 1.3 s and 2.0 s; the synthesis lands
 #: when the swing sole reaches the ground: the first step takes 1.832 s, ~0.53 s longer, the
 #: later ones 1.81-1.91 s, ~0.1 s shorter).
-FIRST_STEP_S = 1.832
-LATER_STEPS_S = (1.80, 1.92)
+FIRST_STEP_S = 2.056
+LATER_STEPS_S = (1.90, 1.96)
 
 
 def knot_times(step: StepReference) -> np.ndarray:
@@ -88,14 +88,14 @@ def test_normal_force_positive_and_friction_below_limit(
         assert r["normal"].max() < 1.5 * weight, f"step {index}"
 
 
-def test_kick_cop_rides_the_rear_edge_of_the_toe(
+def test_kick_cop_sits_at_its_place_on_the_toe(
     at_knots: list[dict[str, np.ndarray]], robot: Robot, walking: WalkingReference
 ) -> None:
-    """In the kick the synthesis lets the robot fall forward with the CoP held at M + margin."""
+    """In the kick the robot falls forward with the CoP held at kick_cop of the toe from M."""
     B = float(robot.foot("left").B[0])
     for step, r in zip(walking.steps, at_knots, strict=True):
         kick = knot_times(step) >= step.kick_start - step.t_start - 1e-9
-        np.testing.assert_allclose(r["cop"][kick], walking.pattern.cop_margin * B, atol=1e-9)
+        np.testing.assert_allclose(r["cop"][kick], walking.pattern.kick_cop * B, atol=1e-9)
 
 
 @pytest.mark.parametrize("index", [0, 1, 2])

@@ -20,8 +20,8 @@ from biped9.phases.impact import ImpactResult, impulse_map, touchdown_impact
 
 seeds = st.integers(min_value=0, max_value=2**32 - 1)
 #: Measured at the reference's touchdowns: kinetic energy before [J] and what the impact takes.
-ENERGY_BEFORE_J = (30.10, 26.11, 27.18)
-ENERGY_LOSS_J = (1.483, 1.281, 1.339)
+ENERGY_BEFORE_J = (26.15, 24.25, 24.48)
+ENERGY_LOSS_J = (1.288, 1.195, 1.206)
 
 
 def point(air: PhaseModel, q: np.ndarray, v: np.ndarray, name: str) -> np.ndarray:
