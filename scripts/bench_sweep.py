@@ -2,9 +2,9 @@
 
 Each case is a full closed-loop walk of ``--steps`` steps (default 5) through the real sweep
 machinery (`run_sweep` on `local_pool`, rows written to Parquet). By default the cases are the
-nominal robot under computed torque, the closed loop that walks all five steps today, so every
-case costs a whole walk; ``--controller`` and ``--level`` change that (perturbed robots that
-fall early are cheap and say little about the cost of a sweep of walking robots).
+nominal robot under the sliding-mode controller, which walks all the steps, so every case costs
+a whole walk; ``--controller`` and ``--level`` change that (perturbed robots that fall early are
+cheap and say little about the cost of a sweep of walking robots).
 
 For each worker count it reports: the end-to-end rate (pool start, each worker's one-off
 warm-up of the nominal references, all cases), the steady rate (after every worker has finished
@@ -18,6 +18,7 @@ Usage: ``python scripts/bench_sweep.py [--cases 24] [--steps 5] [--workers 1,2]`
 from __future__ import annotations
 
 import argparse
+import os
 import statistics
 import tempfile
 import time
@@ -25,6 +26,7 @@ from collections.abc import Sequence
 from pathlib import Path
 
 from biped9.sweep import SweepCase, load_rows, local_pool, resolve_draw, run_sweep, sample_seed
+from biped9.sweep.executors import default_workers
 
 TARGET_CASES, TARGET_S, TARGET_SPEEDUP = 1000, 180.0, 1.8
 
@@ -77,13 +79,14 @@ def main(argv: Sequence[str] | None = None) -> int:
     parser.add_argument("--cases", type=int, default=24)
     parser.add_argument("--steps", type=int, default=5)
     parser.add_argument("--workers", default="1,2", help="worker counts, e.g. 1,2")
-    parser.add_argument("--controller", default="computed-torque")
+    parser.add_argument("--controller", default="smc")
     parser.add_argument("--level", type=float, default=0.0)
     args = parser.parse_args(argv)
     cases = bench_cases(args.cases, args.steps, args.controller, args.level)
     print(
         f"{args.cases} cases: {args.controller}, level {args.level:g}, {args.steps} steps "
-        "(each worker count on a fresh pool)"
+        f"(each worker count on a fresh pool); {default_workers()} cores, load average "
+        f"{os.getloadavg()[0]:.2f} (other work on the machine skews the speed-up)"
     )
     print(
         f"{'workers':>7} {'elapsed':>9} {'end-to-end':>12} {'steady':>12} {'per case':>9} "
@@ -108,6 +111,7 @@ def main(argv: Sequence[str] | None = None) -> int:
             f"speed-up {one['workers']} -> {two['workers']} workers: steady {speedup:.2f}x, "
             f"end-to-end {speedup_e2e:.2f}x (target >= {TARGET_SPEEDUP}x)"
         )
+    print(f"load average at the end: {os.getloadavg()[0]:.2f}")
     best = max(results, key=lambda r: r["steady_per_min"])
     print(
         f"target: {TARGET_CASES} cases in <= {TARGET_S / 60:.0f} min = "

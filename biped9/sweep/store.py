@@ -4,6 +4,7 @@ Layout of ``DIR``::
 
     manifest.json            what sweep this is (definition, number of cases, fingerprint)
     rows/<case_id>.parquet   one row per finished case, written atomically (temp file + rename)
+    results.parquet          all rows in one file, sorted by case id (a copy, see `load_rows`)
     trajectories/<id>.npz    with save_trajectories only
     .lock                    held (flock) by the process writing the sweep
 
@@ -40,6 +41,8 @@ from biped9.sweep.row import row_schema, row_table
 FORMAT = "biped9-sweep-1"
 MANIFEST = "manifest.json"
 ROWS = "rows"
+#: All the rows in one file, a copy of ``rows/`` that `load_rows` keeps up to date.
+RESULTS = "results.parquet"
 TRAJECTORIES = "trajectories"
 _TMP = ".tmp-"
 
@@ -268,12 +271,24 @@ def open_store(
 def load_rows(out_dir: str | Path) -> pd.DataFrame:
     """Every stored row of the sweep in ``out_dir`` as a DataFrame, sorted by case id.
 
+    Reads ``results.parquet`` (one file) when it holds exactly the stored cases; otherwise reads
+    the row files and rewrites it, so the next read is fast (a row file costs a few ms to read).
+
     Raises:
         SweepError: if ``out_dir`` holds no sweep rows.
     """
-    rows = Path(out_dir) / ROWS
-    files = sorted(p for p in rows.glob("*.parquet") if not p.name.startswith(_TMP))
+    out_dir = Path(out_dir)
+    files = sorted(p for p in (out_dir / ROWS).glob("*.parquet") if not p.name.startswith(_TMP))
     if not files:
-        raise SweepError(f"no sweep rows in {rows}")
-    tables = [pq.read_table(p) for p in files]
-    return pa.concat_tables(tables, promote_options="default").to_pandas()
+        raise SweepError(f"no sweep rows in {out_dir / ROWS}")
+    results = out_dir / RESULTS
+    ids = [p.stem for p in files]
+    if results.exists():
+        with contextlib.suppress(OSError, pa.ArrowException):
+            table = pq.read_table(results)
+            if table.column("case_id").to_pylist() == ids:
+                return table.to_pandas()
+    table = pa.concat_tables([pq.read_table(p) for p in files], promote_options="default")
+    with contextlib.suppress(OSError):  # a read-only directory still reads
+        _write_atomic(results, lambda tmp: pq.write_table(table, tmp))
+    return table.to_pandas()

@@ -44,6 +44,6 @@ def test_bench_sweep_reports_rates_and_speedup(
     bench["main"].__globals__["local_pool"] = threads
     assert bench["main"](["--cases", "6", "--steps", "1", "--workers", "1,2"]) == 0
     out = capsys.readouterr().out
-    assert "6 cases: computed-torque, level 0, 1 steps" in out
+    assert "6 cases: smc, level 0, 1 steps" in out
     assert "speed-up 1 -> 2 workers: steady" in out
     assert "target: 1000 cases in <= 3 min = 333 cases/min" in out

@@ -98,3 +98,15 @@ def test_bad_manifests_and_repeated_ids(tmp_path: Path, small_spec: SweepSpec) -
         check_dir(tmp_path / "x", [case, case])
     with pytest.raises(SweepError, match="no sweep rows"):
         load_rows(tmp_path)
+
+
+def test_results_parquet_follows_the_rows(tmp_path: Path, small_spec: SweepSpec, fake_walk) -> None:
+    cases = small_spec.cases()
+    with open_store(tmp_path, cases) as store:
+        store.write_row(run_case(cases[0]), steps=2)
+        assert len(load_rows(tmp_path)) == 1
+        assert (tmp_path / "results.parquet").exists()
+        store.write_row(run_case(cases[1]), steps=2)
+        assert list(load_rows(tmp_path)["case_id"]) == sorted(c.case_id for c in cases[:2])
+    (tmp_path / "results.parquet").write_bytes(b"not parquet")
+    assert len(load_rows(tmp_path)) == 2  # a broken copy is rebuilt from the rows
