@@ -73,8 +73,9 @@ def add_parser(subparsers: argparse._SubParsersAction) -> argparse.ArgumentParse
     )
     add_params_option(parser)
     parser.epilog = (
-        "--params gives the robot the walk was run with (default Table I); a walk of a "
-        "perturbed robot is drawn with these link lengths."
+        "--params gives the robot the walk was run with (default: the true_params.toml that "
+        "biped9 walk --out wrote beside the trajectory, else Table I); a walk of a perturbed "
+        "robot is drawn with its own link lengths."
     )
     parser.set_defaults(run=run)
     return parser
@@ -164,11 +165,25 @@ def show(
     print("meshcat server stopped", flush=True)
 
 
+#: What ``biped9 walk --out DIR`` writes beside the trajectory: the true robot's parameters.
+PARAMS_FILE = "true_params.toml"
+
+
+def _robot_of_run(args: argparse.Namespace) -> Robot:
+    """The robot to draw: --params, else the run's own true_params.toml, else Table I."""
+    if args.params is None:
+        run_dir = Path(args.run_file)
+        run_dir = run_dir if run_dir.is_dir() else run_dir.parent
+        if (run_dir / PARAMS_FILE).is_file():
+            return Robot.from_file(run_dir / PARAMS_FILE)
+    return robot_from_args(args)
+
+
 def run(args: argparse.Namespace) -> int:
     """Load the run file, then write the HTML or show it live; 0 when done."""
     if args.html is not None and (args.port is not None or args.no_browser):
         raise Biped9Error("--html writes a file and starts no viewer; drop --port/--no-browser")
-    robot = robot_from_args(args)
+    robot = _robot_of_run(args)
     trajectory = load_run(args.run_file)
     if args.html is None:
         show(

@@ -14,7 +14,7 @@ from biped9.cli.walk_options import (
     controller_settings,
     true_parameters,
 )
-from biped9.model.parameters import RobotParameters
+from biped9.model.parameters import RobotParameters, save_parameters
 from biped9.sim.config import CONTACT_MODES, KICK_TRIGGERS, WalkConfig
 from biped9.sim.metrics import RunMetrics
 from biped9.sim.simulator import WalkResult, walk
@@ -134,6 +134,7 @@ def save_outputs(result: WalkResult, out: Path, robot_params: RobotParameters) -
     if result.trajectory is None:
         return paths
     paths.append(result.trajectory.save(out / "trajectory.npz"))
+    paths.append(save_parameters(robot_params, out / "true_params.toml"))
     coords = robot_params.paper_coordinates
     figures = {
         "angles.png": plot_angles(result.trajectory, coords),

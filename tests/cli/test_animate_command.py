@@ -307,3 +307,25 @@ def test_a_port_that_cannot_be_bound(
 def test_a_port_out_of_range(run_file: Path, capsys: pytest.CaptureFixture[str]) -> None:
     assert main(["animate", str(run_file), "--no-browser", "--port", "70000"]) == 2
     one_error_line(capsys.readouterr().err, "port must be an integer in 1..65535")
+
+
+def test_the_run_s_own_true_parameters_are_drawn(tmp_path) -> None:  # type: ignore[no-untyped-def]
+    """biped9 walk --out writes true_params.toml; animate draws that robot unless --params."""
+    import argparse
+
+    from biped9.cli.animate_command import PARAMS_FILE, _robot_of_run
+    from biped9.model import nominal_parameters
+    from biped9.model.parameters import save_parameters
+    from biped9.model.perturb import ParameterErrors, draw_parameters
+
+    true = draw_parameters(nominal_parameters(), ParameterErrors(length=0.1), seed=3)
+    save_parameters(true, tmp_path / PARAMS_FILE)
+    args = argparse.Namespace(run_file=tmp_path / "trajectory.npz", params=None)
+    assert _robot_of_run(args).params == true
+    assert _robot_of_run(argparse.Namespace(run_file=tmp_path, params=None)).params == true
+    other = tmp_path / "elsewhere"
+    other.mkdir()
+    assert (
+        _robot_of_run(argparse.Namespace(run_file=other, params=None)).params
+        == nominal_parameters()
+    )
