@@ -6,6 +6,7 @@ from dataclasses import dataclass
 from typing import NamedTuple
 
 import numpy as np
+import pinocchio as pin
 
 from biped9.control.base import (
     BALANCED,
@@ -150,12 +151,12 @@ class SlidingModeController(Controller):
         qd_r = ref.qd - lam * q_err
         qdd_r = ref.qdd - lam * v_err
         s = v_err + lam * q_err
-        # eq. (17) by the RNEA: D^ q_r'' + C^ q_r' + G^ = (D^ q_r'' + C^ q' + G^) - C^ s
-        tau_hat = model.inverse_dynamics(q, v, qdd_r) - model.coriolis_matrix(q, v) @ s
+        tau_hat = reference_torque(model, q, v, qd_r, qdd_r)  # eq. (17)
         K = terms.bound.torque_error_abs(q, np.abs(v), np.abs(qd_r), np.abs(qdd_r)) + terms.eta
         if self.switching == "sat":
             if terms.phi is None:  # balanced: Kbar / Phi = lambda m, with Kbar = K - Phi' ~ K
-                inertia = 1.0 / np.diag(np.linalg.inv(model.mass_matrix(q)))
+                # m_i = 1 / (D^-1)_ii: the diagonal of Pinocchio's (upper-triangular) D^-1
+                inertia = 1.0 / np.diag(pin.computeMinverse(model.model, model.data, q))
                 phi = K / (lam * inertia)
                 K_bar = K
             else:
@@ -170,6 +171,16 @@ class SlidingModeController(Controller):
     def reset(self) -> None:
         """Forget the last state (the per-model precomputations are kept: they are pure)."""
         self.state = None
+
+
+def reference_torque(
+    model: RigidBodyDynamics, q: np.ndarray, v: np.ndarray, qd_r: np.ndarray, qdd_r: np.ndarray
+) -> np.ndarray:
+    """D q_r'' + C(q, q') q_r' + G (eq. 17 with ``model``'s D, C, G), by the RNEA.
+
+    D q_r'' + C q_r' + G = (D q_r'' + C q' + G) - C (q' - q_r'): one RNEA and one Coriolis matrix.
+    """
+    return model.inverse_dynamics(q, v, qdd_r) - model.coriolis_matrix(q, v) @ (v - qd_r)
 
 
 def model_error(
@@ -208,10 +219,7 @@ def model_error(
     arrays = {"v": v, "qd_r": qd_r, "qdd_r": qdd_r}
     for name, array in arrays.items():
         check_shape(name, np.asarray(array), (nominal.nv,))
-    D_err = nominal.mass_matrix(q) - true.mass_matrix(q)
-    C_err = nominal.coriolis_matrix(q, v) - true.coriolis_matrix(q, v)
-    G_err = nominal.gravity(q) - true.gravity(q)
-    return D_err @ qdd_r + C_err @ qd_r + G_err
+    return reference_torque(nominal, q, v, qd_r, qdd_r) - reference_torque(true, q, v, qd_r, qdd_r)
 
 
 def premise_violations(error: np.ndarray, K: np.ndarray, eta: np.ndarray | float) -> int:

@@ -8,6 +8,7 @@ convergence with the step size.
 from __future__ import annotations
 
 import numpy as np
+import pinocchio as pin
 
 from biped9.model.phase_model import RigidBodyDynamics
 
@@ -27,14 +28,16 @@ def rk4_step(
     Returns:
         (q, v) after the step.
     """
-    aba = model.forward_dynamics
-    a1 = aba(q, v, tau)
-    v2 = v + 0.5 * h * a1
-    a2 = aba(q + 0.5 * h * v, v2, tau)
-    v3 = v + 0.5 * h * a2
-    a3 = aba(q + 0.5 * h * v2, v3, tau)
+    pin_model, data = model.model, model.data  # the hot path: Pinocchio's ABA directly
+    half = 0.5 * h
+    a1 = pin.aba(pin_model, data, q, v, tau)  # a new array per call
+    v2 = v + half * a1
+    a2 = pin.aba(pin_model, data, q + half * v, v2, tau)
+    v3 = v + half * a2
+    a3 = pin.aba(pin_model, data, q + half * v2, v3, tau)
     v4 = v + h * a3
-    a4 = aba(q + h * v3, v4, tau)
-    q_next = q + h / 6.0 * (v + 2.0 * v2 + 2.0 * v3 + v4)
-    v_next = v + h / 6.0 * (a1 + 2.0 * a2 + 2.0 * a3 + a4)
+    a4 = pin.aba(pin_model, data, q + h * v3, v4, tau)
+    sixth = h / 6.0
+    q_next = q + sixth * (v + 2.0 * (v2 + v3) + v4)
+    v_next = v + sixth * (a1 + 2.0 * (a2 + a3) + a4)
     return q_next, v_next

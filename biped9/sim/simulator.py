@@ -41,6 +41,7 @@ from biped9.sim.trajectory import Trajectory
 TRUNK_LIMIT_RAD = 1.0
 COM_HEIGHT_MIN_M = 0.55
 RATE_LIMIT = 500.0
+FALL_CHECK_TICKS = 5
 #: The swing foot counts as lifted once its sole is this high [m]; before that it may slide
 #: this deep into the ground (the old support toe leaving it) before it counts as a scuff.
 LIFT_HEIGHT_M = 0.005
@@ -378,7 +379,8 @@ class _Walk:
                 j = j.copy()
                 jd = jd.copy()
                 j[cut], jd[cut] = q, v
-                if fallen := self.fallen(support, j):
+                # the fall guard every FALL_CHECK_TICKS (a fall takes far longer than 10 ms)
+                if k % FALL_CHECK_TICKS == 0 and (fallen := self.fallen(support, j)):
                     self.fail("fell", f"step {index + 1}: {fallen} at t={t:.3f} s")
                     break
                 k += 1
