@@ -28,7 +28,7 @@ from biped9.sweep.executors import (
 from biped9.sweep.report import SUMMARY_MD, write_summary
 from biped9.sweep.runner import run_sweep
 from biped9.sweep.spec import SWEEP_DRAWS, SweepSpec
-from biped9.sweep.store import check_dir, load_rows
+from biped9.sweep.store import check_dir, load_rows, stored_ids
 from biped9.sweep.summary import summarize, summary_markdown
 
 _DEFAULT_SPEC = SweepSpec()
@@ -233,14 +233,23 @@ def run(args: argparse.Namespace) -> int:
                 f"{args.out}: {len(pending)} of {len(cases)} cases to run on {where}",
                 file=sys.stderr,
             )
-        rows = run_sweep(
-            cases,
-            executor,
-            args.out,
-            progress,
-            definition=definition,
-            save_trajectories=args.save_trajectories,
-        )
+        try:
+            rows = run_sweep(
+                cases,
+                executor,
+                args.out,
+                progress,
+                definition=definition,
+                save_trajectories=args.save_trajectories,
+            )
+        except KeyboardInterrupt:
+            stored = len(stored_ids(args.out))
+            print(
+                f"{args.out}: {stored} of {len(cases)} cases stored; run the same command "
+                "again to resume",
+                file=sys.stderr,
+            )
+            raise
         written = write_summary(args.out, rows, cases, executor, plots=not args.no_plots)
     print(summary_markdown(summarize(rows)), end="")
     for path in written.values():

@@ -200,10 +200,11 @@ def execute_case(case: SweepCase, record: bool = False) -> CaseOutcome:
     row = {**case_columns(case), "trajectory": ""}
     trajectory = None
     try:
-        true = case.true_parameters()
-        row.update(parameter_values(true))
+        config = case.walk_config(record)  # draws the true parameters
+        assert config.true_params is not None
+        row.update(parameter_values(config.true_params))
         with _WALK_LOCK:
-            result = walk(dataclasses.replace(case.walk_config(record), true_params=true))
+            result = walk(config)
         row.update(metrics_columns(result.metrics))
         trajectory = result.trajectory
     except Exception as error:  # a crashing case is an answer, stored as "error"
@@ -234,11 +235,13 @@ def failed_row(case: SweepCase, error: BaseException, where: str = "") -> dict[s
     package = str(Path(__file__).parents[1])
     ours = [f for f in frames if f.filename.startswith(package) and not f.filename.startswith(here)]
     ours = ours or frames
-    origin = f" (at {Path(ours[-1].filename).name}:{ours[-1].lineno} in {ours[-1].name})"
+    origin = ""
+    if ours and not where:
+        origin = f" (at {Path(ours[-1].filename).name}:{ours[-1].lineno} in {ours[-1].name})"
     return {
         **case_columns(case),
         "status": "error",
-        "reason": f"{prefix}{type(error).__name__}: {error}{origin if ours and not where else ''}",
+        "reason": f"{prefix}{type(error).__name__}: {error}{origin}",
         "trajectory": "",
     }
 

@@ -208,8 +208,6 @@ def _map(
     except BaseException:
         for future in in_flight:
             future.cancel()
-        done = len(store.stored_ids())
-        _say(progress, f"{store.out_dir}: {done} of {total} cases stored; run again to resume")
         raise
     finally:
         bar.close()
