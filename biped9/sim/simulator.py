@@ -82,6 +82,10 @@ def standing_pose(robot: Robot, support: str, j: np.ndarray) -> np.ndarray:
 
     if sole(0.0) >= 0.0:
         return j.copy()
+    if sole(1.0) < 0.0:
+        # no bend lifts it (the sole does not rise monotonically that far): leave the pose, and
+        # the walk reports the foot in the ground as a scuff at lift-off
+        return j.copy()
     a = brentq(sole, 0.0, 1.0, xtol=1e-10)
     bent = j.copy()
     bent[4] -= a
