@@ -241,6 +241,15 @@ class _Walk:
         support, x_support = "left", 0.0
         j, jd = self.reference.start_state(0)
         j = standing_pose(self.true, support, j)
+        kick = self.true.model(support, "kick")
+        start_sole = min(kick.frame_position(j, f"{other_side(support)}_{p}")[1] for p in "AB")
+        if start_sole < -LIFT_HEIGHT_M:
+            self.fail(
+                "scuffed",
+                f"step 1: the true robot cannot stand in the start pose: its swing sole is "
+                f"{-start_sole * 1000:.0f} mm in the ground however its swing leg bends",
+            )
+            return self.result(started, x_support)
         t = 0.0
         for index in range(self.config.steps):
             step_ref = self.reference.step(index)
