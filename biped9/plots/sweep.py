@@ -66,7 +66,7 @@ def plot_success_rate(summary: pd.DataFrame, ax: Axes | None = None) -> Axes:
         ax.errorbar(
             x,
             rate,
-            yerr=np.vstack([rate - low, high - rate]),
+            yerr=np.clip(np.vstack([rate - low, high - rate]), 0.0, None),
             marker="o",
             capsize=3,
             elinewidth=0.8,
