@@ -1,8 +1,9 @@
 """Write docs/figures/animation_t*.png: the exported animation at two times, in headless Chromium.
 
-The same code as the browser test (tests/viz/test_browser.py): the synthetic motion of
-`biped9.viz.demo_trajectory`, exported with `export_html` (fixed camera) and photographed by
-`biped9.viz.screenshot_animation`. Run: ``python scripts/make_animation_screenshots.py``.
+The same code as the browser test (tests/viz/test_browser.py): `export_html` (fixed camera) and
+`biped9.viz.screenshot_animation`, here on a real walk (2 steps of the nominal robot under the
+sliding-mode controller; the test uses `biped9.viz.demo_trajectory`, which needs no walk).
+Run: ``python scripts/make_animation_screenshots.py``.
 """
 
 from __future__ import annotations
@@ -12,10 +13,12 @@ import tempfile
 from pathlib import Path
 
 from biped9.model import Robot
-from biped9.viz import RobotScene, demo_trajectory, export_html, robot_pixels, save_screenshots
+from biped9.sim.config import WalkConfig
+from biped9.sim.simulator import walk
+from biped9.viz import RobotScene, export_html, robot_pixels, save_screenshots
 
-#: The browser test's times [s].
-TIMES_S = (0.5, 1.5)
+#: Mid-swing of the first step and early in the second [s].
+TIMES_S = (1.0, 2.6)
 FIGURES = Path(__file__).resolve().parents[1] / "docs" / "figures"
 
 
@@ -27,7 +30,16 @@ def main() -> None:
     robot = Robot()
     args.out.mkdir(parents=True, exist_ok=True)
     with tempfile.TemporaryDirectory() as tmp:
-        html = export_html(robot, *demo_trajectory(robot), Path(tmp) / "demo.html", camera="fixed")
+        trajectory = walk(WalkConfig(steps=2)).trajectory
+        assert trajectory is not None
+        html = export_html(
+            robot,
+            trajectory.t,
+            trajectory.q_world,
+            trajectory.support,
+            Path(tmp) / "walk.html",
+            camera="fixed",
+        )
         outs = [args.out / f"animation_t{t:.1f}s.png" for t in TIMES_S]
         written = save_screenshots(html, TIMES_S, outs, chromium=args.chromium)
     materials = RobotScene(robot).materials
