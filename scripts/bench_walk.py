@@ -62,15 +62,19 @@ def main() -> None:
     ref = Reference(q, np.zeros(8), np.zeros(8))
     smc_tick = best(lambda: smc.torque(0.0, kick, q, v, ref))
 
+    per_sim_ms = loop_s / sim_s * 1000
     print(
-        f"closed loop: {loop_s:.2f} s wall for {sim_s:.2f} s simulated = {loop_s / sim_s * 1000:.0f} ms per simulated s"
+        f"closed loop: {loop_s:.2f} s wall for {sim_s:.2f} s simulated = {per_sim_ms:.0f} ms/sim s"
     )
     print(
-        f"bare Pinocchio floor: {floor_tick * 1e6:.1f} us per tick (4 x (4 ABA {aba * 1e6:.2f} us + FK {fk * 1e6:.2f} us) + CRBA/C/G {dyn * 1e6:.2f} us) = {floor_per_sim_s * 1000:.0f} ms per simulated s"
+        f"bare Pinocchio floor: {floor_tick * 1e6:.1f} us per tick (4 x (4 ABA {aba * 1e6:.2f} us"
+        f" + FK {fk * 1e6:.2f} us) + CRBA/C/G {dyn * 1e6:.2f} us)"
+        f" = {floor_per_sim_s * 1000:.0f} ms/sim s"
     )
     print(f"ratio loop / floor: {loop_s / sim_s / floor_per_sim_s:.2f}x (target <= 2.5x)")
     print(
-        f"SMC controller tick: {smc_tick * 1e6:.1f} us (target <= 20 us), of which CRBA/C/G floor {dyn * 1e6:.1f} us"
+        f"SMC controller tick: {smc_tick * 1e6:.1f} us (target <= 20 us), "
+        f"of which CRBA/C/G floor {dyn * 1e6:.1f} us"
     )
 
 

@@ -24,6 +24,14 @@ from biped9.errors import ParameterError, ShapeError, UnknownNameError, check_sh
 from biped9.model import RigidBodyDynamics
 
 SWITCHINGS = ("sat", "sign")
+#: Joints that drive less than this effective inertia [kg m^2] (the biped's swing ankle and
+#: metatarsal: 4e-4 .. 1.3e-3; every other joint >= 0.018) get a balanced layer of
+#: LIGHT_JOINT_LAYER_FACTOR x lambda. Their own loop stays well inside its sampling limit
+#: (3 lambda dt = 0.6 at 100 rad/s), and without it the light foot is where the tracking error
+#: goes (measured: mean error 0.016 -> 0.0069 rad at the 45 % upper corner, and the 3x robot
+#: walks 10 steps instead of scuffing at 0.29 s); 6 x diverges on the nominal robot.
+LIGHT_JOINT_INERTIA = 1e-2
+LIGHT_JOINT_LAYER_FACTOR = 3.0
 
 
 @dataclass(frozen=True, eq=False)
@@ -69,7 +77,8 @@ class SlidingModeController(Controller):
     Kbar_i / Phi_i = lambda_i m_i, with m_i = 1 / (D^-1)_ii the effective inertia of joint i:
     the paper's rule "the maximum value of each Kbar_i/Phi_i approximately equal to the control
     bandwidth lambda_i" (Section 4), with the gain normalized by the inertia it drives, so that
-    inside the layer the robust term is a damping of bandwidth lambda. A fixed Phi cannot do
+    inside the layer the robust term is a damping of bandwidth lambda (3 lambda for the light
+    joints, see `LIGHT_JOINT_INERTIA`). A fixed Phi cannot do
     this on the biped: its joints' effective inertias span 5e-4 (toes) to 1 kg m^2, and a Phi
     thin enough for the ankle makes the toe's loop K dt / (m Phi) >> 2 unstable at 2 ms; with
     the balanced layer the in-layer loop D^-1 diag(lambda m) has a spectral radius <= ~3 lambda.
@@ -157,7 +166,10 @@ class SlidingModeController(Controller):
             if terms.phi is None:  # balanced: Kbar / Phi = lambda m, with Kbar = K - Phi' ~ K
                 # m_i = 1 / (D^-1)_ii: the diagonal of Pinocchio's (upper-triangular) D^-1
                 inertia = 1.0 / np.diag(pin.computeMinverse(model.model, model.data, q))
-                phi = K / (lam * inertia)
+                bandwidth = lam * np.where(
+                    inertia < LIGHT_JOINT_INERTIA, LIGHT_JOINT_LAYER_FACTOR, 1.0
+                )
+                phi = K / (bandwidth * inertia)
                 K_bar = K
             else:
                 phi = terms.phi

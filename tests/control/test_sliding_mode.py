@@ -319,8 +319,8 @@ def test_per_model_gains_follow_the_phase(
 
 
 def test_balanced_layer_gives_bandwidth_lambda_inside_the_layer(kick: RigidBodyDynamics) -> None:
-    """Kbar_i / Phi_i = lambda m_i (m_i = 1 / (D^-1)_ii): inside the layer the robust term is
-    -lambda m s, whatever K is."""
+    """Kbar_i / Phi_i = lambda m_i (m_i = 1 / (D^-1)_ii; 3 lambda m_i for the light joints):
+    inside the layer the robust term is -lambda m s, whatever K is."""
     from biped9.control import SlidingModeController
 
     lam = 50.0
@@ -337,4 +337,9 @@ def test_balanced_layer_gives_bandwidth_lambda_inside_the_layer(kick: RigidBodyD
         - kick.inverse_dynamics(q, np.zeros(8), np.zeros(8))
     )
     robust = tau - tau0 - nominal_change
-    np.testing.assert_allclose(robust, -lam * m * smc.state.s, rtol=1e-3, atol=1e-12)
+    # the light joints (the swing foot) are balanced at LIGHT_JOINT_LAYER_FACTOR x lambda
+    from biped9.control.sliding_mode import LIGHT_JOINT_INERTIA, LIGHT_JOINT_LAYER_FACTOR
+
+    factor = np.where(m < LIGHT_JOINT_INERTIA, LIGHT_JOINT_LAYER_FACTOR, 1.0)
+    assert factor[-1] == LIGHT_JOINT_LAYER_FACTOR and factor[0] == 1.0
+    np.testing.assert_allclose(robust, -lam * factor * m * smc.state.s, rtol=1e-3, atol=1e-12)
