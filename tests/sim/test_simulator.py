@@ -77,7 +77,7 @@ def test_without_recording_only_metrics_come_back() -> None:
 
 def test_the_paper_s_upper_corner_walks_within_its_errors() -> None:
     """45 % box, every parameter at its upper bound: the paper's 0.017 rad in step 1, 0.062 in
-    step 2 (measured 0.0160 / 0.0162), and a feasible ground reaction throughout."""
+    step 2 (measured 0.0069 / 0.0065), and a feasible ground reaction throughout."""
     true = draw_parameters(
         nominal_parameters(), ParameterErrors(0.45, 0.45, 0.10, 0.20), 0, "upper"
     )
