@@ -46,14 +46,18 @@ def test_negative_step_index_raises(walking: WalkingReference) -> None:
         walking.step(-1)
 
 
-@pytest.mark.parametrize("k", range(8))
 def test_next_step_starts_from_the_relabelled_touchdown(
-    robot: Robot, walking: WalkingReference, k: int
+    robot: Robot, walking: WalkingReference
 ) -> None:
     """Start pose of step k+1 = touchdown pose of step k in the reversed chain, j' = -j[::-1];
-    its start rates = the nominal post-impact rates (eqs. 4, 6), relabelled the same way."""
-    if k + 1 >= len(walking.steps):
-        pytest.skip(f"only {len(walking.steps)} steps synthesized")
+    its start rates = the nominal post-impact rates (eqs. 4, 6), relabelled the same way, for
+    every pair of synthesized steps."""
+    assert len(walking.steps) >= 3
+    for k in range(len(walking.steps) - 1):
+        _check_next_step_start(robot, walking, k)
+
+
+def _check_next_step_start(robot: Robot, walking: WalkingReference, k: int) -> None:
     step, following = walking.step(k), walking.step(k + 1)
     j_end = step.evaluate(step.t_start + step.duration)[0]
     j_next, jd_next = walking.start_state(k + 1)
