@@ -17,12 +17,12 @@ import time
 from dataclasses import dataclass, field, replace
 
 import numpy as np
+import pinocchio as pin
 
 from biped9.control.base import Controller, make_controller
 from biped9.control.reference import Reference
 from biped9.control.sliding_mode import SlidingModeController, model_error
 from biped9.dynamics.ground_reaction import GroundReaction, GroundReactionModel
-from biped9.gait.curves import Knot, QuinticSpline
 from biped9.gait.step_reference import StepReference
 from biped9.gait.walking_reference import WalkingReference, cached_walking_reference
 from biped9.model.coordinates import air_state, swap_support
@@ -34,6 +34,7 @@ from biped9.phases.impact import ImpactResult, impulse_map, touchdown_impact
 from biped9.sim.config import WalkConfig
 from biped9.sim.integrator import rk4_step
 from biped9.sim.metrics import RunMetrics, StepMetrics, step_metrics
+from biped9.sim.step_start import Recovery, recovery_blend, standing_pose
 from biped9.sim.trajectory import Trajectory
 
 #: Guards: the trunk pitch beyond which the robot has fallen [rad], the c.o.g. height below
@@ -47,8 +48,6 @@ FALL_CHECK_TICKS = 5
 LIFT_HEIGHT_M = 0.005
 #: Time after the reference's touchdown by which the swing foot must have landed [s].
 LANDING_GRACE_S = 1.0
-#: How long the reference takes to rejoin the nominal one after a step starts [s].
-IMPACT_RECOVERY_S = 0.2
 
 
 @dataclass(frozen=True)
@@ -60,73 +59,6 @@ class WalkResult:
     impacts: tuple[ImpactResult, ...] = field(default=())
 
 
-def standing_pose(robot: Robot, support: str, j: np.ndarray) -> np.ndarray:
-    """The start pose on ``robot``: the upright pose, the swing leg bent if it is in the ground.
-
-    A perturbed robot's legs differ in length, so the nominal upright pose (all joints 0) can
-    put its swing sole below the ground. The swing hip and knee then flex by (a, 2a) and the
-    ankle by -a (the foot stays flat) until the sole just touches; a shorter swing leg is left
-    hanging. Returns a copy.
-    """
-    from scipy.optimize import brentq
-
-    kick = robot.model(support, "kick")
-    swing = other_side(support)
-
-    def sole(a: float) -> float:
-        bent = j.copy()
-        bent[4] -= a
-        bent[5] += 2.0 * a
-        bent[6] -= a
-        return min(float(kick.frame_position(bent, f"{swing}_{p}")[1]) for p in ("A", "B"))
-
-    if sole(0.0) >= 0.0:
-        return j.copy()
-    if sole(1.0) < 0.0:
-        # no bend lifts it (the sole does not rise monotonically that far): leave the pose, and
-        # the walk reports the foot in the ground as a scuff at lift-off
-        return j.copy()
-    a = brentq(sole, 0.0, 1.0, xtol=1e-10)
-    bent = j.copy()
-    bent[4] -= a
-    bent[5] += 2.0 * a
-    bent[6] -= a
-    return bent
-
-
-class _Recovery:
-    """The reference re-based on the measured state at a step's start, blended back to nominal.
-
-    After an impact the true robot's rates differ from the nominal robot's (the references'); the
-    paper (Section 3.2.4): "to recover the motion from a collision, a special effort should then
-    be made by the controller". The step's reference starts at the measured (j, j') and joins the
-    nominal one with quintic blends h0 (1 -> 0) and h1 (slope 1 -> 0) over `IMPACT_RECOVERY_S`,
-    C2 everywhere, so the controller starts each step on its sliding surface.
-    """
-
-    def __init__(self, dj: np.ndarray, djd: np.ndarray, blend: tuple[np.ndarray, ...]) -> None:
-        self.dj, self.djd = dj, djd
-        self.h0, self.h0d, self.h0dd, self.h1, self.h1d, self.h1dd = blend
-
-    def reference(self, k: int, grid: _StepGrid) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """(j_ref, j'_ref, j''_ref) at tick k of the step."""
-        if k >= len(self.h0):
-            return grid.j[k], grid.jd[k], grid.jdd[k]
-        return (
-            grid.j[k] + self.dj * self.h0[k] + self.djd * self.h1[k],
-            grid.jd[k] + self.dj * self.h0d[k] + self.djd * self.h1d[k],
-            grid.jdd[k] + self.dj * self.h0dd[k] + self.djd * self.h1dd[k],
-        )
-
-
-def _recovery_blend(dt: float) -> tuple[np.ndarray, ...]:
-    """h0, h0', h0'', h1, h1', h1'' on the control grid over `IMPACT_RECOVERY_S`."""
-    t = np.arange(math.ceil(IMPACT_RECOVERY_S / dt)) * dt
-    h0 = QuinticSpline([Knot(0.0, 1.0), Knot(IMPACT_RECOVERY_S, 0.0)])(t)
-    h1 = QuinticSpline([Knot(0.0, 0.0, 1.0), Knot(IMPACT_RECOVERY_S, 0.0)])(t)
-    return (*h0, *h1)
-
-
 class _StepGrid:
     """A step's references sampled on the control grid, k * dt from the step's start."""
 
@@ -134,7 +66,6 @@ class _StepGrid:
         n = math.ceil((step.duration + LANDING_GRACE_S) / dt) + 1
         self.j, self.jd, self.jdd = step.evaluate(np.arange(n) * dt)
         self.kick_tick = math.ceil((step.kick_start - step.t_start) / dt - 1e-9)
-        self.duration = step.duration
 
     def __len__(self) -> int:
         return len(self.j)
@@ -223,9 +154,8 @@ class _Walk:
         self.steps: list[StepMetrics] = []
         self.status, self.reason, self.contact_violation = "ok", "", ""
         self.liftoff_impulse = 0.0
-        self.flattening: list[tuple[float, float]] = []
         self.infeasible_ticks = 0
-        self.recovery_blend = _recovery_blend(self.dt)
+        self.recovery_blend = recovery_blend(self.dt)
         self.worst_violation: tuple[tuple[float, float], str] | None = None
 
     def grid(self, step: StepReference) -> _StepGrid:
@@ -281,7 +211,6 @@ class _Walk:
         k = 0
         impact: ImpactResult | None = None
         t = t0
-        import pinocchio as pin
 
         def sole(jj: np.ndarray) -> tuple[float, float]:
             """(lowest z of the swing sole, x of the swing M), support-relative."""
@@ -294,7 +223,7 @@ class _Walk:
         # the support exchange flattens the new support foot, which can leave the old one a little
         # below the ground line: penetration counts from where the sole starts
         floor = min(0.0, sole(j)[0]) - LIFT_HEIGHT_M
-        recovery = _Recovery(j - grid.j[0], jd - grid.jd[0], self.recovery_blend)
+        recovery = Recovery(j - grid.j[0], jd - grid.jd[0], self.recovery_blend)
 
         while True:
             t = t0 + k * self.dt
@@ -413,7 +342,6 @@ class _Walk:
         # go into the ankle, so the shin and everything above keep their orientation (turning the
         # whole robot instead, which keeps the joint angles, starts the step with a larger
         # transient: 82 infeasible ground-reaction ticks instead of 30 on the 45 % robot).
-        self.flattening.append((float(q_new_air[2]), float(j_new[0])))
         j_new[1] += q_new_air[2] + j_new[0]
         j_new[0] = 0.0
         jd_new[1] += v_new_air[2] + jd_new[0]
