@@ -81,6 +81,20 @@ class GroundReactionModel:
         self._q[3:], self._v[3:], self._a[3:] = j, jd, jdd
         return pin.rnea(self._model, self._data, self._q, self._v, self._a)[:3].copy()
 
+    def wrench_per_acceleration(self, j: np.ndarray, direction: np.ndarray) -> np.ndarray:
+        """d(F_x, F_z, M_y)/d(a) along joint-acceleration ``direction`` (8,), at angles j.
+
+        The wrench is affine in the accelerations: its root rows of the air model's mass matrix.
+        """
+        self._q[3:] = j
+        return pin.crba(self._model, self._data, self._q)[:3, 3:] @ direction
+
+    def center_of_mass(self, j: np.ndarray, jd: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """(x, z) of the c.o.g. from the support M and its velocity, at angles and rates (8,)."""
+        self._q[3:], self._v[3:] = j, jd
+        pin.centerOfMass(self._model, self._data, self._q, self._v)
+        return self._data.com[0][[0, 2]].copy(), self._data.vcom[0][[0, 2]].copy()
+
     def reaction(
         self,
         j: np.ndarray,

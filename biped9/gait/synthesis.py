@@ -25,8 +25,8 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-import pinocchio as pin
 
+from biped9.dynamics.ground_reaction import GroundReactionModel
 from biped9.errors import Biped9Error
 from biped9.gait.curves import Knot, QuinticSpline
 from biped9.gait.pattern import GaitPattern
@@ -54,26 +54,6 @@ def _support_intervals(robot: Robot, support: str, margin: float) -> dict[str, S
         "foot_flat": SupportInterval(A + flat_margin, B - flat_margin),
         "kick": SupportInterval(kick_margin, B - kick_margin),
     }
-
-
-class _GroundWrench:
-    """The ground wrench (F_x, F_z, M_y about M) of the support-rooted motion, affine in a_free."""
-
-    def __init__(self, robot: Robot, support: str) -> None:
-        air = robot.model(support, "air")
-        self.model, self.data = air.model, air.data
-        self.q = np.zeros(11)
-        self.v = np.zeros(11)
-        self.a = np.zeros(11)
-
-    def affine(
-        self, j: np.ndarray, jd: np.ndarray, jdd: np.ndarray, column: np.ndarray
-    ) -> tuple[np.ndarray, np.ndarray]:
-        """(wrench at the given accelerations, wrench per unit acceleration along ``column``)."""
-        self.q[3:], self.v[3:], self.a[3:] = j, jd, jdd
-        base = pin.rnea(self.model, self.data, self.q, self.v, self.a)[:3].copy()
-        M = pin.crba(self.model, self.data, self.q)
-        return base, M[:3, 3:] @ column
 
 
 def _acceleration_for_cop(base: np.ndarray, per_unit: np.ndarray, cop: float) -> float:
@@ -126,12 +106,11 @@ def synthesize_step(
     )
     curves = list(designed.curves)
     intervals = _support_intervals(robot, support, pattern.cop_margin)
-    wrench = _GroundWrench(robot, support)
+    ground = GroundReactionModel(robot, support)
     kick_model = robot.model(support, "kick")
     swing = other_side(support)
     t_kick = designed.kick_start - t_start
     end_task = task_from_joints(touchdown_joints)
-    air = robot.model(support, "air")
     # the kick's CoP: this far along the toe from M, margin for model error on both sides
     kick_cop = pattern.kick_cop * float(robot.foot(support).B[0])
 
@@ -141,10 +120,7 @@ def synthesize_step(
 
     def capture_point_cop(j: np.ndarray, jd: np.ndarray) -> float:
         """CoP that brings the c.o.g.'s capture point to rest ``com_lead`` ahead of M."""
-        wrench.q[3:], wrench.v[3:] = j, jd
-        pin.centerOfMass(air.model, air.data, wrench.q, wrench.v)
-        x, z = air.data.com[0][0], air.data.com[0][2]
-        xd = air.data.vcom[0][0]
+        (x, z), (xd, _) = ground.center_of_mass(j, jd)
         xi = x + xd / np.sqrt(GRAVITY / z)
         return xi + pattern.capture_gain * (xi - pattern.com_lead)
 
@@ -160,7 +136,8 @@ def synthesize_step(
             task[ANKLE], task_d[ANKLE], task_dd[ANKLE] = (float(v) for v in ankle_kick(t))
         task_dd[free] = 0.0
         j, jd = TASK_TO_JOINTS @ task, TASK_TO_JOINTS @ task_d
-        base, per_unit = wrench.affine(j, jd, TASK_TO_JOINTS @ task_dd, TASK_TO_JOINTS[:, free])
+        base = ground.wrench(j, jd, TASK_TO_JOINTS @ task_dd)
+        per_unit = ground.wrench_per_acceleration(j, TASK_TO_JOINTS[:, free])
         cop = kick_cop if ankle_kick is not None else capture_point_cop(j, jd)
         a_free = _acceleration_for_cop(
             base, per_unit, float(np.clip(cop, interval.low, interval.high))
