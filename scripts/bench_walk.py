@@ -1,6 +1,6 @@
 """Benchmark: wall time per simulated second of the 5-step closed loop vs the bare Pinocchio floor.
 
-The floor is what the loop cannot avoid, per control tick (2 ms): 4 RK4 substeps x 4 ABA calls of
+The floor is what the loop cannot avoid, per control tick (2 ms): 2 RK4 substeps x 4 ABA calls of
 the plant, CRBA + Coriolis + gravity of the nominal model for the controller, and forward
 kinematics of the swing sole after each substep (the guards). Both are measured in this run, and
 the ratio is printed beside the controller tick alone. Not a test: machines are noisy.
@@ -53,7 +53,7 @@ def main() -> None:
     fk = best(
         lambda: (pin.forwardKinematics(model, data, q), pin.updateFramePlacement(model, data, fid))
     )
-    substeps = 4
+    substeps = WalkConfig().substeps
     floor_tick = substeps * (4 * aba + fk) + dyn
     ticks_per_s = 1.0 / 0.002
     floor_per_sim_s = floor_tick * ticks_per_s
@@ -67,8 +67,8 @@ def main() -> None:
         f"closed loop: {loop_s:.2f} s wall for {sim_s:.2f} s simulated = {per_sim_ms:.0f} ms/sim s"
     )
     print(
-        f"bare Pinocchio floor: {floor_tick * 1e6:.1f} us per tick (4 x (4 ABA {aba * 1e6:.2f} us"
-        f" + FK {fk * 1e6:.2f} us) + CRBA/C/G {dyn * 1e6:.2f} us)"
+        f"bare Pinocchio floor: {floor_tick * 1e6:.1f} us per tick ({substeps} x (4 ABA "
+        f"{aba * 1e6:.2f} us + FK {fk * 1e6:.2f} us) + CRBA/C/G {dyn * 1e6:.2f} us)"
         f" = {floor_per_sim_s * 1000:.0f} ms/sim s"
     )
     print(f"ratio loop / floor: {loop_s / sim_s / floor_per_sim_s:.2f}x (target <= 2.5x)")

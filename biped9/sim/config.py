@@ -43,7 +43,7 @@ class WalkConfig:
     nominal_params: RobotParameters | None = None
     pattern: GaitPattern = field(default_factory=GaitPattern)
     dt_control: float = 0.002
-    substeps: int = 4
+    substeps: int = 2
     impact: str = "paper"
     contact: str = "report"
     friction: float = 0.8

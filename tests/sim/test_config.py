@@ -15,7 +15,7 @@ def test_defaults() -> None:
     config = WalkConfig()
     assert (config.steps, config.controller) == (5, "smc")
     assert config.dt_control == 0.002  # the paper's 2 ms sampling
-    assert config.dt_control / config.substeps == pytest.approx(5e-4)
+    assert config.dt_control / config.substeps == pytest.approx(1e-3)  # plant finer than control
     assert (config.impact, config.contact, config.kick_trigger) == ("paper", "report", "reference")
     assert config.friction == 0.8
     assert config.true_params is None and config.nominal_params is None

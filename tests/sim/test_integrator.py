@@ -9,7 +9,7 @@ from biped9.model import PhaseModel, Robot
 from biped9.sim.config import WalkConfig
 from biped9.sim.integrator import rk4_step
 
-#: The simulator's plant step: the control period over the RK4 substeps (0.5 ms).
+#: The simulator's plant step: the control period over the RK4 substeps (1 ms).
 H_SIM = WalkConfig().dt_control / WalkConfig().substeps
 #: The touchdown pose (kick 19.9 deg, swing leg 27/27 deg) and the chain hanging from the toe.
 TOUCHDOWN = np.array([0.3469, 0.0, 0.0, -0.3469, -0.471, 0.471, 0.0, 0.0])
@@ -34,18 +34,20 @@ def integrate(
 
 
 def test_simulator_step() -> None:
-    assert pytest.approx(5e-4) == H_SIM
+    assert pytest.approx(1e-3) == H_SIM
 
 
 def test_energy_kept_while_falling_from_the_touchdown_pose(kick: PhaseModel) -> None:
     """1 s of unpowered collapse from rest: the light feet whip up to ~150 rad/s and the kinetic
-    energy to ~1300 J, yet the total drifts by 0.12 J (1e-4 of it)."""
+    energy to ~1300 J, yet the total drifts by 1.3 J (1e-3 of it) at the simulator's 1 ms, and by
+    0.12 J at 0.5 ms. The closed-loop walk is far gentler: its figures agree to 5 decimals
+    between 1 ms and 0.5 ms."""
     q, v, energy = integrate(kick, TOUCHDOWN, np.zeros(8), H_SIM, 1.0)
     kinetic = kick.energy(q, v)[0]
     assert kinetic > 1000.0  # it did fall: the test is not trivial
     drift = np.abs(energy - energy[0]).max()
-    assert drift < 0.25
-    assert drift < 2e-4 * kinetic
+    assert drift < 2.0
+    assert drift < 2e-3 * kinetic
 
 
 def test_energy_kept_swinging_hanging_from_the_toe(kick: PhaseModel) -> None:
@@ -53,7 +55,7 @@ def test_energy_kept_swinging_hanging_from_the_toe(kick: PhaseModel) -> None:
     v0 = np.random.default_rng(1).uniform(-1.0, 1.0, 8)
     _, _, energy = integrate(kick, HANGING, v0, H_SIM, 1.0)
     drift = np.abs(energy - energy[0]).max()
-    assert drift < 1e-3  # measured 1.2e-4 J
+    assert drift < 1e-2  # measured 7.0e-3 J of ~60 J at 1 ms
     # and it is the integrator's: doubling the step makes it an order of magnitude worse
     _, _, coarse = integrate(kick, HANGING, v0, 2 * H_SIM, 1.0)
     assert np.abs(coarse - coarse[0]).max() > 8 * drift
