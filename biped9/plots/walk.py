@@ -54,25 +54,44 @@ def _step_lines(ax: Any, trajectory: Trajectory) -> None:
         ax.axvline(t, color="0.8", lw=0.8, zorder=0)
 
 
+def _joint_figure(
+    trajectory: Trajectory,
+    title: str,
+    curves: list[tuple[np.ndarray, dict[str, Any]]],
+    unit: str,
+    zero_line: bool = False,
+) -> Any:
+    """The 4 x 2 grid of the paper's joints, each of ``curves`` drawn against time.
+
+    ``curves`` are (values (N, 8), plot keywords); each panel shows the step boundaries and is
+    labelled with the joint's name and ``unit``.
+    """
+    fig, axes = _joint_grid(title)
+    for i, ax in enumerate(axes):
+        for values, style in curves:
+            ax.plot(trajectory.t, values[:, i], **style)
+        if zero_line:
+            ax.axhline(0.0, color="0.5", lw=0.6)
+        ax.set_ylabel(f"{PAPER_JOINT_NAMES[i]}\n{unit}", fontsize=8)
+        _step_lines(ax, trajectory)
+    if any("label" in style for _, style in curves):
+        axes[0].legend(fontsize=8)
+    for ax in (axes[3], axes[7]):
+        ax.set_xlabel("t [s]")
+    fig.tight_layout()
+    return fig
+
+
 def plot_angles(
     trajectory: Trajectory,
     coordinates: PaperCoordinates,
     title: str = "Joint angles and references (cf. Fig. 6)",
 ) -> Any:
     """q_i (solid) and the references qr_i (dashed) [rad] vs time, the paper's Fig. 6."""
-    fig, axes = _joint_grid(title)
     q = paper_from_joints(trajectory.joints, coordinates)
     qr = paper_from_joints(trajectory.joints_ref, coordinates)
-    for i, ax in enumerate(axes):
-        ax.plot(trajectory.t, q[:, i], lw=1.2, label="q")
-        ax.plot(trajectory.t, qr[:, i], "--", lw=1.0, label="qr")
-        ax.set_ylabel(f"{PAPER_JOINT_NAMES[i]}\n[rad]", fontsize=8)
-        _step_lines(ax, trajectory)
-    axes[0].legend(fontsize=8)
-    for ax in (axes[3], axes[7]):
-        ax.set_xlabel("t [s]")
-    fig.tight_layout()
-    return fig
+    curves = [(q, {"lw": 1.2, "label": "q"}), (qr, {"ls": "--", "lw": 1.0, "label": "qr"})]
+    return _joint_figure(trajectory, title, curves, "[rad]")
 
 
 def plot_errors(
@@ -81,18 +100,9 @@ def plot_errors(
     title: str = "Tracking errors (cf. Fig. 7)",
 ) -> Any:
     """q_i - qr_i [rad] vs time (the paper's Figs. 7 and 10); untracked samples are blank."""
-    fig, axes = _joint_grid(title)
     error = paper_rates_from_joint_rates(trajectory.joints - trajectory.joints_ref, coordinates)
     error = np.where(trajectory.tracked, error, np.nan)
-    for i, ax in enumerate(axes):
-        ax.plot(trajectory.t, error[:, i], lw=1.0)
-        ax.axhline(0.0, color="0.5", lw=0.6)
-        ax.set_ylabel(f"{PAPER_JOINT_NAMES[i]}\nerror [rad]", fontsize=8)
-        _step_lines(ax, trajectory)
-    for ax in (axes[3], axes[7]):
-        ax.set_xlabel("t [s]")
-    fig.tight_layout()
-    return fig
+    return _joint_figure(trajectory, title, [(error, {"lw": 1.0})], "error [rad]", zero_line=True)
 
 
 def plot_torques(
@@ -101,17 +111,9 @@ def plot_torques(
     title: str = "Driving torques (cf. Fig. 8)",
 ) -> Any:
     """tau_i [N m] vs time, in the paper's joint sense (the sign of q_i), the paper's Fig. 8."""
-    fig, axes = _joint_grid(title)
     torque = paper_rates_from_joint_rates(trajectory.torque, coordinates)
     torque = np.where(trajectory.tracked, torque, np.nan)
-    for i, ax in enumerate(axes):
-        ax.plot(trajectory.t, torque[:, i], lw=0.8)
-        ax.set_ylabel(f"{PAPER_JOINT_NAMES[i]}\ntorque [N m]", fontsize=8)
-        _step_lines(ax, trajectory)
-    for ax in (axes[3], axes[7]):
-        ax.set_xlabel("t [s]")
-    fig.tight_layout()
-    return fig
+    return _joint_figure(trajectory, title, [(torque, {"lw": 0.8})], "torque [N m]")
 
 
 #: The points a stick figure joins, per leg, from the toe tip up to the hip.
