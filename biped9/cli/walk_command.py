@@ -14,6 +14,7 @@ from biped9.cli.walk_options import (
     controller_settings,
     true_parameters,
 )
+from biped9.hybrid.impact import IMPACT_MODES
 from biped9.model.parameters import RobotParameters, save_parameters
 from biped9.sim.config import CONTACT_MODES, KICK_TRIGGERS, WalkConfig
 from biped9.sim.metrics import RunMetrics
@@ -36,15 +37,17 @@ def add_parser(subparsers: argparse._SubParsersAction) -> argparse.ArgumentParse
     add_params_option(parser)
     parser.add_argument(
         "--impact",
-        choices=("paper", "flat"),
-        default="paper",
-        help="impact map: paper (toe, then heel; eqs. 4, 6) or flat",
+        choices=IMPACT_MODES,
+        default="flat",
+        help="points that land at the same instant: stopped together (flat, default) or one "
+        "after the other, toe, heel, metatarsal (paper: eqs. 4, 6)",
     )
     parser.add_argument(
         "--contact",
         choices=CONTACT_MODES,
         default="report",
-        help="infeasible ground reaction: report it and go on, or stop (strict)",
+        help="a contact the ground cannot hold (friction beyond mu, a support foot rolled): "
+        "report it and go on, or stop (strict)",
     )
     parser.add_argument(
         "--friction", type=float, default=0.8, help="ground friction coefficient (default 0.8)"

@@ -4,7 +4,7 @@ The paper fixes the posture rules (trunk upright, support knee straight, support
 swing foot parallel to the ground, swing hip and knee at 27 deg before touchdown, no double
 support) and the step times (first step 0 -> 1.3 s, then 2.0 s); its Figure 2 with the curves is
 lost. The times inside a step below are our synthesis (docs/gait.md), chosen so that the ground
-reaction of the nominal references stays feasible (see `biped9.dynamics.ground_reaction`).
+reaction of the nominal references stays feasible (see `biped9.hybrid.ground_reaction`).
 """
 
 from __future__ import annotations

@@ -14,10 +14,12 @@ whole robot are integrated from the nominal dynamics instead:
   "ballistic" walking, Section 2).
 
 Every other task angle is a designed C2 curve (`step_reference.build_step`). The integration is
-RK4 at ``dt`` on the two free coordinates, and the result is sampled into C2 quintic splines, so
-the references keep exact first and second derivatives. The CoP of a fixed-base motion is affine
-in the free coordinate's acceleration (the ground wrench is the air model's RNEA at the root), so
-clamping the CoP gives that acceleration in closed form.
+the walk's own RK4 at ``dt`` on the two free coordinates (`hybrid.integrator`), the touchdown is
+located by its event locator on the swing sole's height (`hybrid.contacts.sole_height`), and the
+result is sampled into C2 quintic splines, so the references keep exact first and second
+derivatives. The CoP of a fixed-base motion is affine in the free coordinate's acceleration
+(the ground wrench is the air model's RNEA at the root), so clamping the CoP gives that
+acceleration in closed form.
 """
 
 from __future__ import annotations
@@ -26,45 +28,126 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from biped9.dynamics.ground_reaction import GroundReactionModel
 from biped9.errors import Biped9Error
 from biped9.gait.curves import Knot, QuinticSpline
 from biped9.gait.pattern import GaitPattern
 from biped9.gait.step_reference import TASK_TO_JOINTS, StepReference, build_step, task_from_joints
+from biped9.hybrid.contacts import sole_height
+from biped9.hybrid.ground_reaction import GroundReactionModel, SupportInterval, support_interval
+from biped9.hybrid.integrator import locate_event, rk4_step
+from biped9.model.phase_model import PhaseModel
 from biped9.model.robot import Robot
 from biped9.model.urdf import other_side
 
+#: The free coordinates: the support metatarsal (the kick) and the support ankle (task angles).
 KICK, ANKLE = 0, 1
 GRAVITY = 9.81
+#: Touchdown comes at most this long after the planned step duration [s].
+LATE_TOUCHDOWN_S = 1.0
 
 
-@dataclass(frozen=True)
-class SupportInterval:
-    """Where the CoP may be, relative to the support M along x [m], for one phase."""
-
-    low: float
-    high: float
-
-
-def _support_intervals(robot: Robot, support: str, margin: float) -> dict[str, SupportInterval]:
-    foot = robot.foot(support)
-    A, B = float(foot.A[0]), float(foot.B[0])
-    flat_margin, kick_margin = margin * (B - A), margin * B
-    return {
-        "foot_flat": SupportInterval(A + flat_margin, B - flat_margin),
-        "kick": SupportInterval(kick_margin, B - kick_margin),
-    }
-
-
-def _acceleration_for_cop(base: np.ndarray, per_unit: np.ndarray, cop: float) -> float:
+def acceleration_for_cop(base: np.ndarray, per_unit: np.ndarray, cop: float) -> float:
     """The free coordinate's acceleration that puts the CoP at ``cop`` (x from M) [rad/s^2].
 
     The CoP is -M_y / F_z with (F_z, M_y) affine in the acceleration a:
     -(M0 + a M1) = cop (F0 + a F1)  ->  a = -(M0 + cop F0) / (M1 + cop F1).
+
+    Args:
+        base: (3,) the ground wrench (F_x, F_z, M_y) with the free coordinate not accelerating.
+        per_unit: (3,) its change per unit acceleration of the free coordinate.
+        cop: where the CoP is to be [m].
     """
     F0, M0 = base[1], base[2]
     F1, M1 = per_unit[1], per_unit[2]
     return float(-(M0 + cop * F0) / (M1 + cop * F1))
+
+
+@dataclass(frozen=True)
+class StepDynamics:
+    """The nominal dynamics of one step's two free coordinates, with the other curves designed.
+
+    Attributes:
+        curves: the designed task curves (`build_step`), step-local time.
+        ground: the support foot's ground reaction model.
+        kick_model: the support-rooted kick model (for the swing sole's height).
+        swing: the swing foot.
+        flat: where the CoP may be with the foot flat (the support shrunk by the margin).
+        kick: where it may be in the kick.
+        kick_cop: where the kick puts the CoP, x from M [m].
+        pattern: the walking pattern.
+    """
+
+    curves: tuple[QuinticSpline, ...]
+    ground: GroundReactionModel
+    kick_model: PhaseModel
+    swing: str
+    flat: SupportInterval
+    kick: SupportInterval
+    kick_cop: float
+    pattern: GaitPattern
+
+    @classmethod
+    def of(cls, robot: Robot, pattern: GaitPattern, designed: StepReference) -> StepDynamics:
+        """The dynamics of the designed step ``designed`` on ``robot``."""
+        support = designed.support
+        margin = pattern.cop_margin
+        return cls(
+            curves=designed.curves,
+            ground=GroundReactionModel(robot, support),
+            kick_model=robot.model(support, "kick"),
+            swing=other_side(support),
+            flat=support_interval(robot, support, "foot_flat").shrunk(margin),
+            kick=support_interval(robot, support, "kick").shrunk(margin),
+            kick_cop=pattern.kick_cop * float(robot.foot(support).B[0]),
+            pattern=pattern,
+        )
+
+    def task(
+        self, t: float, q: np.ndarray, v: np.ndarray, ankle_kick: QuinticSpline | None
+    ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Task angles, rates and accelerations at ``t`` with the free coordinates (q, v).
+
+        In the kick (``ankle_kick`` given) the ankle follows that curve; the free coordinate's
+        acceleration is left at 0 (`acceleration` fills it).
+        """
+        values = [curve(t) for curve in self.curves]
+        task, task_d, task_dd = (np.array([v_[k] for v_ in values], dtype=float) for k in range(3))
+        task[KICK], task[ANKLE], task_d[KICK], task_d[ANKLE] = q[0], q[1], v[0], v[1]
+        if ankle_kick is None:  # foot flat: the metatarsal is locked, the ankle is free
+            task_dd[KICK] = task_dd[ANKLE] = 0.0
+        else:  # kick: the toe joint turns, the ankle returns to 90 deg
+            task[ANKLE], task_d[ANKLE], task_dd[ANKLE] = (float(x) for x in ankle_kick(t))
+            task_dd[KICK] = 0.0
+        return task, task_d, task_dd
+
+    def capture_point_cop(self, j: np.ndarray, jd: np.ndarray) -> float:
+        """The CoP that brings the c.o.g.'s capture point to rest ``com_lead`` ahead of M [m]."""
+        (x, z), (xd, _) = self.ground.center_of_mass(j, jd)
+        xi = x + xd / np.sqrt(GRAVITY / z)
+        return xi + self.pattern.capture_gain * (xi - self.pattern.com_lead)
+
+    def acceleration(
+        self, t: float, q: np.ndarray, v: np.ndarray, ankle_kick: QuinticSpline | None
+    ) -> np.ndarray:
+        """(kick'', ankle'') [rad/s^2]: the free coordinate's puts the CoP where the phase says."""
+        task, task_d, task_dd = self.task(t, q, v, ankle_kick)
+        free = ANKLE if ankle_kick is None else KICK
+        interval = self.flat if ankle_kick is None else self.kick
+        j, jd = TASK_TO_JOINTS @ task, TASK_TO_JOINTS @ task_d
+        base = self.ground.wrench(j, jd, TASK_TO_JOINTS @ task_dd)
+        per_unit = self.ground.wrench_per_acceleration(j, TASK_TO_JOINTS[:, free])
+        cop = self.kick_cop if ankle_kick is not None else self.capture_point_cop(j, jd)
+        a_free = acceleration_for_cop(
+            base, per_unit, float(np.clip(cop, interval.low, interval.high))
+        )
+        if ankle_kick is None:
+            return np.array([0.0, a_free])
+        return np.array([a_free, task_dd[ANKLE]])
+
+    def swing_height(self, t: float, q: np.ndarray, ankle_kick: QuinticSpline | None) -> float:
+        """Height of the swing sole's lowest point [m]."""
+        task = self.task(t, q, np.zeros(2), ankle_kick)[0]
+        return sole_height(self.kick_model, TASK_TO_JOINTS @ task, self.swing)
 
 
 def synthesize_step(
@@ -87,7 +170,7 @@ def synthesize_step(
         support: the support foot.
         t_start: absolute start time [s].
         duration: the planned duration [s] (the designed curves are timed on it); touchdown
-            comes when the swing sole reaches the ground, at most 1 s later.
+            comes when the swing sole reaches the ground, at most `LATE_TOUCHDOWN_S` later.
         start_joints: (8,) start pose.
         start_rates: (8,) start rates (the nominal post-impact rates, or zero from upright).
         touchdown_joints: (8,) the solved touchdown pose.
@@ -98,128 +181,83 @@ def synthesize_step(
         the `StepReference`, whose ``duration`` is the synthesized touchdown time.
 
     Raises:
-        Biped9Error: if the swing sole does not reach the ground within 1 s of the plan, or the
-            c.o.g. is not ahead of M when the heel should rise.
+        Biped9Error: if the swing sole does not reach the ground within `LATE_TOUCHDOWN_S` of
+            the plan, or the c.o.g. is not ahead of M when the heel should rise.
     """
     designed = build_step(
         support, t_start, duration, start_joints, start_rates, touchdown_joints, pattern, first_step
     )
-    curves = list(designed.curves)
-    intervals = _support_intervals(robot, support, pattern.cop_margin)
-    ground = GroundReactionModel(robot, support)
-    kick_model = robot.model(support, "kick")
-    swing = other_side(support)
+    dynamics = StepDynamics.of(robot, pattern, designed)
     t_kick = designed.kick_start - t_start
-    end_task = task_from_joints(touchdown_joints)
-    # the kick's CoP: this far along the toe from M, margin for model error on both sides
-    kick_cop = pattern.kick_cop * float(robot.foot(support).B[0])
-
-    def driven(t: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        values = [curve(t) for curve in curves]
-        return tuple(np.array([v[k] for v in values], dtype=float) for k in range(3))  # type: ignore[return-value]
-
-    def capture_point_cop(j: np.ndarray, jd: np.ndarray) -> float:
-        """CoP that brings the c.o.g.'s capture point to rest ``com_lead`` ahead of M."""
-        (x, z), (xd, _) = ground.center_of_mass(j, jd)
-        xi = x + xd / np.sqrt(GRAVITY / z)
-        return xi + pattern.capture_gain * (xi - pattern.com_lead)
-
-    def free_acceleration(t: float, x: np.ndarray, ankle_kick: QuinticSpline | None) -> np.ndarray:
-        """X = (kick, ankle, kick', ankle'); returns (kick'', ankle'')."""
-        task, task_d, task_dd = driven(t)
-        task[KICK], task[ANKLE], task_d[KICK], task_d[ANKLE] = x
-        if ankle_kick is None:  # foot flat: the metatarsal is locked, the ankle is free
-            free, interval = ANKLE, intervals["foot_flat"]
-            task_dd[KICK] = 0.0
-        else:  # kick: the toe joint falls as if unpowered, the ankle returns to 90 deg
-            free, interval = KICK, intervals["kick"]
-            task[ANKLE], task_d[ANKLE], task_dd[ANKLE] = (float(v) for v in ankle_kick(t))
-        task_dd[free] = 0.0
-        j, jd = TASK_TO_JOINTS @ task, TASK_TO_JOINTS @ task_d
-        base = ground.wrench(j, jd, TASK_TO_JOINTS @ task_dd)
-        per_unit = ground.wrench_per_acceleration(j, TASK_TO_JOINTS[:, free])
-        cop = kick_cop if ankle_kick is not None else capture_point_cop(j, jd)
-        a_free = _acceleration_for_cop(
-            base, per_unit, float(np.clip(cop, interval.low, interval.high))
-        )
-        return (
-            np.array([a_free, task_dd[ANKLE]])
-            if ankle_kick is not None
-            else np.array([0.0, a_free])
-        )
-
-    def sole_height(t: float, x: np.ndarray, ankle_kick: QuinticSpline | None) -> float:
-        task = driven(t)[0]
-        task[KICK] = x[0]
-        task[ANKLE] = x[1] if ankle_kick is None else float(ankle_kick(t)[0])
-        j = TASK_TO_JOINTS @ task
-        return min(kick_model.frame_position(j, f"{swing}_{p}")[1] for p in ("A", "B"))
-
-    def rk4(
-        t: float, x: np.ndarray, acc: np.ndarray, h: float, ankle_kick: QuinticSpline | None
-    ) -> np.ndarray:
-        """One RK4 step of the free coordinates (kick, ankle, their rates) over h."""
-        k1 = np.concatenate((x[2:], acc))
-        x2 = x + 0.5 * h * k1
-        k2 = np.concatenate((x2[2:], free_acceleration(t + 0.5 * h, x2, ankle_kick)))
-        x3 = x + 0.5 * h * k2
-        k3 = np.concatenate((x3[2:], free_acceleration(t + 0.5 * h, x3, ankle_kick)))
-        x4 = x + h * k3
-        k4 = np.concatenate((x4[2:], free_acceleration(t + h, x4, ankle_kick)))
-        return x + h / 6.0 * (k1 + 2 * k2 + 2 * k3 + k4)
-
+    end_ankle = float(task_from_joints(touchdown_joints)[ANKLE])
+    end_kick = float(task_from_joints(touchdown_joints)[KICK])
     start_task, rate_task = task_from_joints(start_joints), task_from_joints(start_rates)
-    x = np.array([start_task[KICK], start_task[ANKLE], rate_task[KICK], rate_task[ANKLE]])
-    samples: list[tuple[float, np.ndarray, np.ndarray]] = []
+    q = np.array([start_task[KICK], start_task[ANKLE]])
+    v = np.array([rate_task[KICK], rate_task[ANKLE]])
+    samples: list[tuple[float, np.ndarray, np.ndarray, np.ndarray]] = []
     ankle_kick: QuinticSpline | None = None
-    t, t_limit = 0.0, duration + 1.0
-    touchdown = None
+    t, t_limit = 0.0, duration + LATE_TOUCHDOWN_S
     while t < t_limit:
         if ankle_kick is None and t >= t_kick - 1e-12:
-            # the heel rises; the ankle returns to 90 deg within ankle_return_time
-            a_now = free_acceleration(t, x, None)[1]
-            t_back = t + pattern.ankle_return_time
-            ankle_kick = QuinticSpline(
-                [
-                    Knot(t, x[1], x[3], a_now),
-                    Knot(t_back, end_task[ANKLE]),
-                    Knot(t_limit, end_task[ANKLE]),
-                ]
-            )
-            if free_acceleration(t, x, ankle_kick)[0] < 0.0:
+            ankle_kick = _ankle_in_kick(dynamics, t, q, v, end_ankle, t_limit)
+            if dynamics.acceleration(t, q, v, ankle_kick)[KICK] < 0.0:
                 raise Biped9Error(
                     f"the kick cannot start at t={t_start + t:.3f} s: with the CoP on the toe the "
                     "heel would be pushed down (the c.o.g. is not ahead of M); raise com_lead"
                 )
-        acc = free_acceleration(t, x, ankle_kick)
-        samples.append((t, x.copy(), acc))
-        x_next = rk4(t, x, acc, dt, ankle_kick)
+        phase_ankle = ankle_kick
+
+        def acceleration(
+            s: float, q_: np.ndarray, v_: np.ndarray, ak: QuinticSpline | None = phase_ankle
+        ) -> np.ndarray:
+            return dynamics.acceleration(s, q_, v_, ak)
+
+        samples.append((t, q.copy(), v.copy(), acceleration(t, q, v)))
+        q_next, v_next = rk4_step(acceleration, t, q, v, dt)
         if (
             ankle_kick is not None
-            and x_next[0] > 0.5 * end_task[KICK]
-            and sole_height(t + dt, x_next, ankle_kick) <= 0.0
+            and q_next[KICK] > 0.5 * end_kick
+            and dynamics.swing_height(t + dt, q_next, ankle_kick) <= 0.0
         ):
             # locate the touchdown inside the step, so the step's end (and the next step's
             # start) does not jump with the sampling grid
-            low, high = 0.0, dt
-            for _ in range(40):
-                mid = 0.5 * (low + high)
-                if sole_height(t + mid, rk4(t, x, acc, mid, ankle_kick), ankle_kick) > 0.0:
-                    low = mid
-                else:
-                    high = mid
-            touchdown = t + high
-            x = rk4(t, x, acc, high, ankle_kick)
-            samples.append((touchdown, x.copy(), free_acceleration(touchdown, x, ankle_kick)))
+            def advance(s: float, t0: float = t, q0: np.ndarray = q, v0: np.ndarray = v):
+                return (t0 + s, *rk4_step(acceleration, t0, q0, v0, s))
+
+            def height(state: tuple, ak: QuinticSpline = ankle_kick) -> float:
+                return dynamics.swing_height(state[0], state[1], ak)
+
+            _, (t, q, v) = locate_event(advance, height, dt)
+            samples.append((t, q.copy(), v.copy(), acceleration(t, q, v)))
             break
-        x, t = x_next, t + dt
-    if touchdown is None:
+        q, v, t = q_next, v_next, t + dt
+    else:
         raise Biped9Error(
             f"the swing foot did not reach the ground by t={t_start + t_limit:.2f} s "
             f"(planned touchdown {t_start + duration:.2f} s)"
         )
+    curves = list(designed.curves)
     for index in (KICK, ANKLE):
         curves[index] = QuinticSpline(
-            [Knot(t, float(x[index]), float(x[2 + index]), float(a[index])) for t, x, a in samples]
+            [
+                Knot(s, float(qs[index]), float(vs[index]), float(a[index]))
+                for s, qs, vs, a in samples
+            ]
         )
-    return StepReference(support, t_start, float(touchdown), designed.kick_start, tuple(curves))
+    return StepReference(support, t_start, float(t), designed.kick_start, tuple(curves))
+
+
+def _ankle_in_kick(
+    dynamics: StepDynamics,
+    t: float,
+    q: np.ndarray,
+    v: np.ndarray,
+    end_ankle: float,
+    t_limit: float,
+) -> QuinticSpline:
+    """The heel rises: the ankle returns to 90 deg within the pattern's ankle_return_time."""
+    a_now = dynamics.acceleration(t, q, v, None)[ANKLE]
+    t_back = t + dynamics.pattern.ankle_return_time
+    return QuinticSpline(
+        [Knot(t, q[ANKLE], v[ANKLE], a_now), Knot(t_back, end_ankle), Knot(t_limit, end_ankle)]
+    )

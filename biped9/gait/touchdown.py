@@ -16,6 +16,7 @@ from scipy.optimize import brentq
 
 from biped9.errors import Biped9Error
 from biped9.gait.pattern import GaitPattern
+from biped9.hybrid.contacts import sole_height
 from biped9.model.robot import Robot
 from biped9.model.urdf import other_side
 
@@ -54,17 +55,16 @@ def solve_touchdown(robot: Robot, pattern: GaitPattern, support: str = "left") -
     kick = robot.model(support, "kick")
     swing = other_side(support)
 
-    def sole_height(phi: float) -> float:
-        j = touchdown_joints(phi, pattern)
-        return min(kick.frame_position(j, f"{swing}_{p}")[1] for p in ("A", "B"))
+    def sole(phi: float) -> float:
+        return sole_height(kick, touchdown_joints(phi, pattern), swing)
 
     upper = np.radians(60.0)
-    if sole_height(0.0) < 0.0 or sole_height(upper) > 0.0:
+    if sole(0.0) < 0.0 or sole(upper) > 0.0:
         raise Biped9Error(
             "no kick angle in (0, 60 deg) puts the swing foot on the ground with swing hip "
             f"{pattern.swing_hip_touchdown} rad and knee {pattern.swing_knee_touchdown} rad"
         )
-    phi = brentq(sole_height, 0.0, upper, xtol=1e-12)
+    phi = brentq(sole, 0.0, upper, xtol=1e-12)
     j = touchdown_joints(phi, pattern)
     step = kick.frame_position(j, f"{swing}_M")[0] - kick.frame_position(j, f"{support}_M")[0]
     return TouchdownPose(kick_angle=float(phi), joints=j, step_length=float(step))

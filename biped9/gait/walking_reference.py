@@ -18,11 +18,13 @@ from biped9.gait.pattern import GaitPattern
 from biped9.gait.step_reference import StepReference
 from biped9.gait.synthesis import synthesize_step
 from biped9.gait.touchdown import TouchdownPose, solve_touchdown
-from biped9.model.coordinates import air_state, swap_support
+from biped9.hybrid.contacts import ContactSet
+from biped9.hybrid.exchange import exchange, joints
+from biped9.hybrid.plant import Plant
+from biped9.model.coordinates import air_state
 from biped9.model.parameters import RobotParameters
 from biped9.model.robot import Robot
 from biped9.model.urdf import other_side
-from biped9.phases.impact import touchdown_impact
 
 
 @dataclass(frozen=True)
@@ -73,19 +75,26 @@ class WalkingReference:
 def post_impact_start(
     robot: Robot, step: StepReference, impact_mode: str
 ) -> tuple[np.ndarray, np.ndarray]:
-    """The next step's start (j, j') from a step's touchdown, through the nominal impact map."""
+    """The next step's start (j, j') from a step's touchdown, by the walk's own exchange.
+
+    At the references' touchdown the swing sole lands flat (A, M and B at once) while the
+    support's toe (M, B) rests on the ground: `hybrid.exchange.exchange`, as in the walk.
+    """
+    support, swing = step.support, other_side(step.support)
     j, jd, _ = step.evaluate(step.duration)
+    plant = Plant(robot)
     q_air, v_air = air_state(np.zeros(3), j, np.zeros(3), jd)
-    impact = touchdown_impact(robot, step.support, q_air, v_air, impact_mode)
-    q_new, v_new = swap_support(robot, step.support, q_air, impact.v_post)
-    return q_new[3:], v_new[3:]
+    toe = ContactSet.of(f"{support}_M", f"{support}_B")
+    before = plant.from_air(plant.mode_for(toe, (support,), q_air, support), q_air, v_air, support)
+    after, _ = exchange(plant, before, ContactSet.flat(swing).points, swing, impact_mode)
+    return joints(plant, after, swing)
 
 
 def build_walking_reference(
     robot: Robot,
     pattern: GaitPattern | None = None,
     first_support: str = "left",
-    impact_mode: str = "paper",
+    impact_mode: str = "flat",
     tolerance: float = 1e-3,
     max_steps: int = 8,
 ) -> WalkingReference:
@@ -152,7 +161,7 @@ def cached_walking_reference(
     params: RobotParameters,
     pattern: GaitPattern,
     first_support: str = "left",
-    impact_mode: str = "paper",
+    impact_mode: str = "flat",
 ) -> WalkingReference:
     """`build_walking_reference` for the robot of ``params``, built once per process.
 

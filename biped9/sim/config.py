@@ -8,8 +8,8 @@ from dataclasses import dataclass, field
 from biped9.control.base import CONTROLLER_NAMES, ControllerSettings
 from biped9.errors import ParameterError, UnknownNameError
 from biped9.gait.pattern import GaitPattern
+from biped9.hybrid.impact import IMPACT_MODES
 from biped9.model.parameters import RobotParameters
-from biped9.phases.impact import IMPACT_MODES
 
 CONTACT_MODES = ("report", "strict")
 KICK_TRIGGERS = ("reference", "swing-ahead")
@@ -28,8 +28,11 @@ class WalkConfig:
         pattern: the walking pattern of the references.
         dt_control: control period, zero-order hold [s] (paper: 2 ms).
         substeps: RK4 plant steps per control period.
-        impact: impact map, "paper" (toe, then heel, eqs. 4, 6) or "flat".
-        contact: "report" (record infeasible ground reactions and go on) or "strict" (stop).
+        impact: how points that land at the same instant are stopped: "flat" (together) or
+            "paper" (one after the other: toe B, heel A, then M; eqs. 4, 6). Points that land
+            at different instants are stopped one by one, in the order they land.
+        contact: "report" (record a contact the ground cannot hold and go on) or "strict"
+            (stop).
         friction: friction coefficient mu of the ground.
         kick_trigger: "reference" (the heel rises at the reference's kick time) or
             "swing-ahead" (when the swing ankle passes in front of the support ankle).
@@ -44,7 +47,7 @@ class WalkConfig:
     pattern: GaitPattern = field(default_factory=GaitPattern)
     dt_control: float = 0.002
     substeps: int = 2
-    impact: str = "paper"
+    impact: str = "flat"
     contact: str = "report"
     friction: float = 0.8
     kick_trigger: str = "reference"

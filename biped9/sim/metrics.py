@@ -8,7 +8,7 @@ from typing import Any
 import numpy as np
 
 #: Statuses of a run; only "ok" means it walked, physically.
-STATUSES = ("ok", "fell", "scuffed", "diverged", "infeasible-contact", "error")
+STATUSES = ("ok", "fell", "scuffed", "diverged", "infeasible-contact", "inconsistent", "error")
 
 
 @dataclass(frozen=True)
@@ -30,12 +30,14 @@ class StepMetrics:
         min_cop_margin_m: least signed distance of the CoP inside the support [m].
         sliding_violation_ticks: ticks where some joint's model error exceeded K - eta.
         touchdown: whether the step ended with a touchdown.
-        impact_energy_loss_j: kinetic energy the touchdown impact took [J] (nan without one).
-        old_support_lifts_off: whether the old support toe moved up after the impact.
-        residual_base_velocity: norm of the new support foot's velocity after the paper's two
-            impacts, removed when the state enters the new fixed-base model [m/s] (nan).
-        liftoff_ground_impulse_ns: impulse the ground gave the swing foot before it lifted off,
-            where the controller pressed it into the ground [N s] (0: it never did).
+        impact_energy_loss_j: kinetic energy the step's impacts took [J] (nan without one).
+        old_support_lifts_off: whether the landing impact lifted the old support foot off the
+            ground (otherwise the ground holds it until its load reaches zero).
+        landing: the points the swing foot landed on first, e.g. "right_B" (toe first),
+            "right_A" (heel first), or several joined by "+" ("" without a touchdown).
+        energy_work_j: work of the joint torques over the step [J].
+        energy_change_j: change of kinetic plus potential energy over the step [J].
+        energy_residual_j: work - change - impact losses [J]: the integrator's error.
     """
 
     index: int
@@ -54,8 +56,10 @@ class StepMetrics:
     touchdown: bool
     impact_energy_loss_j: float = float("nan")
     old_support_lifts_off: bool = True
-    residual_base_velocity: float = float("nan")
-    liftoff_ground_impulse_ns: float = 0.0
+    landing: str = ""
+    energy_work_j: float = float("nan")
+    energy_change_j: float = float("nan")
+    energy_residual_j: float = float("nan")
 
 
 @dataclass(frozen=True)
@@ -73,10 +77,15 @@ class RunMetrics:
         min_normal_force_n: least F_z of the run [N].
         max_friction_ratio: largest friction ratio of the run.
         min_cop_margin_m: least CoP margin of the run [m].
-        contact_violation: first infeasible ground reaction, "" if none.
-        infeasible_contact_ticks: ticks whose ground reaction was infeasible.
+        contact_violation: first contact the ground could not hold, "" if none.
+        infeasible_contact_ticks: ticks with such a contact.
         sliding_violation_ticks: ticks where the sliding condition's premise failed.
         control_ticks: control ticks of the run.
+        max_energy_residual_rel: largest |energy residual| / step energy over the steps.
+        max_penetration_m: deepest any contact point went below the ground [m].
+        max_relabel_jump_m: the most a change of coordinates (support exchange, a foot landing
+            flat) moved a point or changed its velocity [m, m/s].
+        extra: anything else a caller attaches (JSON-ready).
     """
 
     status: str
@@ -93,6 +102,9 @@ class RunMetrics:
     infeasible_contact_ticks: int
     sliding_violation_ticks: int
     control_ticks: int
+    max_energy_residual_rel: float = float("nan")
+    max_penetration_m: float = float("nan")
+    max_relabel_jump_m: float = float("nan")
     extra: dict[str, Any] = field(default_factory=dict)
 
     def to_dict(self) -> dict[str, Any]:
@@ -127,12 +139,16 @@ def step_metrics(
     friction_ratio: np.ndarray,
     cop_margin: np.ndarray,
     sliding_violations: np.ndarray,
-    dt: float,
+    duration: float,
     touchdown: bool,
 ) -> StepMetrics:
-    """The `StepMetrics` of one step's ticks (arrays over its N ticks; error/torque (N, 8))."""
+    """The `StepMetrics` of one step's ticks (arrays over its N ticks; error/torque (N, 8)).
+
+    ``duration`` is the step's length [s], from its start to its touchdown (or the run's end).
+    The contact figures (normal force, friction ratio, CoP margin) may cover fewer ticks (the
+    regular ones); with none they are nan.
+    """
     abs_error = np.abs(error[tracked])
-    duration = float(len(t) * dt)
     variation = np.abs(np.diff(torque, axis=0)).sum() if len(t) > 1 else 0.0
     return StepMetrics(
         index=index,
@@ -144,9 +160,9 @@ def step_metrics(
         peak_torque_nm=float(np.abs(torque).max()),
         rms_torque_nm=float(np.sqrt(np.mean(torque[tracked] ** 2))) if abs_error.size else 0.0,
         chattering_nm_per_s=float(variation / duration),
-        min_normal_force_n=float(np.min(normal_force)),
-        max_friction_ratio=float(np.max(friction_ratio)),
-        min_cop_margin_m=float(np.min(cop_margin)),
+        min_normal_force_n=float(np.min(normal_force)) if normal_force.size else float("nan"),
+        max_friction_ratio=float(np.max(friction_ratio)) if friction_ratio.size else float("nan"),
+        min_cop_margin_m=float(np.min(cop_margin)) if cop_margin.size else float("nan"),
         sliding_violation_ticks=int(np.count_nonzero(sliding_violations)),
         touchdown=touchdown,
     )

@@ -30,15 +30,25 @@ class Trajectory:
         rates: (N, 8) joint rates [rad/s].
         joints_ref: (N, 8) reference angles [rad].
         rates_ref: (N, 8) reference rates [rad/s].
-        torque: (N, 8) applied torques (0 for the locked support metatarsal in foot flat) [N m].
-        tracked: (N, 8) True where the joint is tracked (not locked) in that tick's phase.
+        torque: (N, 8) applied torques [N m] (in foot flat the support metatarsal's is the load
+            sharing's, `biped9.control.flat_foot`).
+        tracked: (N, 8) True where the joint is tracked in that tick's phase (not the support
+            metatarsal in foot flat).
         wrench: (N, 3) ground reaction (F_x, F_z, M_y about the support M) [N, N, N m].
         cop: (N,) centre of pressure, x from the support M [m].
         cop_margin: (N,) signed distance of the CoP inside the support [m].
         friction_ratio: (N,) |F_x| / F_z.
         q_world: (N, 11) the whole robot in the left-rooted air model (x, z, pitch of the
             left toe's frame, then its 8 joints), for plots and animation.
+        v_world: (N, 11) its velocity.
+        contact: (N, 6) True where a contact point is on the ground (left A, M, B, right A, M,
+            B: `biped9.hybrid.contacts.CONTACT_POINTS`).
+        contact_force: (N, 6, 2) the ground's force (F_x, F_z) on each contact point [N]; a
+            foot's x force sits on its first point on the ground.
         sliding_violations: (N,) joints whose model error exceeded K - eta (SMC only, else 0).
+        regular: (N,) True for the ticks that ran their control period; False for a tick an
+            impact cut short (the controller ticks again at every impact, so ``t`` is uneven
+            there, by microseconds at a landing).
     """
 
     t: np.ndarray
@@ -56,7 +66,11 @@ class Trajectory:
     cop_margin: np.ndarray
     friction_ratio: np.ndarray
     q_world: np.ndarray
+    v_world: np.ndarray
+    contact: np.ndarray
+    contact_force: np.ndarray
     sliding_violations: np.ndarray
+    regular: np.ndarray
 
     @property
     def error(self) -> np.ndarray:

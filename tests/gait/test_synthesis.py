@@ -11,13 +11,13 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from biped9.dynamics.ground_reaction import GroundReactionModel
 from biped9.errors import Biped9Error
 from biped9.gait.pattern import GaitPattern
 from biped9.gait.step_reference import StepReference
 from biped9.gait.synthesis import synthesize_step
 from biped9.gait.touchdown import solve_touchdown
 from biped9.gait.walking_reference import WalkingReference
+from biped9.hybrid.ground_reaction import GroundReactionModel
 from biped9.model import Robot, other_side
 
 DT_SYNTHESIS = 2e-3
@@ -45,7 +45,7 @@ def reactions(
     for k, tk in enumerate(t):
         phase = "kick" if tk >= t_kick - 1e-9 else "foot_flat"
         reaction = model.reaction(j[k], jd[k], jdd[k], phase)
-        shrunk = pattern.cop_margin * model.polygons[phase].length
+        shrunk = pattern.cop_margin * model.intervals[phase].length
         rows.append(
             (reaction.force[1], reaction.friction_ratio, reaction.cop_margin - shrunk, reaction.cop)
         )

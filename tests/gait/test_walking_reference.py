@@ -50,8 +50,8 @@ def test_next_step_starts_from_the_relabelled_touchdown(
     robot: Robot, walking: WalkingReference
 ) -> None:
     """Start pose of step k+1 = touchdown pose of step k in the reversed chain, j' = -j[::-1];
-    its start rates = the nominal post-impact rates (eqs. 4, 6), relabelled the same way, for
-    every pair of synthesized steps."""
+    its start rates = the nominal post-impact rates (the walk's own exchange), relabelled the
+    same way, for every pair of synthesized steps."""
     assert len(walking.steps) >= 3
     for k in range(len(walking.steps) - 1):
         _check_next_step_start(robot, walking, k)
@@ -62,7 +62,7 @@ def _check_next_step_start(robot: Robot, walking: WalkingReference, k: int) -> N
     j_end = step.evaluate(step.t_start + step.duration)[0]
     j_next, jd_next = walking.start_state(k + 1)
     np.testing.assert_allclose(j_next, -j_end[::-1], atol=1e-14)
-    j_post, jd_post = post_impact_start(robot, step, "paper")
+    j_post, jd_post = post_impact_start(robot, step, "flat")
     np.testing.assert_allclose(j_post, -j_end[::-1], atol=1e-14)
     np.testing.assert_allclose(jd_next, jd_post, atol=1e-13)
     assert following.support == other_side(step.support)
@@ -78,18 +78,24 @@ def test_reused_steady_step_is_continuous_to_the_convergence_residual(
     step = walking.step(n - 1)
     j_end = step.evaluate(step.t_start + step.duration)[0]
     j_next, jd_next = walking.start_state(n)
-    _, jd_post = post_impact_start(robot, step, "paper")
+    _, jd_post = post_impact_start(robot, step, "flat")
     np.testing.assert_allclose(j_next, -j_end[::-1], atol=1e-4)
     np.testing.assert_allclose(jd_next, jd_post, atol=1e-2)
 
 
-def test_impact_modes_give_the_same_next_start(robot: Robot, walking: WalkingReference) -> None:
-    """The paper's toe-then-heel impacts (and the settling) end where the flat-foot impact does."""
+def test_the_flat_landing_leaves_the_new_sole_at_rest(
+    robot: Robot, walking: WalkingReference
+) -> None:
+    """ "flat" stops the landing sole's A, M and B together: the new support starts at rest on
+    the ground (its metatarsal and ankle rates are the shin's only). "paper" stops them one
+    after the other, toe, heel, metatarsal (eqs. 4, 6): the toe bounces off again, the new
+    support's metatarsal turning at -3.3 rad/s, so the walk's references use "flat"."""
     for step in walking.steps[:3]:
-        paper = post_impact_start(robot, step, "paper")
         flat = post_impact_start(robot, step, "flat")
-        np.testing.assert_allclose(paper[0], flat[0], atol=1e-15)
-        np.testing.assert_allclose(paper[1], flat[1], atol=1e-12)
+        paper = post_impact_start(robot, step, "paper")
+        np.testing.assert_allclose(flat[0], paper[0], atol=1e-15)  # the pose does not jump
+        assert abs(flat[1][0]) < 1e-9
+        assert paper[1][0] < -2.0
 
 
 def test_steady_steps_agree(walking: WalkingReference) -> None:
@@ -113,4 +119,4 @@ def test_cached_reference_is_built_once(
     nominal: RobotParameters, walking: WalkingReference
 ) -> None:
     assert cached_walking_reference(nominal, GaitPattern()) is walking
-    assert cached_walking_reference(nominal, GaitPattern(), "left", "paper") is walking
+    assert cached_walking_reference(nominal, GaitPattern(), "left", "flat") is walking

@@ -16,7 +16,7 @@ def test_defaults() -> None:
     assert (config.steps, config.controller) == (5, "smc")
     assert config.dt_control == 0.002  # the paper's 2 ms sampling
     assert config.dt_control / config.substeps == pytest.approx(1e-3)  # plant finer than control
-    assert (config.impact, config.contact, config.kick_trigger) == ("paper", "report", "reference")
+    assert (config.impact, config.contact, config.kick_trigger) == ("flat", "report", "reference")
     assert config.friction == 0.8
     assert config.true_params is None and config.nominal_params is None
 
@@ -70,7 +70,7 @@ def test_bad_numbers_raise(field: str, value: object, match: str) -> None:
             "lqr",
             r"unknown controller 'lqr'; controllers are: smc, smc-sign, computed-torque, pd",
         ),
-        ("impact", "soft", r"unknown impact mode 'soft'; impact modes are: paper, flat"),
+        ("impact", "soft", r"unknown impact mode 'soft'; impact modes are: flat, paper"),
         ("contact", "lax", r"unknown contact mode 'lax'; contact modes are: report, strict"),
         (
             "kick_trigger",

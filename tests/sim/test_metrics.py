@@ -36,7 +36,7 @@ def synthetic_step(**overrides: object) -> StepMetrics:
         "friction_ratio": np.array([0.1, 0.3, 0.2, 0.25]),
         "cop_margin": np.array([0.02, -0.01, 0.03, 0.0]),
         "sliding_violations": np.array([0, 2, 0, 1]),
-        "dt": DT,
+        "duration": 4 * DT,
         "touchdown": True,
     }
     arguments.update(overrides)
@@ -60,7 +60,8 @@ def test_step_metrics_of_synthetic_ticks() -> None:
     assert m.min_cop_margin_m == -0.01
     assert m.sliding_violation_ticks == 2
     # the impact's figures are filled in later by the simulator
-    assert math.isnan(m.impact_energy_loss_j) and math.isnan(m.residual_base_velocity)
+    assert math.isnan(m.impact_energy_loss_j) and math.isnan(m.energy_residual_j)
+    assert m.landing == ""
     assert m.old_support_lifts_off
 
 
@@ -74,6 +75,7 @@ def test_a_single_tick_has_no_chattering() -> None:
         friction_ratio=np.array([0.1]),
         cop_margin=np.array([0.01]),
         sliding_violations=np.array([0]),
+        duration=DT,
     )
     assert m.chattering_nm_per_s == 0.0
     assert m.duration == DT
@@ -123,3 +125,12 @@ def test_to_dict_is_json_with_nan_as_none() -> None:
     assert steps[0]["mean_abs_error_rad"] == pytest.approx((0.8 - 0.03) / 30)
     assert steps[0]["max_abs_error_rad"] == pytest.approx(0.04)
     assert steps[0]["touchdown"] is True
+
+
+def test_contact_figures_of_no_regular_tick_are_nan() -> None:
+    """A step cut short before any regular tick (an impact at once) has no contact figures."""
+    m = synthetic_step(
+        normal_force=np.array([]), friction_ratio=np.array([]), cop_margin=np.array([])
+    )
+    assert math.isnan(m.min_normal_force_n) and math.isnan(m.max_friction_ratio)
+    assert math.isnan(m.min_cop_margin_m)

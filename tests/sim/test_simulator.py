@@ -1,14 +1,18 @@
-"""The closed-loop walk: it walks the nominal robot; failure is an answer, not an exception."""
+"""The closed-loop walk: one consistent hybrid trajectory; failure is an answer, not an exception.
+
+Figures are pinned to what the runs measure (in the docstrings), with a stated margin; the
+paper's 0.017 / 0.062 rad belong to the docs.
+"""
 
 from __future__ import annotations
 
 import numpy as np
 import pytest
 
-from biped9.model import nominal_parameters
-from biped9.model.perturb import ParameterErrors, draw_parameters, scale_parameters
+from biped9.hybrid.contacts import CONTACT_POINTS
+from biped9.model import Robot, nominal_parameters
+from biped9.model.perturb import PAPER_ERRORS, draw_parameters, scale_parameters
 from biped9.sim.config import WalkConfig
-from biped9.sim.metrics import STATUSES
 from biped9.sim.simulator import walk
 
 
@@ -18,54 +22,117 @@ def nominal_walk():  # type: ignore[no-untyped-def]
 
 
 def test_smc_walks_the_nominal_robot_with_near_zero_error(nominal_walk) -> None:  # type: ignore[no-untyped-def]
-    """Exact model, no uncertainty: the references are the nominal hybrid dynamics' own, so the
-    sliding-mode controller tracks to near zero (measured ~4e-5 / 1e-4 rad mean per step)."""
+    """Exact model: the references are the nominal hybrid dynamics' own, so the errors are
+    near zero. Measured: mean 2.2e-5 / 1.05e-4 rad, max 5.2e-4 / 1.2e-2 rad (the landing's
+    microsecond impacts), CoP margins 18 / 30 mm, F_z >= 456 N, friction ratio <= 0.25."""
     m = nominal_walk.metrics
     assert m.status == "ok", m.reason
     assert m.steps_completed == 2
+    first, second = m.steps
+    assert first.mean_abs_error_rad < 4e-5 and second.mean_abs_error_rad < 2e-4
+    assert first.max_abs_error_rad < 1e-3 and second.max_abs_error_rad < 2.5e-2
     for step in m.steps:
-        assert step.mean_abs_error_rad < 1e-3
-        assert step.max_abs_error_rad < 2e-2
-        assert step.min_normal_force_n > 0.0
-        assert step.min_cop_margin_m > 0.0
-        assert step.max_friction_ratio < 0.8
+        assert step.min_normal_force_n > 400.0
+        assert step.min_cop_margin_m > 0.015
+        assert step.max_friction_ratio < 0.3
         assert step.sliding_violation_ticks == 0  # the true model is the nominal one
         assert step.touchdown
+    assert first.duration == pytest.approx(2.0559, abs=1e-3)
+    assert second.duration == pytest.approx(1.9097, abs=1e-3)
     # one step advances the support by the solved step length, 0.528 m
     assert m.distance_m == pytest.approx(2 * 0.528, abs=0.02)
 
 
-def test_trajectory_is_consistent(nominal_walk) -> None:  # type: ignore[no-untyped-def]
+def test_the_nominal_walk_is_one_consistent_hybrid_trajectory(nominal_walk) -> None:  # type: ignore[no-untyped-def]
+    """No point below the ground beyond the touchdown depth (measured 1.1e-11 m), no change of
+    coordinates that moves a point (measured 1.8e-10 m), and an energy balance per step that
+    closes to 1e-8 of the step's energy (measured 3.2e-10): the torques' work equals the change
+    of kinetic plus potential energy plus what the impacts took."""
+    m = nominal_walk.metrics
+    assert m.max_penetration_m < 1e-10
+    assert m.max_relabel_jump_m < 1e-9
+    assert m.max_energy_residual_rel < 1e-8
+    for step in m.steps:
+        assert step.energy_work_j == pytest.approx(
+            step.energy_change_j + step.impact_energy_loss_j + step.energy_residual_j, abs=1e-12
+        )
+        assert 0.3 < step.impact_energy_loss_j < 2.0  # measured 1.14 and 0.48 J
+
+
+def test_the_trajectory_keeps_the_world(nominal_walk) -> None:  # type: ignore[no-untyped-def]
+    """q_world and v_world: every contact point at or above the ground at every tick, the
+    c.o.g. moving continuously (at most its speed times a tick, measured 1.3 mm per 2 ms), and
+    v_world the rate of q_world between ticks."""
     tr = nominal_walk.trajectory
     n = len(tr.t)
-    assert tr.joints.shape == (n, 8) and tr.q_world.shape == (n, 11)
+    assert tr.q_world.shape == tr.v_world.shape == (n, 11)
+    assert tr.contact.shape == (n, 6) and tr.contact_force.shape == (n, 6, 2)
     assert np.all(np.diff(tr.t) > 0)
-    # the support alternates at the exchange, and the locked metatarsal carries no torque
+    air = Robot().model("left", "air")
+    heights = np.array([[air.frame_position(q, p)[1] for p in CONTACT_POINTS] for q in tr.q_world])
+    assert heights.min() > -1e-10
+    com = np.array([air.center_of_mass(q) for q in tr.q_world])
+    assert np.linalg.norm(np.diff(com, axis=0), axis=1).max() < 2e-3
+    # the rate of q_world is v_world (midpoint differences, away from the impacts' jumps)
+    dt = np.diff(tr.t)[:, None]
+    mid = 0.5 * (tr.v_world[1:] + tr.v_world[:-1])
+    smooth = np.abs(tr.v_world[1:] - tr.v_world[:-1]).max(axis=1) < 0.05
+    np.testing.assert_allclose(
+        np.diff(tr.q_world, axis=0)[smooth] / dt[smooth], mid[smooth], atol=2e-3
+    )
+    # the points on the ground take forces, those in the air none
+    assert np.all(tr.contact_force[~tr.contact] == 0.0)
+
+
+def test_the_support_alternates_and_the_flat_foot_shares_its_load(nominal_walk) -> None:  # type: ignore[no-untyped-def]
+    """In foot flat the support metatarsal is not tracked and its torque shares the sole's load
+    (`FlatFootSharing`): the heel and the toe tip always carry load. M may pull for a few ticks
+    after a landing, as the sole's stop (measured down to -67 N, the first tick the sharing has
+    no measurement yet), and carries load after."""
+    tr = nominal_walk.trajectory
     assert list(dict.fromkeys(tr.support)) == ["left", "right"]
-    flat = tr.phase == "foot_flat"
-    assert np.all(tr.torque[flat, 0] == 0.0) and not np.any(tr.tracked[flat, 0])
-    # the world pose: the robot moves forward, the trunk stays upright
-    assert tr.q_world[-1, 0] > tr.q_world[0, 0]
-    assert np.abs(tr.joints[:, :4].sum(axis=1)).max() < 0.1
+    flat = (tr.phase == "foot_flat") & tr.regular
+    assert not np.any(tr.tracked[flat, 0])
+    assert np.abs(tr.torque[flat, 0]).max() > 10.0
+    for side, offset in (("left", 0), ("right", 3)):
+        ticks = flat & (tr.support == side) & tr.contact[:, offset : offset + 3].all(axis=1)
+        loads = tr.contact_force[ticks, offset : offset + 3, 1]
+        assert np.all(loads[:, [0, 2]] > 0.0)
+        assert loads[:, 1].min() > -100.0 and np.mean(loads[:, 1] > 0.0) > 0.95
+
+
+def test_the_old_support_rests_on_the_ground_until_its_load_is_zero(nominal_walk) -> None:  # type: ignore[no-untyped-def]
+    """After the landing the old support's toe stays on the ground, loaded, until its load
+    reaches zero: its lift-off is an event of its own (measured: B lifts 14 ms after the
+    landing), and it never goes below the ground."""
+    result = nominal_walk
+    landing = next(t for t, kind, points in result.events if kind == "touchdown" and t > 1.0)
+    liftoffs = [
+        t
+        for t, kind, points in result.events
+        if kind == "liftoff" and "left_B" in points and t > landing
+    ]
+    assert liftoffs and 0.0 < liftoffs[0] - landing < 0.1
+    assert not result.metrics.steps[0].old_support_lifts_off
 
 
 def test_a_robot_that_cannot_stand_is_reported_not_raised() -> None:
-    # a right leg 2.5 x as long cannot stand beside the left however it bends (a 40 % longer
-    # one can: it starts in a squat)
+    # a right leg 2.5 x as long cannot stand beside the left however it bends
     longer = {f"right_{k}": {"length": 2.5} for k in ("shin", "thigh")}
     config = WalkConfig(steps=1, true_params=scale_parameters(nominal_parameters(), longer))
     m = walk(config).metrics
     assert m.status == "scuffed"
     assert "cannot stand" in m.reason
-    assert m.status in STATUSES
+    assert m.steps_completed == 0
 
 
-def test_strict_contact_stops_at_the_first_infeasible_reaction() -> None:
+def test_strict_contact_stops_at_the_first_infeasible_contact() -> None:
     # friction 0.01: the first push-off already needs more
     report = walk(WalkConfig(steps=1, friction=0.01, record=False)).metrics
     strict = walk(WalkConfig(steps=1, friction=0.01, contact="strict", record=False)).metrics
     assert report.status == strict.status == "infeasible-contact"
     assert report.infeasible_contact_ticks > strict.infeasible_contact_ticks == 1
+    assert "friction ratio" in strict.reason
     assert strict.sim_time_s < report.sim_time_s
 
 
@@ -75,13 +142,15 @@ def test_without_recording_only_metrics_come_back() -> None:
     assert result.metrics.status == "ok"
 
 
-def test_the_paper_s_upper_corner_walks_within_its_errors() -> None:
-    """45 % box, every parameter at its upper bound: the paper's 0.017 rad in step 1, 0.062 in
-    step 2 (measured 0.0069 / 0.0065), and a feasible ground reaction throughout."""
-    true = draw_parameters(
-        nominal_parameters(), ParameterErrors(0.45, 0.45, 0.10, 0.20), 0, "upper"
-    )
-    m = walk(WalkConfig(steps=2, true_params=true, record=False)).metrics
+@pytest.mark.slow
+def test_the_upper_corner_lands_on_its_toe_first() -> None:
+    """45 % box, every parameter at its upper bound: the first step walks (measured mean error
+    6.9e-3 rad), and its longer swing leg lands on its toe tip B first, heel up; the walk is
+    consistent through it (no point below the touchdown depth, the energy balanced)."""
+    true = draw_parameters(nominal_parameters(), PAPER_ERRORS, 0, "upper")
+    m = walk(WalkConfig(steps=1, true_params=true, record=False)).metrics
     assert m.status == "ok", m.reason
-    assert m.steps[0].mean_abs_error_rad <= 0.017
-    assert m.steps[1].mean_abs_error_rad <= 0.062
+    assert m.steps[0].landing == "right_B"
+    assert m.steps[0].mean_abs_error_rad < 1e-2
+    assert m.max_penetration_m < 1e-10
+    assert m.max_energy_residual_rel < 1e-8

@@ -31,7 +31,11 @@ def small_trajectory(n: int = 5) -> Trajectory:
         cop_margin=np.array([0.05, 0.04, -np.inf, 0.02, 0.01]),
         friction_ratio=np.array([0.1, 0.2, np.inf, 0.3, 0.4]),
         q_world=rng.normal(size=(n, 11)),
+        v_world=rng.normal(size=(n, 11)),
+        contact=rng.random(size=(n, 6)) < 0.5,
+        contact_force=rng.normal(size=(n, 6, 2)),
         sliding_violations=np.array([0, 1, 0, 2, 0]),
+        regular=np.array([True, True, False, True, True]),
     )
 
 

@@ -36,7 +36,11 @@ def fake_trajectory(n: int = 3) -> Trajectory:
         cop_margin=np.zeros(n),
         friction_ratio=np.zeros(n),
         q_world=np.zeros((n, 11)),
+        v_world=np.zeros((n, 11)),
+        contact=np.zeros((n, 6), dtype=bool),
+        contact_force=np.zeros((n, 6, 2)),
         sliding_violations=np.zeros(n, dtype=int),
+        regular=np.ones(n, dtype=bool),
     )
 
 

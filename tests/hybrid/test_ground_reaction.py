@@ -8,7 +8,7 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from biped9.dynamics.ground_reaction import GroundReactionModel, support_polygon
+from biped9.hybrid.ground_reaction import GroundReactionModel, support_interval
 from biped9.model import SIDES, PhaseModel, Robot
 
 G = 9.81
@@ -94,17 +94,17 @@ def test_moment_is_the_rate_of_angular_momentum_about_M(
     assert M_y == pytest.approx(dL - robot.total_mass * G * c[0], rel=1e-6, abs=1e-4)
 
 
-def test_support_polygons(robot: Robot) -> None:
+def test_support_intervals(robot: Robot) -> None:
     for side in SIDES:
         foot = robot.foot(side)
-        flat = support_polygon(robot, side, "foot_flat")
-        kick = support_polygon(robot, side, "kick")
+        flat = support_interval(robot, side, "foot_flat")
+        kick = support_interval(robot, side, "kick")
         assert (flat.low, flat.high) == (float(foot.A[0]), float(foot.B[0]))
         assert (kick.low, kick.high) == (0.0, float(foot.B[0]))
         assert flat.length == pytest.approx(0.2063, abs=1e-4)  # the whole sole, A to B
         assert kick.length == pytest.approx(0.1077, abs=1e-12)  # the toe segment, M to B
         model = GroundReactionModel(robot, side)
-        assert model.polygons == {"foot_flat": flat, "kick": kick}
+        assert model.intervals == {"foot_flat": flat, "kick": kick}
 
 
 def test_cop_outside_the_foot_is_infeasible(ground: tuple[str, GroundReactionModel]) -> None:
@@ -153,3 +153,11 @@ def test_kick_cop_is_measured_from_M(ground: tuple[str, GroundReactionModel]) ->
     reaction = model.reaction(TOUCHDOWN, zero, zero, "kick")
     assert reaction.cop == pytest.approx(0.30, abs=0.01)
     assert reaction.cop_margin == pytest.approx(0.1077 - reaction.cop, abs=1e-12)
+
+
+def test_a_shrunk_interval_loses_the_fraction_at_each_end(robot: Robot) -> None:
+    flat = support_interval(robot, "left", "foot_flat")
+    shrunk = flat.shrunk(0.15)
+    assert shrunk.low == pytest.approx(flat.low + 0.15 * flat.length)
+    assert shrunk.high == pytest.approx(flat.high - 0.15 * flat.length)
+    assert shrunk.length == pytest.approx(0.7 * flat.length)

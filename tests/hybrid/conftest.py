@@ -1,4 +1,4 @@
-"""Fixtures of the impact tests: the nominal robot's state just before each touchdown."""
+"""Fixtures of the hybrid system's tests: the references' touchdowns, robots drawn in the box."""
 
 from __future__ import annotations
 
@@ -13,7 +13,7 @@ from biped9.model import RobotParameters, air_state
 @pytest.fixture(scope="session")
 def touchdowns(nominal: RobotParameters) -> list[tuple[str, np.ndarray, np.ndarray]]:
     """(old support, q_air, v_air) at the touchdown of the first three reference steps."""
-    walking = cached_walking_reference(nominal, GaitPattern())
+    walking = cached_walking_reference(nominal, GaitPattern(), "left", "flat")
     out = []
     for index in range(3):
         step = walking.step(index)

@@ -1,4 +1,7 @@
-"""The ground reaction that a fixed-base phase needs at the support foot, and its feasibility.
+"""The ground reaction a fixed-base motion needs at the support foot, and whether it is feasible.
+
+This is what the references are held to (`biped9.gait.synthesis`): the walk itself takes the
+ground's forces from its contacts (`biped9.hybrid.plant`).
 
 The paper's fixed-base phases assume the ground holds any wrench. The wrench a motion needs is
 the air model's inverse dynamics at the root with the root held: the first three generalized
@@ -18,8 +21,8 @@ from biped9.model.robot import Robot
 
 
 @dataclass(frozen=True)
-class SupportPolygon:
-    """The interval under the support foot where the CoP may be, x from M [m]."""
+class SupportInterval:
+    """Where the centre of pressure may be under the support foot: x from its M [m]."""
 
     low: float
     high: float
@@ -29,12 +32,17 @@ class SupportPolygon:
         """Length of the interval [m]."""
         return self.high - self.low
 
+    def shrunk(self, fraction: float) -> SupportInterval:
+        """The interval with ``fraction`` of its length taken off at each end."""
+        cut = fraction * self.length
+        return SupportInterval(self.low + cut, self.high - cut)
 
-def support_polygon(robot: Robot, support: str, phase: str) -> SupportPolygon:
+
+def support_interval(robot: Robot, support: str, phase: str) -> SupportInterval:
     """[A, B] with the foot flat, [M, B] in the kick, relative to the support M."""
     foot = robot.foot(support)
     low = float(foot.A[0]) if phase == "foot_flat" else 0.0
-    return SupportPolygon(low, float(foot.B[0]))
+    return SupportInterval(low, float(foot.B[0]))
 
 
 @dataclass(frozen=True)
@@ -46,7 +54,7 @@ class GroundReaction:
         moment: M_y about M [N m].
         cop: centre of pressure, x from M [m] (nan if F_z <= 0).
         friction_ratio: |F_x| / F_z (inf if F_z <= 0).
-        cop_margin: signed distance of the CoP inside the support polygon [m] (< 0: outside).
+        cop_margin: signed distance of the CoP inside the support interval [m] (< 0: outside).
     """
 
     force: np.ndarray
@@ -72,8 +80,8 @@ class GroundReactionModel:
         air = robot.model(support, "air")
         self._model, self._data = air.model, air.data
         self._q, self._v, self._a = np.zeros(11), np.zeros(11), np.zeros(11)
-        self.polygons = {
-            phase: support_polygon(robot, support, phase) for phase in ("foot_flat", "kick")
+        self.intervals = {
+            phase: support_interval(robot, support, phase) for phase in ("foot_flat", "kick")
         }
 
     def wrench(self, j: np.ndarray, jd: np.ndarray, jdd: np.ndarray) -> np.ndarray:
@@ -115,13 +123,13 @@ class GroundReactionModel:
                 and the support polygon runs from there to the toe tip.
         """
         Fx, Fz, My = self.wrench(j, jd, jdd)
-        polygon = self.polygons[phase]
-        if rear_contact_x is not None and rear_contact_x < polygon.low:
-            polygon = SupportPolygon(rear_contact_x, polygon.high)
+        interval = self.intervals[phase]
+        if rear_contact_x is not None and rear_contact_x < interval.low:
+            interval = SupportInterval(rear_contact_x, interval.high)
         if Fz > 0.0:
             cop = -My / Fz
             ratio = abs(Fx) / Fz
-            margin = min(cop - polygon.low, polygon.high - cop)
+            margin = min(cop - interval.low, interval.high - cop)
         else:
             cop, ratio, margin = float("nan"), float("inf"), float("-inf")
         return GroundReaction(

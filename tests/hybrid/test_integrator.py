@@ -1,13 +1,15 @@
-"""The plant's RK4: energy kept with zero torque, fourth-order convergence with the step."""
+"""The one RK4 and the one event locator: energy, order, held torque, located events."""
 
 from __future__ import annotations
 
 import numpy as np
+import pinocchio as pin
 import pytest
 
+from biped9.errors import Biped9Error
+from biped9.hybrid.integrator import EVENT_TIME_TOL_S, locate_event, rk4_step
 from biped9.model import PhaseModel, Robot
 from biped9.sim.config import WalkConfig
-from biped9.sim.integrator import rk4_step
 
 #: The simulator's plant step: the control period over the RK4 substeps (1 ms).
 H_SIM = WalkConfig().dt_control / WalkConfig().substeps
@@ -25,12 +27,17 @@ def integrate(
     model: PhaseModel, q: np.ndarray, v: np.ndarray, h: float, duration: float
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """(q, v) after ``duration`` with zero torque, and the total energy at every step."""
-    tau = np.zeros(model.nv)
+    acceleration = unpowered(model)
     energy = [sum(model.energy(q, v))]
-    for _ in range(round(duration / h)):
-        q, v = rk4_step(model, q, v, tau, h)
+    for k in range(round(duration / h)):
+        q, v = rk4_step(acceleration, k * h, q, v, h)
         energy.append(sum(model.energy(q, v)))
     return q, v, np.array(energy)
+
+
+def unpowered(model: PhaseModel, tau: np.ndarray | None = None):  # type: ignore[no-untyped-def]
+    held = np.zeros(model.nv) if tau is None else tau
+    return lambda _t, q, v: pin.aba(model.model, model.data, q, v, held)
 
 
 def test_simulator_step() -> None:
@@ -79,7 +86,41 @@ def test_fourth_order_convergence(kick: PhaseModel) -> None:
 def test_torque_is_held_over_the_step(kick: PhaseModel) -> None:
     """With the gravity torque held, the robot stays where it is (the torque enters every stage)."""
     q = TOUCHDOWN.copy()
-    tau = kick.gravity(q)
-    q_next, v_next = rk4_step(kick, q, np.zeros(8), tau, H_SIM)
+    q_next, v_next = rk4_step(unpowered(kick, kick.gravity(q)), 0.0, q, np.zeros(8), H_SIM)
     np.testing.assert_allclose(q_next, q, atol=1e-14)
     np.testing.assert_allclose(v_next, 0.0, atol=1e-12)
+
+
+def test_time_reaches_the_acceleration() -> None:
+    """q'' = t: one step from rest gives q = h^3 / 6, v = h^2 / 2 exactly (RK4 is exact here)."""
+    q, v = rk4_step(lambda t, q, v: np.array([t]), 0.0, np.zeros(1), np.zeros(1), 0.1)
+    np.testing.assert_allclose((q[0], v[0]), (0.1**3 / 6, 0.1**2 / 2), rtol=1e-12)
+
+
+def falling(z0: float):  # type: ignore[no-untyped-def]
+    """A point falling from z0 at rest under g: advance(s) -> (z, z') after s seconds."""
+
+    def advance(s: float) -> tuple[np.ndarray, np.ndarray]:
+        return rk4_step(lambda t, q, v: np.array([-9.81]), 0.0, np.array([z0]), np.zeros(1), s)
+
+    return advance
+
+
+def test_locates_a_touchdown_inside_the_step() -> None:
+    """A point 1 mm up reaches the ground at sqrt(2 z0 / g) = 14.28 ms, located to 1e-12 s, on
+    the far side of the ground (never before it happened)."""
+    z0 = 1e-3
+    exact = np.sqrt(2 * z0 / 9.81)
+    s, (z, _) = locate_event(falling(z0), lambda state: float(state[0][0]), 0.02)
+    assert abs(s - exact) < 2 * EVENT_TIME_TOL_S
+    assert -1e-9 < z[0] <= 0.0
+
+
+def test_a_guard_already_down_is_an_event_at_once() -> None:
+    s, _ = locate_event(falling(0.0), lambda state: float(state[0][0]) - 1e-12, 0.01)
+    assert s == 0.0
+
+
+def test_a_guard_that_did_not_cross_is_refused() -> None:
+    with pytest.raises(Biped9Error, match="did not cross zero"):
+        locate_event(falling(1.0), lambda state: float(state[0][0]), 0.01)

@@ -1,0 +1,247 @@
+"""Contact events: a point reaches the ground (touchdown) or its load reaches zero (lift-off).
+
+`advance` integrates the plant over one step with the torques held and watches two kinds of
+guard: the height of every point in the air, and the normal force of every point on the
+ground. When one crosses zero inside the step, the event is located (`integrator.locate_event`,
+to `EVENT_TIME_TOL_S`) and the plant stops there; `touch_down` and `lift_off` then give the
+state after it, in the mode of the new contacts.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, replace
+
+import numpy as np
+
+from biped9.hybrid.contacts import CONTACT_POINTS, ContactSet, held_both_ways
+from biped9.hybrid.impact import ImpactResult, touchdown_impact
+from biped9.hybrid.integrator import locate_event, rk4_step
+from biped9.hybrid.plant import Plant, PlantState
+
+#: A point in the air touches down when it is this deep [m]: a point that just left the ground
+#: with (numerically) no acceleration does not flicker back at once.
+TOUCHDOWN_DEPTH_M = 1e-11
+#: A point in the air this close to the ground and this slow rests on it [m/s] (an impact or a
+#: lift-off left it there): a new torque may press it (`settle`).
+RESTING_SPEED = 1e-9
+#: Points this close to the ground when another lands count as landing with it [m].
+SIMULTANEOUS_M = 3 * TOUCHDOWN_DEPTH_M
+
+
+@dataclass(frozen=True)
+class Event:
+    """A contact event.
+
+    Attributes:
+        kind: "touchdown" or "liftoff".
+        points: the points it concerns (several touch down together at a flat landing).
+        after: time from the start of the step at which it happened [s].
+    """
+
+    kind: str
+    points: tuple[str, ...]
+    after: float
+
+
+@dataclass(frozen=True)
+class Guards:
+    """Guard values at one state: heights of the points in the air, loads of those on the ground.
+
+    Attributes:
+        heights: {point: height above the ground [m]} for the points in the air; the guard is
+            the height plus `TOUCHDOWN_DEPTH_M`.
+        rates: {point: vertical velocity [m/s]} for the points in the air.
+        loads: {point: normal force [N]} for the points on the ground.
+        forces: {point: (F_x, F_z) [N]} for the points on the ground.
+        a: the tree's accelerations at the state.
+    """
+
+    heights: dict[str, float]
+    rates: dict[str, float]
+    loads: dict[str, float]
+    forces: dict[str, np.ndarray]
+    a: np.ndarray
+
+    def values(self) -> dict[str, float]:
+        """Each point's guard: a height plus the touchdown depth, or a load; > 0 until its event."""
+        return {**{p: z + TOUCHDOWN_DEPTH_M for p, z in self.heights.items()}, **self.loads}
+
+
+def guards(plant: Plant, state: PlantState, tau: np.ndarray, side_of_tau: str) -> Guards:
+    """The guards of ``state`` under the held torques ``tau`` (8, ``side_of_tau``'s chain)."""
+    mode = state.mode
+    model = plant.tree(mode)
+    tau_tree = plant.tree_torque(mode, tau, side_of_tau)
+    a = plant.acceleration(mode, state.q, state.v, tau_tree)
+    in_air = [p for p in CONTACT_POINTS if p not in mode.contacts]
+    heights = {p: float(model.frame_position(state.q, p)[1]) for p in in_air}
+    rates = {p: float(model.frame_velocity(state.q, state.v, p)[1]) for p in in_air}
+    forces = plant.contact_forces(state, a, tau, side_of_tau)
+    # a metatarsal held both ways by its sole's stop has no lift-off of its own
+    points = tuple(forces)
+    loads = {p: float(f[1]) for p, f in forces.items() if not held_both_ways(p, points)}
+    return Guards(heights, rates, loads, forces, a)
+
+
+def _dips_below(z0: float, w0: float, z1: float, w1: float, h: float) -> float | None:
+    """Where the cubic through (z0, w0) at 0 and (z1, w1) at h is lowest, if it is below zero.
+
+    Both ends above the ground do not prove a point stayed there: a light foot that rocks can
+    touch and come back within a step. The cubic Hermite interpolant of its height and vertical
+    velocity says whether (and about when) it may have.
+    """
+    if w0 >= 0.0 and w1 <= 0.0:
+        return None  # rising then falling, or monotone: the ends are the lowest points
+    # z(s) = z0 + w0 s + c2 s^2 + c3 s^3 on [0, h]; its minimum is where z'(s) = 0
+    c2 = (3 * (z1 - z0) - (2 * w0 + w1) * h) / h**2
+    c3 = (2 * (z0 - z1) + (w0 + w1) * h) / h**3
+    a, b, c = 3 * c3, 2 * c2, w0
+    if abs(a) < 1e-300:
+        candidates = [-c / b] if b != 0.0 else []
+    else:
+        disc = b * b - 4 * a * c
+        if disc < 0.0:
+            return None
+        root = np.sqrt(disc)
+        candidates = [(-b - root) / (2 * a), (-b + root) / (2 * a)]
+    inside = [float(x) for x in candidates if 0.0 < x < h and 2 * a * x + b > 0.0]  # minima
+    if not inside:
+        return None
+    s = inside[0]
+    if z0 + w0 * s + c2 * s**2 + c3 * s**3 > -TOUCHDOWN_DEPTH_M:
+        return None
+    return s
+
+
+def advance(
+    plant: Plant,
+    state: PlantState,
+    tau: np.ndarray,
+    side_of_tau: str,
+    h: float,
+    start: Guards | None = None,
+) -> tuple[PlantState, Event | None, float, Guards]:
+    """Integrate the plant for up to ``h`` [s] with ``tau`` held, stopping at the first event.
+
+    Args:
+        plant: the plant.
+        state: the state at the start.
+        tau: (8,) joint torques of the ``side_of_tau`` chain [N m].
+        side_of_tau: the chain ``tau`` is ordered in.
+        h: the step [s].
+        start: the guards at ``state`` under ``tau``, if the caller has them.
+
+    Returns:
+        (state, event or None, time integrated [s], guards there): the state at the end of the
+        step, or at the event (located to `EVENT_TIME_TOL_S`) before it is applied.
+    """
+    mode = state.mode
+    tau_tree = plant.tree_torque(mode, tau, side_of_tau)
+
+    def acceleration(_t: float, q: np.ndarray, v: np.ndarray) -> np.ndarray:
+        return plant.acceleration(mode, q, v, tau_tree)
+
+    def step(s: float) -> PlantState:
+        q, v = rk4_step(acceleration, 0.0, state.q, state.v, s)
+        return plant.project(replace(state, q=q, v=v))
+
+    start_guards = start if start is not None else guards(plant, state, tau, side_of_tau)
+    before = start_guards.values()
+    end_state = step(h)
+    end_guards = guards(plant, end_state, tau, side_of_tau)
+    # a point left resting at the ground (its guard ~0) is watched one more depth down
+    shift = {p: TOUCHDOWN_DEPTH_M for p, z in start_guards.heights.items() if z <= 0.0}
+    before = {p: value + shift.get(p, 0.0) for p, value in before.items()}
+    at_end = {p: value + shift.get(p, 0.0) for p, value in end_guards.values().items()}
+    # (point, where its guard is known to be <= 0): crossed by the end, or dipped inside
+    brackets = [(p, h) for p, value in at_end.items() if value <= 0.0 and before[p] > 0.0]
+    for p, z1 in end_guards.heights.items():
+        if before[p] > 0.0 and at_end[p] > 0.0:
+            dip = _dips_below(
+                start_guards.heights[p], start_guards.rates[p], z1, end_guards.rates[p], h
+            )
+            if dip is not None:
+                brackets.append((p, dip))
+    first: tuple[float, str, PlantState] | None = None
+    for point, upper in brackets:
+
+        def guard(s: PlantState, point: str = point) -> float:
+            return guards(plant, s, tau, side_of_tau).values()[point] + shift.get(point, 0.0)
+
+        if upper < h and guard(step(upper)) > 0.0:
+            continue  # the cubic dipped, the trajectory did not
+        after, at = locate_event(step, guard, upper)
+        if first is None or after < first[0]:
+            first = (after, point, at)
+    if first is None:
+        return end_state, None, h, end_guards
+    after, point, at = first
+    at_guards = guards(plant, at, tau, side_of_tau)
+    if point in mode.contacts:
+        return at, Event("liftoff", (point,), after), after, at_guards
+    together = tuple(p for p, z in at_guards.heights.items() if z <= SIMULTANEOUS_M)
+    return at, Event("touchdown", together or (point,), after), after, at_guards
+
+
+def touch_down(
+    plant: Plant,
+    state: PlantState,
+    points: tuple[str, ...],
+    impact_mode: str,
+    sticking: tuple[str, ...] | None = None,
+) -> tuple[PlantState, ImpactResult]:
+    """The state after ``points`` land (`impact.touchdown_impact`).
+
+    The state is in the mode of the points at rest on the ground afterwards.
+
+    Args:
+        plant: the plant.
+        state: the state at the touchdown.
+        points: the points that reach the ground.
+        impact_mode: "paper" or "flat" (simultaneous touchdowns).
+        sticking: the feet whose contacts stick from the impact on (default: the mode's).
+
+    Which of the points the torques keep loaded is `settle`'s question: ask it with the torques
+    that act next.
+    """
+    side = state.mode.side
+    sticking = sticking if sticking is not None else state.mode.sticking
+    air = plant.robot.model(side, "air")
+    q_air, v_air = plant.to_air(state, side)
+    impact = touchdown_impact(
+        air, q_air, v_air, state.mode.contacts, ContactSet(points), sticking, impact_mode
+    )
+    mode = plant.mode_for(impact.contacts_after, sticking, q_air, side)
+    return plant.from_air(mode, q_air, impact.v_post, side), impact
+
+
+def lift_off(
+    plant: Plant, state: PlantState, point: str, tau: np.ndarray, side_of_tau: str
+) -> PlantState:
+    """The state after ``point``'s load reached zero.
+
+    It leaves the ground, and so does any other point the torques no longer press on it.
+    """
+    return settle(
+        plant, plant.with_contacts(state, state.mode.contacts.without(point)), tau, side_of_tau
+    )
+
+
+def settle(plant: Plant, state: PlantState, tau: np.ndarray, side_of_tau: str) -> PlantState:
+    """``state`` in the mode of the points the torques press on the ground (`Plant.loaded`).
+
+    The candidates are the mode's contacts and the points that rest on the ground without a
+    load (left there, at rest, by an impact or a lift-off): a new torque may press them.
+    """
+    model = plant.tree(state.mode)
+    resting = tuple(
+        p
+        for p in CONTACT_POINTS
+        if p not in state.mode.contacts
+        and abs(model.frame_position(state.q, p)[1]) <= 2 * TOUCHDOWN_DEPTH_M
+        and abs(model.frame_velocity(state.q, state.v, p)[1]) <= RESTING_SPEED
+    )
+    loaded = plant.loaded(state, tau, side_of_tau, state.mode.contacts | ContactSet(resting))
+    if loaded == state.mode.contacts:
+        return state
+    return plant.with_contacts(state, loaded)

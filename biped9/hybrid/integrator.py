@@ -1,0 +1,90 @@
+"""The one integrator and the one event locator of biped9 (plant, reference synthesis, tests).
+
+`rk4_step` is classic RK4 on a second-order system q'' = f(t, q, q') whose coordinates add (the
+phase models' joints are revolute or prismatic). `locate_event` finds, inside one step, the
+first instant at which a guard function reaches zero, by Brent's method on the step size of the
+same RK4 step: the located state is exactly the state the integrator reaches there.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from typing import TypeVar
+
+import numpy as np
+from scipy.optimize import brentq
+
+from biped9.errors import Biped9Error
+
+#: q'' = f(t, q, q'): accelerations from time [s], positions and velocities.
+Acceleration = Callable[[float, np.ndarray, np.ndarray], np.ndarray]
+
+#: Event times are located to this precision [s]: a point then lands within ~1e-12 m of the
+#: ground, so fixing a landed foot's pose moves no point by more than ~1e-11 m.
+EVENT_TIME_TOL_S = 1e-12
+
+S = TypeVar("S")
+
+
+def rk4_step(
+    acceleration: Acceleration, t: float, q: np.ndarray, v: np.ndarray, h: float
+) -> tuple[np.ndarray, np.ndarray]:
+    """One classic RK4 step of q'' = acceleration(t, q, q') over h.
+
+    Args:
+        acceleration: f(t, q, v) -> (n,) accelerations.
+        t: time at the start [s].
+        q: (n,) positions.
+        v: (n,) velocities.
+        h: step [s].
+
+    Returns:
+        (q, v) at t + h.
+    """
+    half = 0.5 * h
+    a1 = acceleration(t, q, v)
+    v2 = v + half * a1
+    a2 = acceleration(t + half, q + half * v, v2)
+    v3 = v + half * a2
+    a3 = acceleration(t + half, q + half * v2, v3)
+    v4 = v + h * a3
+    a4 = acceleration(t + h, q + h * v3, v4)
+    sixth = h / 6.0
+    return q + sixth * (v + 2.0 * (v2 + v3) + v4), v + sixth * (a1 + 2.0 * (a2 + a3) + a4)
+
+
+def locate_event(
+    advance: Callable[[float], S],
+    guard: Callable[[S], float],
+    h: float,
+    tol: float = EVENT_TIME_TOL_S,
+) -> tuple[float, S]:
+    """The first time in (0, h] at which ``guard(advance(s))`` reaches zero, and the state there.
+
+    The guard must be > 0 at s = 0 and <= 0 at s = h (the caller saw it cross). The state
+    returned is on the far side of the root (guard <= 0, to within ``tol``), so an event is
+    never returned before it happened.
+
+    Args:
+        advance: s -> the state after integrating a step of length s from the step's start.
+        guard: state -> a scalar that crosses zero at the event.
+        h: the step in which the guard crossed [s].
+        tol: precision of the located time [s].
+
+    Returns:
+        (s_event, state at s_event).
+
+    Raises:
+        Biped9Error: if the guard is still positive at s = h (the caller's contract).
+    """
+    value_at_end = guard(advance(h))
+    if value_at_end > 0.0:
+        raise Biped9Error(f"the guard did not cross zero in the step (it is {value_at_end:g})")
+    if value_at_end == 0.0:
+        return h, advance(h)
+    if guard(advance(0.0)) <= 0.0:  # already there (a guard that starts at zero)
+        return 0.0, advance(0.0)
+    s = brentq(lambda s: guard(advance(s)), 0.0, h, xtol=tol, rtol=4 * np.finfo(float).eps)
+    # brentq returns a point within tol of the root; step to the side where the event happened
+    s_event = min(h, s + tol) if guard(advance(s)) > 0.0 else s
+    return s_event, advance(s_event)

@@ -1,0 +1,269 @@
+"""What a walk writes down as it goes: the ticks, the steps' figures, the status and its reason.
+
+`WalkLog` keeps the tick-by-tick record (`Recorder`), judges the contacts (can the ground hold
+what the robot leans on: friction within mu, the support foot not rolled off the points its
+phase stands on), closes each step's energy audit and turns it all into `RunMetrics` and a
+`Trajectory`. The first failure sets the status; later ones are not recorded.
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass, field, replace
+
+import numpy as np
+
+from biped9.hybrid.contacts import CONTACT_POINTS
+from biped9.hybrid.energy import EnergyAudit
+from biped9.hybrid.events import Guards
+from biped9.hybrid.impact import ImpactResult
+from biped9.hybrid.plant import PlantState
+from biped9.model.phase_model import PhaseModel
+from biped9.sim.metrics import RunMetrics, StepMetrics, step_metrics
+from biped9.sim.recorder import Recorder
+from biped9.sim.trajectory import Trajectory
+
+#: A step's energy balance must close to this fraction of its energy (else "inconsistent").
+ENERGY_TOLERANCE = 1e-6
+
+
+@dataclass
+class StepLog:
+    """What one step keeps while it runs."""
+
+    index: int
+    support: str
+    t_start: float
+    first_row: int
+    audit: EnergyAudit
+    impacts: list[ImpactResult] = field(default_factory=list)
+    landing: ImpactResult | None = None
+    t_end: float = float("nan")
+
+
+class WalkLog:
+    """The record of one walk (module doc).
+
+    Args:
+        world_air: the true robot's left-rooted air model (the world frame).
+        friction: the ground's friction coefficient mu.
+        strict: stop at the first contact the ground cannot hold ("strict" contact mode).
+        record: keep the world pose and velocity of each tick (for a `Trajectory`).
+    """
+
+    def __init__(self, world_air: PhaseModel, friction: float, strict: bool, record: bool) -> None:
+        self.world_air, self.friction, self.strict, self.record_world = (
+            world_air,
+            friction,
+            strict,
+            record,
+        )
+        self.recorder = Recorder()
+        self.impacts: list[ImpactResult] = []
+        self.events: list[tuple[float, str, tuple[str, ...]]] = []
+        self.steps: list[StepMetrics] = []
+        self.status, self.reason, self.contact_violation = "ok", "", ""
+        self.infeasible_ticks = 0
+        self.max_penetration = 0.0
+        self.max_snap = 0.0
+        self.max_energy_residual = 0.0
+
+    @property
+    def ok(self) -> bool:
+        """Whether nothing has failed yet."""
+        return self.status == "ok"
+
+    def fail(self, status: str, reason: str) -> None:
+        """Set the status (the first failure only)."""
+        if self.status == "ok":
+            self.status, self.reason = status, reason
+
+    def impact(self, step: StepLog, impact: ImpactResult, state: PlantState) -> None:
+        """Note an impact and the state it left (its coordinates' snap)."""
+        self.impacts.append(impact)
+        step.impacts.append(impact)
+        step.audit.add_impact(impact.energy_loss)
+        self.moved(state)
+
+    def moved(self, state: PlantState) -> None:
+        """Note how far a change of coordinates moved a point (`PlantState.snap`)."""
+        self.max_snap = max(self.max_snap, state.snap)
+
+    def depth(self, depth: float) -> None:
+        """Note how deep a point went below the ground [m]."""
+        self.max_penetration = max(self.max_penetration, depth)
+
+    # --- ticks ---------------------------------------------------------------------------------
+    def tick(
+        self,
+        t: float,
+        step: StepLog,
+        phase: str,
+        state: PlantState,
+        world: tuple[np.ndarray, np.ndarray],
+        measured: tuple[np.ndarray, np.ndarray],
+        reference: tuple[np.ndarray, np.ndarray],
+        tau: np.ndarray,
+        tracked: np.ndarray,
+        guards: Guards,
+        violations: int,
+        energy: float,
+    ) -> None:
+        """Record one control tick (its fields: `Trajectory`)."""
+        q_world, v_world = world
+        forces = np.zeros((len(CONTACT_POINTS), 2))
+        for i, point in enumerate(CONTACT_POINTS):
+            if point in guards.forces:
+                forces[i] = guards.forces[point]
+        wrench, cop, margin, ratio = self.support_reaction(state, step.support, guards, q_world)
+        self.recorder.add(
+            t=t,
+            step=step.index,
+            support=step.support,
+            phase=phase,
+            joints=measured[0].copy(),
+            rates=measured[1].copy(),
+            joints_ref=reference[0],
+            rates_ref=reference[1],
+            torque=tau.copy(),
+            tracked=tracked,
+            wrench=wrench,
+            cop=cop,
+            cop_margin=margin,
+            friction_ratio=ratio,
+            q_world=q_world if self.record_world else None,
+            v_world=v_world if self.record_world else None,
+            contact=np.array([p in state.mode.contacts for p in CONTACT_POINTS]),
+            contact_force=forces,
+            sliding_violations=violations,
+            regular=True,
+        )
+        step.audit.see(energy)
+
+    def cut_short(self) -> None:
+        """The last tick was cut short by an impact (it is part of the impact, not judged)."""
+        self.recorder.rows["regular"][-1] = False
+
+    def support_reaction(
+        self, state: PlantState, support: str, guards: Guards, q_world: np.ndarray
+    ) -> tuple[np.ndarray, float, float, float]:
+        """(F_x, F_z, M_y about the support M), the CoP from M, its margin, the friction ratio.
+
+        The CoP is the support sole's points' forces' centre; its margin is how far it lies
+        inside the span of the points on the ground (0 on a single point).
+        """
+        points = state.mode.contacts.on(support)
+        x_M = self.world_air.frame_position(q_world, f"{support}_M")[0]
+        xs = [self.world_air.frame_position(q_world, p)[0] - x_M for p in points]
+        F_x = sum(guards.forces[p][0] for p in points)
+        F_z = sum(guards.forces[p][1] for p in points)
+        M_y = -sum(x * guards.forces[p][1] for x, p in zip(xs, points, strict=True))
+        wrench = np.array([F_x, F_z, M_y])
+        if F_z <= 0.0:
+            return wrench, float("nan"), float("-inf"), float("inf")
+        cop = -M_y / F_z
+        return wrench, cop, min(cop - min(xs), max(xs) - cop), abs(F_x) / F_z
+
+    def check_contact(
+        self,
+        step: StepLog,
+        phase: str,
+        flat_seen: bool,
+        state: PlantState,
+        guards: Guards,
+        t: float,
+    ) -> None:
+        """Record a contact the ground cannot hold: friction beyond mu, or a rolled support."""
+        problems = []
+        for side in ("left", "right"):
+            points = state.mode.contacts.on(side)
+            F_x = sum(guards.forces[p][0] for p in points)
+            F_z = sum(guards.forces[p][1] for p in points)
+            if points and abs(F_x) > self.friction * F_z:
+                problems.append(f"{side} foot friction ratio {abs(F_x) / F_z:.2f}")
+        on = state.mode.contacts.on(step.support)
+        needed = ("A", "M", "B") if phase == "foot_flat" else ("M", "B")
+        lost = [p for p in needed if f"{step.support}_{p}" not in on]
+        if flat_seen and lost:
+            problems.append(f"support foot rolled: its {', '.join(lost)} left the ground")
+        if not problems:
+            return
+        self.infeasible_ticks += 1
+        where = f"step {step.index + 1} ({phase}) at t={t:.3f} s: {'; '.join(problems)}"
+        self.contact_violation = self.contact_violation or where
+        if self.strict:
+            self.fail("infeasible-contact", where)
+
+    # --- steps and the run ---------------------------------------------------------------------
+    def finish_step(self, step: StepLog, energy: float) -> None:
+        """Close the step: its energy balance (else "inconsistent") and its `StepMetrics`."""
+        rows = self.recorder.arrays(step.first_row)
+        regular = rows["regular"]
+        balance = step.audit.close(energy)
+        self.max_energy_residual = max(self.max_energy_residual, balance.relative_residual)
+        if balance.relative_residual > ENERGY_TOLERANCE:
+            self.fail(
+                "inconsistent",
+                f"step {step.index + 1}: the energy balance misses by {balance.residual:+.2e} J "
+                f"({balance.relative_residual:.1e} of the step's {balance.energy:.0f} J)",
+            )
+        metrics = step_metrics(
+            step.index,
+            step.support,
+            rows["t"],
+            rows["joints"] - rows["joints_ref"],
+            rows["tracked"],
+            rows["torque"],
+            rows["wrench"][regular, 1],
+            rows["friction_ratio"][regular],
+            rows["cop_margin"][regular],
+            rows["sliding_violations"],
+            step.t_end - step.t_start,
+            step.landing is not None,
+        )
+        landing = step.landing
+        losses = [i.energy_loss for i in step.impacts]
+        self.steps.append(
+            replace(
+                metrics,
+                impact_energy_loss_j=sum(losses) if losses else float("nan"),
+                old_support_lifts_off=landing.lifted(step.support) if landing else True,
+                landing="+".join(landing.stages[0].touching) if landing else "",
+                energy_work_j=balance.work,
+                energy_change_j=balance.delta,
+                energy_residual_j=balance.residual,
+            )
+        )
+
+    def result(self, started: float, distance: float) -> tuple[RunMetrics, Trajectory | None]:
+        """The run's `RunMetrics` and, when the world was recorded, its `Trajectory`."""
+        rows = self.recorder.arrays()
+        n = len(rows["t"])
+        status, reason = self.status, self.reason
+        if status == "ok" and self.contact_violation:
+            status = "infeasible-contact"
+            reason = (
+                f"{self.infeasible_ticks} of {n} ticks need a contact the ground cannot hold; "
+                f"first: {self.contact_violation}"
+            )
+        last = self.steps[-1] if self.steps else None
+        metrics = RunMetrics(
+            status=status,
+            reason=reason,
+            steps=tuple(self.steps),
+            steps_completed=sum(1 for s in self.steps if s.touchdown),
+            distance_m=distance,
+            sim_time_s=float(last.t_start + last.duration) if last else 0.0,
+            wall_time_s=time.perf_counter() - started,
+            min_normal_force_n=min((s.min_normal_force_n for s in self.steps), default=np.nan),
+            max_friction_ratio=max((s.max_friction_ratio for s in self.steps), default=np.nan),
+            min_cop_margin_m=min((s.min_cop_margin_m for s in self.steps), default=np.nan),
+            contact_violation=self.contact_violation,
+            infeasible_contact_ticks=self.infeasible_ticks,
+            sliding_violation_ticks=int(np.count_nonzero(rows["sliding_violations"])) if n else 0,
+            control_ticks=n,
+            max_energy_residual_rel=self.max_energy_residual,
+            max_penetration_m=self.max_penetration,
+            max_relabel_jump_m=self.max_snap,
+        )
+        return metrics, Trajectory(**rows) if self.record_world else None
