@@ -1,0 +1,18 @@
+"""Is a gait a stable limit cycle? The step-to-step (Poincare) map and its fixed point.
+
+A return map P (`biped9.stability.return_map`) takes a state on the Poincare section (for a
+walker: just after a touchdown) to the next one, and raises `ReturnMapFailedError` where the
+system falls.
+"""
+
+from biped9.stability.errors import ReturnMapFailedError, StabilityError
+from biped9.stability.jacobian import central_difference_jacobian
+from biped9.stability.return_map import ReturnMap, apply_map
+
+__all__ = [
+    "ReturnMap",
+    "ReturnMapFailedError",
+    "StabilityError",
+    "apply_map",
+    "central_difference_jacobian",
+]
