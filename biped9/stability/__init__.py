@@ -8,15 +8,18 @@ system falls.
 from biped9.stability.errors import ReturnMapFailedError, StabilityError
 from biped9.stability.fixed_point import FixedPointResult, NewtonIterate, find_fixed_point
 from biped9.stability.jacobian import central_difference_jacobian
+from biped9.stability.multipliers import Multipliers, compute_multipliers
 from biped9.stability.return_map import ReturnMap, apply_map
 
 __all__ = [
     "FixedPointResult",
+    "Multipliers",
     "NewtonIterate",
     "ReturnMap",
     "ReturnMapFailedError",
     "StabilityError",
     "apply_map",
     "central_difference_jacobian",
+    "compute_multipliers",
     "find_fixed_point",
 ]
