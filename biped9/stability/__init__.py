@@ -5,6 +5,8 @@ walker: just after a touchdown) to the next one, and raises `ReturnMapFailedErro
 system falls.
 """
 
+from biped9.stability.basin import BasinEstimate, estimate_basin, sample_directions
+from biped9.stability.convergence import Convergence, steps_to_converge
 from biped9.stability.errors import ReturnMapFailedError, StabilityError
 from biped9.stability.fixed_point import FixedPointResult, NewtonIterate, find_fixed_point
 from biped9.stability.jacobian import central_difference_jacobian
@@ -12,6 +14,8 @@ from biped9.stability.multipliers import Multipliers, compute_multipliers
 from biped9.stability.return_map import ReturnMap, apply_map
 
 __all__ = [
+    "BasinEstimate",
+    "Convergence",
     "FixedPointResult",
     "Multipliers",
     "NewtonIterate",
@@ -21,5 +25,8 @@ __all__ = [
     "apply_map",
     "central_difference_jacobian",
     "compute_multipliers",
+    "estimate_basin",
     "find_fixed_point",
+    "sample_directions",
+    "steps_to_converge",
 ]
