@@ -5,13 +5,16 @@ walker: just after a touchdown) to the next one, and raises `ReturnMapFailedErro
 system falls.
 """
 
+from biped9.stability.analysis import analyze_stability
 from biped9.stability.basin import BasinEstimate, estimate_basin, sample_directions
 from biped9.stability.convergence import Convergence, steps_to_converge
 from biped9.stability.errors import ReturnMapFailedError, StabilityError
 from biped9.stability.fixed_point import FixedPointResult, NewtonIterate, find_fixed_point
 from biped9.stability.jacobian import central_difference_jacobian
 from biped9.stability.multipliers import Multipliers, compute_multipliers
+from biped9.stability.result import StabilityResult
 from biped9.stability.return_map import ReturnMap, apply_map
+from biped9.stability.settings import StabilitySettings
 
 __all__ = [
     "BasinEstimate",
@@ -22,6 +25,9 @@ __all__ = [
     "ReturnMap",
     "ReturnMapFailedError",
     "StabilityError",
+    "StabilityResult",
+    "StabilitySettings",
+    "analyze_stability",
     "apply_map",
     "central_difference_jacobian",
     "compute_multipliers",
