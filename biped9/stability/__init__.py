@@ -10,20 +10,25 @@ from biped9.stability.basin import BasinEstimate, estimate_basin, sample_directi
 from biped9.stability.convergence import Convergence, steps_to_converge
 from biped9.stability.errors import ReturnMapFailedError, StabilityError
 from biped9.stability.fixed_point import FixedPointResult, NewtonIterate, find_fixed_point
+from biped9.stability.hybrid_system import GuardHit, HybridSystem, flow_to_guard, step_map
 from biped9.stability.jacobian import central_difference_jacobian
 from biped9.stability.multipliers import Multipliers, compute_multipliers
 from biped9.stability.result import StabilityResult
 from biped9.stability.return_map import ReturnMap, apply_map
+from biped9.stability.rimless_wheel import RimlessWheel
 from biped9.stability.settings import StabilitySettings
 
 __all__ = [
     "BasinEstimate",
     "Convergence",
     "FixedPointResult",
+    "GuardHit",
+    "HybridSystem",
     "Multipliers",
     "NewtonIterate",
     "ReturnMap",
     "ReturnMapFailedError",
+    "RimlessWheel",
     "StabilityError",
     "StabilityResult",
     "StabilitySettings",
@@ -33,6 +38,8 @@ __all__ = [
     "compute_multipliers",
     "estimate_basin",
     "find_fixed_point",
+    "flow_to_guard",
     "sample_directions",
+    "step_map",
     "steps_to_converge",
 ]
