@@ -24,6 +24,7 @@ from biped9.stability.errors import ReturnMapFailedError, StabilityError
 from biped9.stability.fixed_point import FixedPointResult, NewtonIterate, find_fixed_point
 from biped9.stability.hybrid_system import GuardHit, HybridSystem, flow_to_guard, step_map
 from biped9.stability.jacobian import central_difference_jacobian
+from biped9.stability.linear_map import LINEAR_CASES, LinearMap
 from biped9.stability.multipliers import Multipliers, compute_multipliers
 from biped9.stability.result import StabilityResult
 from biped9.stability.return_map import ReturnMap, apply_map
@@ -32,11 +33,13 @@ from biped9.stability.settings import StabilitySettings
 from biped9.stability.variational import VariationalStep, variational_step
 
 __all__ = [
+    "LINEAR_CASES",
     "BasinEstimate",
     "Convergence",
     "FixedPointResult",
     "GuardHit",
     "HybridSystem",
+    "LinearMap",
     "Multipliers",
     "NewtonIterate",
     "ReturnMap",

@@ -6,9 +6,9 @@ from collections.abc import Callable
 
 import numpy as np
 import pytest
-from stability_helpers import LINEAR_CASES, LinearMap
 
 from biped9.stability import ReturnMapFailedError
+from biped9.stability.linear_map import LINEAR_CASES, LinearMap
 
 
 @pytest.fixture(params=sorted(LINEAR_CASES))

@@ -5,7 +5,6 @@ from collections.abc import Callable
 
 import numpy as np
 import pytest
-from stability_helpers import LinearMap
 
 from biped9.stability import (
     ReturnMapFailedError,
@@ -13,6 +12,7 @@ from biped9.stability import (
     StabilitySettings,
     analyze_stability,
 )
+from biped9.stability.linear_map import LinearMap
 from biped9.stability.multipliers import match_eigenvalues
 
 

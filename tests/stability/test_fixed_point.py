@@ -5,9 +5,9 @@ from collections.abc import Callable
 
 import numpy as np
 import pytest
-from stability_helpers import LinearMap
 
 from biped9.stability import ReturnMapFailedError, StabilityError, find_fixed_point
+from biped9.stability.linear_map import LinearMap
 
 
 def test_a_linear_map_is_solved_in_one_newton_step(linear_map: LinearMap) -> None:

@@ -4,9 +4,9 @@ import numpy as np
 import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
-from stability_helpers import LinearMap
 
 from biped9.stability import ReturnMapFailedError, StabilityError, compute_multipliers
+from biped9.stability.linear_map import LinearMap
 from biped9.stability.multipliers import check_tangent_basis, match_eigenvalues
 
 
