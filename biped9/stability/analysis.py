@@ -27,7 +27,8 @@ def analyze_stability(
     """Find the fixed point of P from ``x0``, its multipliers, and the steps from ``x0`` to it.
 
     A map that fails (the system fell) or has no fixed point near ``x0`` gives a result with
-    ``stable`` False and the ``reason``, never an exception.
+    ``stable`` False and the ``reason``, never an exception. The steps to converge are counted
+    only for a stable fixed point (each is an evaluation of P: for a robot, a step walked).
 
     Args:
         return_map: the map P on the section (see `biped9.stability.return_map`).
@@ -89,16 +90,21 @@ def analyze_stability(
     except ReturnMapFailedError as failure:
         reason = f"the map failed while differencing at the fixed point: {failure.reason}"
         return replace(partial, map_evaluations=evaluations, reason=reason)
-    convergence = steps_to_converge(
-        counted, x0, fixed.x, tol=settings.converge_tol, max_steps=settings.max_steps
-    )
+    if not multipliers.stable:  # iterating would only walk away from x*: spare the steps
+        convergence_steps, reason = None, "steps to converge not counted: x* is unstable"
+    else:
+        convergence = steps_to_converge(
+            counted, x0, fixed.x, tol=settings.converge_tol, max_steps=settings.max_steps
+        )
+        convergence_steps = convergence.steps
+        reason = "" if convergence.converged else f"from x0: {convergence.reason}"
     return replace(
         partial,
         multipliers=multipliers.values,
         multiplier_agreement=multipliers.agreement,
         max_abs_multiplier=multipliers.max_abs,
         stable=multipliers.stable,
-        steps_to_converge=convergence.steps,
+        steps_to_converge=convergence_steps,
         map_evaluations=evaluations,
-        reason="" if convergence.converged else f"from x0: {convergence.reason}",
+        reason=reason,
     )

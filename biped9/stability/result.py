@@ -26,7 +26,7 @@ class StabilityResult:
         max_abs_multiplier: the largest |lambda| (nan if not computed).
         stable: whether a fixed point was found and all |lambda| < 1.
         steps_to_converge: steps from the start x0 until |P^k(x0) - x*| < converge_tol (None:
-            not within the allowed steps, or no fixed point).
+            not within the allowed steps, no fixed point, or an unstable one).
         map_evaluations: evaluations of P the analysis took (for a robot: steps walked).
         reason: what kept the analysis from a full answer ("" when there was none).
     """

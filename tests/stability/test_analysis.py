@@ -30,13 +30,20 @@ def test_a_linear_map_is_analysed_completely(linear_map: LinearMap) -> None:
     assert result.max_abs_multiplier == pytest.approx(expected_max, abs=1e-8)
     assert result.stable is (expected_max < 1.0)
     # Newton: 1 + 2 n (Jacobian) + 1 (step) + 1 (check); multipliers: 2 n per step size
-    convergence = result.steps_to_converge if result.steps_to_converge is not None else 200
+    convergence = result.steps_to_converge if result.stable else 0
+    assert isinstance(convergence, int)
     assert result.map_evaluations == (2 + 2 * n) + 4 * n + convergence
     if result.stable:
-        assert result.steps_to_converge is not None and result.reason == ""
-    else:
+        assert result.reason == ""
+    else:  # an unstable x* is not iterated towards
         assert result.steps_to_converge is None
-        assert result.reason.startswith("from x0: still")
+        assert result.reason == "steps to converge not counted: x* is unstable"
+
+
+def test_a_slow_start_is_reported() -> None:
+    result = analyze_stability(lambda x: 0.9 * x + 0.1, np.array([0.0]))  # 0.9^50 = 5e-3
+    assert result.stable and result.steps_to_converge is None
+    assert result.reason == "from x0: still 0.00515 from the fixed point after 50 steps"
 
 
 def test_the_steps_to_converge_count_from_the_start() -> None:
