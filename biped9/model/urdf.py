@@ -24,9 +24,9 @@ from biped9.model.parameters import SIDES, RobotParameters
 #: Joint names in the order of the chain from the support toe: the paper's q1..q8.
 JOINT_KINDS = ("mtp", "ankle", "knee", "hip")
 #: Half the visual distance between the legs along y [m]; the model itself is planar.
-_LEG_VISUAL_OFFSET = 0.11
+LEG_VISUAL_OFFSET = 0.11
 _LIMB_WIDTH = 0.07
-_COLORS = {
+SIDE_COLORS = {
     "left": (0.85, 0.33, 0.10, 1.0),
     "right": (0.00, 0.45, 0.74, 1.0),
     "trunk": (0.5, 0.5, 0.5, 1.0),
@@ -54,8 +54,17 @@ def joint_names(support: str) -> tuple[str, ...]:
 
 
 @dataclass(frozen=True)
-class _LinkSpec:
-    """A link of the chain in its own frame: where its child joint is, its c.o.g. and points."""
+class LinkSpec:
+    """A link of the chain in its own frame: where its child joint is, its c.o.g. and points.
+
+    Attributes:
+        name: the link (see `LINK_NAMES`).
+        child_joint_xz: (2,) the joint to the next link of the chain, in this link's frame [m].
+        com_xz: (2,) the c.o.g. [m].
+        points: the named points on the link (K, A, M, B, hip, top), each (2,) [m].
+        visual_segments: the bars drawn for the link, as (start, end) pairs [m].
+        side: "left", "right" or "trunk".
+    """
 
     name: str
     child_joint_xz: np.ndarray
@@ -69,14 +78,18 @@ def _xyz(xz: np.ndarray, y: float = 0.0) -> np.ndarray:
     return np.array([xz[0], y, xz[1]])
 
 
-def _chain(params: RobotParameters, support: str) -> list[_LinkSpec]:
+def link_chain(params: RobotParameters, support: str) -> list[LinkSpec]:
+    """The nine links in chain order from the ``support`` toe, each in its own frame.
+
+    The one description of the chain's geometry: the URDF and the MJCF are both written from it.
+    """
     swing = other_side(support)
     s_foot, w_foot = foot_geometry(params, support), foot_geometry(params, swing)
     up = np.array([0.0, 1.0])
     link = params.link
     zero = np.zeros(2)
     specs = [
-        _LinkSpec(
+        LinkSpec(
             f"{support}_toe",
             zero,
             s_foot.toe_com,
@@ -84,7 +97,7 @@ def _chain(params: RobotParameters, support: str) -> list[_LinkSpec]:
             ((zero, s_foot.B),),
             support,
         ),
-        _LinkSpec(
+        LinkSpec(
             f"{support}_heel",
             s_foot.K,
             s_foot.heel_com,
@@ -96,7 +109,7 @@ def _chain(params: RobotParameters, support: str) -> list[_LinkSpec]:
     for kind in ("shin", "thigh"):
         p = link(f"{support}_{kind}")
         specs.append(
-            _LinkSpec(
+            LinkSpec(
                 f"{support}_{kind}",
                 p.length * up,
                 p.com * up,
@@ -107,7 +120,7 @@ def _chain(params: RobotParameters, support: str) -> list[_LinkSpec]:
         )
     trunk = link("trunk")
     specs.append(
-        _LinkSpec(
+        LinkSpec(
             "trunk",
             zero,
             trunk.com * up,
@@ -119,10 +132,10 @@ def _chain(params: RobotParameters, support: str) -> list[_LinkSpec]:
     for kind in ("thigh", "shin"):
         p = link(f"{swing}_{kind}")
         end = -p.length * up
-        specs.append(_LinkSpec(f"{swing}_{kind}", end, end + p.com * up, {}, ((zero, end),), swing))
+        specs.append(LinkSpec(f"{swing}_{kind}", end, end + p.com * up, {}, ((zero, end),), swing))
     K = w_foot.K
     specs.append(
-        _LinkSpec(
+        LinkSpec(
             f"{swing}_heel",
             -K,
             w_foot.heel_com - K,
@@ -132,7 +145,7 @@ def _chain(params: RobotParameters, support: str) -> list[_LinkSpec]:
         )
     )
     specs.append(
-        _LinkSpec(
+        LinkSpec(
             f"{swing}_toe",
             zero,
             w_foot.toe_com,
@@ -175,12 +188,12 @@ def build_urdf(params: RobotParameters, support: str) -> yourdfpy.URDF:
         a yourdfpy URDF (without a scene graph; write it with `urdf_xml`).
     """
     check_side(support)
-    specs = _chain(params, support)
+    specs = link_chain(params, support)
     materials = {
         name: yourdfpy.Material(name=name, color=yourdfpy.Color(np.array(rgba)))
-        for name, rgba in _COLORS.items()
+        for name, rgba in SIDE_COLORS.items()
     }
-    y_of = {"left": _LEG_VISUAL_OFFSET, "right": -_LEG_VISUAL_OFFSET, "trunk": 0.0}
+    y_of = {"left": LEG_VISUAL_OFFSET, "right": -LEG_VISUAL_OFFSET, "trunk": 0.0}
     links, joints = [], []
     names = joint_names(support)
     for i, spec in enumerate(specs):
