@@ -1,0 +1,35 @@
+"""The biped in MuJoCo: its MJCF, generated from the parameters, and the model loaded from it.
+
+Writing the MJCF needs nothing beyond biped9; loading it needs the ``mujoco`` extra
+(``pip install biped9[mujoco]``), imported on first use.
+
+Example:
+    >>> from biped9.mujoco import MujocoBiped, write_mjcf
+    >>> from biped9.model import nominal_parameters
+    >>> write_mjcf(nominal_parameters(), "out")  # doctest: +SKIP
+    PosixPath('out/biped9.xml')
+    >>> biped = MujocoBiped()  # the nominal robot on a planar floating root
+"""
+
+from biped9.mujoco.mjcf import (
+    CONTACT_POINTS,
+    INTEGRATORS,
+    MJCF_FILENAME,
+    ROOT_JOINTS,
+    MujocoSettings,
+    mjcf_xml,
+    write_mjcf,
+)
+from biped9.mujoco.model import AIR_JOINTS, MujocoBiped
+
+__all__ = [
+    "AIR_JOINTS",
+    "CONTACT_POINTS",
+    "INTEGRATORS",
+    "MJCF_FILENAME",
+    "ROOT_JOINTS",
+    "MujocoBiped",
+    "MujocoSettings",
+    "mjcf_xml",
+    "write_mjcf",
+]
