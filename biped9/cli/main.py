@@ -17,6 +17,7 @@ from biped9 import __version__
 from biped9.cli import (
     animate_command,
     info_command,
+    mjcf_command,
     reproduce_command,
     sweep_command,
     urdf_command,
@@ -28,6 +29,7 @@ from biped9.errors import Biped9Error
 COMMANDS: list[ModuleType] = [
     info_command,
     urdf_command,
+    mjcf_command,
     walk_command,
     reproduce_command,
     sweep_command,
