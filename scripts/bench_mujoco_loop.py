@@ -26,6 +26,7 @@ from __future__ import annotations
 
 import argparse
 import time
+import timeit
 from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
@@ -114,6 +115,25 @@ def mujoco_loop_ms_per_sim_s(reference: WalkingReference | None = None, steps: i
     return time_mujoco_loop(reference, steps).ms_per_sim_s
 
 
+def mujoco_calls_ms_per_sim_s(urdf: Path = URDF, number: int = 2000) -> float:
+    """The MuJoCo calls of one tick alone, best of 5, per simulated second [ms]."""
+    model = load_welded_model(urdf)
+    data = mujoco.MjData(model)
+    data.qpos[:] = 0.1
+    tau, a = np.zeros(model.nv), np.zeros(model.nv)
+
+    def tick() -> None:
+        mujoco.mj_fwdPosition(model, data)
+        mujoco.mj_fwdVelocity(model, data)
+        mujoco.mj_mulM(model, data, tau, a)
+        mujoco.mj_step(model, data)
+        mujoco.mj_step(model, data)
+        data.qpos[:], data.qvel[:] = 0.1, 0.0  # stay at one state: zero torque would fall
+
+    per_tick = min(timeit.repeat(tick, number=number, repeat=5)) / number
+    return per_tick / DT_CONTROL_S * 1000.0
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     """Print the loop's ms per simulated second, ``--repeat`` times."""
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
@@ -128,6 +148,7 @@ def main(argv: Sequence[str] | None = None) -> int:
             f"MuJoCo-driven loop: {run.wall_s:.3f} s wall for {run.sim_s:.2f} s simulated = "
             f"{run.ms_per_sim_s:.1f} ms/sim s (max |q - q_d| {run.max_error_rad:.1e} rad)"
         )
+    print(f"of which the MuJoCo calls alone: {mujoco_calls_ms_per_sim_s():.1f} ms/sim s")
     return 0
 
 
