@@ -6,7 +6,7 @@ import importlib
 
 import pytest
 
-PUBLIC_MODULES = ["biped9", "biped9.model", "biped9.plots"]
+PUBLIC_MODULES = ["biped9", "biped9.model", "biped9.mujoco", "biped9.plots"]
 
 
 @pytest.mark.parametrize("module_name", PUBLIC_MODULES)

@@ -102,6 +102,16 @@ def _xyz(xz: np.ndarray, y: float = 0.0) -> str:
     return _text(xz[0], y, xz[1])
 
 
+def _contact(settings: MujocoSettings) -> dict[str, str]:
+    """The contact attributes of the ground and the soles (both the same: nothing to mix)."""
+    return {
+        "condim": "3",
+        "friction": _text(settings.friction, 0.0, 0.0),
+        "solref": _text(*settings.solref),
+        "solimp": _text(*settings.solimp),
+    }
+
+
 def _defaults(root: ET.Element, settings: MujocoSettings) -> None:
     default = ET.SubElement(root, "default")
     ET.SubElement(default, "joint", damping="0", armature="0", frictionloss="0")
@@ -110,14 +120,11 @@ def _defaults(root: ET.Element, settings: MujocoSettings) -> None:
     ET.SubElement(
         sole,
         "geom",
+        _contact(settings),
         type="sphere",
         size=_text(settings.contact_radius),
         contype="1",
         conaffinity="0",
-        condim="3",
-        friction=_text(settings.friction, 0.0, 0.0),
-        solref=_text(*settings.solref),
-        solimp=_text(*settings.solimp),
         rgba="0.1 0.1 0.1 1",
     )
     bar = ET.SubElement(default, "default", {"class": "bar"})
@@ -202,14 +209,12 @@ def mjcf_xml(params: RobotParameters, settings: MujocoSettings | None = None) ->
     ET.SubElement(
         world,
         "geom",
+        _contact(settings),
         name="ground",
         type="plane",
         size="0 0 1",
         contype="0",
         conaffinity="1",
-        friction=_text(settings.friction, 0.0, 0.0),
-        solref=_text(*settings.solref),
-        solimp=_text(*settings.solimp),
         rgba="0.8 0.8 0.8 1",
     )
     specs = link_chain(params, "left")
