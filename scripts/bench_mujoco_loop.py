@@ -92,7 +92,7 @@ def time_mujoco_loop(
         step = reference.step(k)
         ticks = round(step.duration / DT_CONTROL_S)
         # the reference on the tick grid, in one vectorized call per step
-        q_d, qd_d, qdd_d = step.evaluate(np.arange(ticks) * DT_CONTROL_S)
+        q_d, qd_d, qdd_d = step.evaluate(step.t_start + np.arange(ticks) * DT_CONTROL_S)
         error = np.empty((ticks, model.nv))
         data.qpos[:], data.qvel[:] = q_d[0], qd_d[0]
         for tick in range(ticks):
