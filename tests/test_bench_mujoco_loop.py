@@ -36,7 +36,7 @@ def test_the_welded_urdf_is_the_kick_model(bench: dict) -> None:
         M = np.zeros((8, 8))
         mujoco.mj_fullM(model, data, M)
         np.testing.assert_allclose(M, kick.mass_matrix(q), rtol=0, atol=1e-10)
-        np.testing.assert_allclose(data.qfrc_bias, kick.nonlinear_effects(q, v), atol=1e-9)
+        np.testing.assert_allclose(data.qfrc_bias, kick.nonlinear_effects(q, v), rtol=0, atol=1e-9)
 
 
 def test_the_loop_tracks_the_first_step(bench: dict, nominal: RobotParameters) -> None:
