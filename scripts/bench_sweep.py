@@ -25,7 +25,15 @@ import time
 from collections.abc import Sequence
 from pathlib import Path
 
-from biped9.sweep import SweepCase, load_rows, local_pool, resolve_draw, run_sweep, sample_seed
+from biped9.sweep import (
+    EVERY_GROUP,
+    SweepCase,
+    load_rows,
+    local_pool,
+    resolve_draw,
+    run_sweep,
+    sample_seed,
+)
 from biped9.sweep.executors import default_workers
 
 TARGET_CASES, TARGET_S, TARGET_SPEEDUP = 1000, 180.0, 1.8
@@ -41,7 +49,7 @@ def bench_cases(n: int, steps: int, controller: str, level: float) -> list[Sweep
             sample=i,
             seed=sample_seed(0, i),
             steps=steps,
-            draw=resolve_draw("auto", level),
+            draw=resolve_draw("auto", EVERY_GROUP.scaled(level)),
         )
         for i in range(n)
     ]

@@ -3,10 +3,11 @@
 The paper (Section 5) reports that the sliding-mode controller, which assumes 45 % mass and
 inertia errors, tracks the gait with the real robot 45 % off, and stays robust with the masses
 and inertias 200 % off (Fig. 10). This script runs that question as a sweep (`biped9 sweep`):
-``--samples`` robots per level, the masses and inertias of every link drawn independently (the
-paper's 200 % experiment perturbs those two groups; ``--vary`` changes it), uniform in
-[1 - e, 1 + e] at 45 % and log-uniform in [1/(1 + e), 1 + e] from 100 % on, each robot walked
-by the sliding-mode, computed-torque and PD controllers. It prints, and writes to
+``--samples`` robots per level, built symmetric (the left and right links share their draw),
+the masses and inertias of every link pair and the trunk drawn (the paper's 200 % experiment
+perturbs those two groups: ``--box 1,1,0,0``, the errors at level 1; ``--box`` changes it),
+uniform in [1 - e, 1 + e] at 45 % and log-uniform in [1/(1 + e), 1 + e] from 100 % on, each
+robot walked by the sliding-mode, computed-torque and PD controllers. It prints, and writes to
 ``DIR/robustness.md``, one line per level: per controller the success rate (walked every step,
 status ok) and the median mean tracking error.
 
@@ -61,7 +62,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     parser.add_argument("--samples", default="22")
     parser.add_argument("--steps", default="5")
     parser.add_argument("--levels", default=LEVELS)
-    parser.add_argument("--vary", default="mass,inertia")
+    parser.add_argument("--box", default="1,1,0,0")
     parser.add_argument("--seed", default="0")
     parser.add_argument("--workers", default=None)
     parser.add_argument("--scheduler", default=None)
@@ -70,7 +71,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     parser.add_argument("--no-plots", action="store_true")
     args = parser.parse_args(argv)
     command = ["sweep", "--out", str(args.out), "--samples", args.samples, "--steps", args.steps]
-    command += ["--levels", args.levels, "--vary", args.vary, "--seed", args.seed]
+    command += ["--levels", args.levels, "--box", args.box, "--seed", args.seed]
     command += ["--controllers", ",".join(CONTROLLERS)]
     for option in ("workers", "scheduler", "dask_local"):
         value = getattr(args, option)
@@ -84,7 +85,8 @@ def main(argv: Sequence[str] | None = None) -> int:
     text = (
         "# The paper's robustness claim, as a sweep\n\n"
         f"Success rate (status ok: walked {args.steps} steps, contact feasible) and median mean "
-        f"|tracking error|, {args.vary} varied; the controllers assume 45 % / 45 % / 10 % / 20 %."
+        f"|tracking error|, robots built symmetric in the box {args.box} (mass, inertia, length, "
+        "c.o.g.) times the level; the controllers assume 45 % / 45 % / 10 % / 20 %."
         "\n\n" + robustness_table(summary)
     )
     (args.out / "robustness.md").write_text(text)

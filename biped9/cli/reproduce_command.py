@@ -49,15 +49,15 @@ def run(args: argparse.Namespace) -> int:
     rows, results = reproduce(args.out, args.steps, args.long_steps, args.seed)
     print(markdown_table(rows))
     if not args.no_animation:
-        from biped9.experiments.paper import PAPER_ERRORS
+        from biped9.experiments.paper import experiments
         from biped9.model.parameters import nominal_parameters
-        from biped9.model.perturb import draw_parameters
         from biped9.model.robot import Robot
         from biped9.viz import export_html
 
         trajectory = results["45% upper"].trajectory
         assert trajectory is not None
-        robot = Robot(draw_parameters(nominal_parameters(), PAPER_ERRORS, args.seed, "upper"))
+        upper = next(e for e in experiments(seed=args.seed) if e.name == "45% upper")
+        robot = Robot(upper.true_parameters(nominal_parameters()))
         path = export_html(
             robot, trajectory.t, trajectory.q_world, trajectory.support, args.out / "animation.html"
         )

@@ -15,8 +15,13 @@ from collections.abc import Iterator
 from pathlib import Path
 from typing import Any
 
-from biped9.cli.walk_options import add_controller_options, controller_settings
-from biped9.sweep.case import VARY_GROUPS
+from biped9.cli.walk_options import (
+    ERRORS_METAVAR,
+    add_controller_options,
+    controller_settings,
+    errors_text,
+    parse_errors,
+)
 from biped9.sweep.errors import SweepError
 from biped9.sweep.executors import (
     CONNECT_TIMEOUT_S,
@@ -57,13 +62,29 @@ def add_parser(subparsers: argparse._SubParsersAction) -> argparse.ArgumentParse
         "--levels",
         default=",".join(format(e, "g") for e in _DEFAULT_SPEC.levels),
         metavar="E,E,...",
-        help="relative parameter errors, fractions (default %(default)s; 2 is 200 %%)",
+        help="the factors --box is scaled by (default %(default)s; with the default box a "
+        "level is the relative error of every group, 2 is 200 %%)",
     )
     grid.add_argument(
-        "--vary",
-        default=",".join(VARY_GROUPS),
-        metavar="GROUPS",
-        help=f"parameter groups the levels apply to, of {','.join(VARY_GROUPS)} (default: all)",
+        "--box",
+        default=errors_text(_DEFAULT_SPEC.box),
+        metavar=ERRORS_METAVAR,
+        help="relative mass, inertia, length and c.o.g. errors at level 1, or 'paper' "
+        "(0.45,0.45,0.1,0.2: level 1 is the paper's box); a group at 0 stays nominal "
+        "(default %(default)s)",
+    )
+    grid.add_argument(
+        "--independent-links",
+        action="store_true",
+        help="draw each of the nine links on its own, so the legs differ (default: the left "
+        "and right links share one draw, robots built symmetric)",
+    )
+    grid.add_argument(
+        "--mismatch",
+        default="0",
+        metavar="E",
+        help="largest relative difference between a left link and its right counterpart, "
+        "drawn on top of the symmetric robot, the same at every level (default 0)",
     )
     grid.add_argument(
         "--controllers",
@@ -79,7 +100,8 @@ def add_parser(subparsers: argparse._SubParsersAction) -> argparse.ArgumentParse
         default=_DEFAULT_SPEC.draw,
         metavar="DRAW",
         help=f"how factors are drawn, one of {', '.join(SWEEP_DRAWS)} (default auto: uniform in "
-        "[1-e, 1+e] below e = 1, log-uniform in [1/(1+e), 1+e] from e = 1 on)",
+        "[1-e, 1+e] while every error e of the level is below 1, log-uniform in [1/(1+e), 1+e] "
+        "from there on)",
     )
     grid.add_argument("--seed", default="0", help="the sweep's seed (default 0)")
     add_controller_options(parser)
@@ -152,7 +174,9 @@ def spec_from_args(args: argparse.Namespace) -> SweepSpec:
         steps=_integer("--steps", args.steps),
         settings=controller_settings(args),
         draw=args.draw,
-        vary=_names(args.vary),
+        box=parse_errors("--box", args.box),
+        symmetric=not args.independent_links,
+        mismatch=_number("--mismatch", args.mismatch),
         dt_control=args.dt_control,
     )
 

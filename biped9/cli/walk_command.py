@@ -3,8 +3,10 @@
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import json
 from pathlib import Path
+from typing import Any
 
 from biped9.cli.options import add_params_option, robot_from_args
 from biped9.cli.walk_options import (
@@ -12,7 +14,7 @@ from biped9.cli.walk_options import (
     add_controller_options,
     add_plant_options,
     controller_settings,
-    true_parameters,
+    true_robot,
 )
 from biped9.model.parameters import RobotParameters, save_parameters
 from biped9.sim.config import CONTACT_MODES, KICK_TRIGGERS, WalkConfig
@@ -70,14 +72,19 @@ def add_parser(subparsers: argparse._SubParsersAction) -> argparse.ArgumentParse
     return parser
 
 
-def config_from_args(args: argparse.Namespace, record: bool) -> WalkConfig:
-    """The `WalkConfig` of the parsed options."""
+def config_from_args(args: argparse.Namespace, record: bool) -> tuple[WalkConfig, dict[str, Any]]:
+    """The `WalkConfig` of the parsed options, and the record of how its plant was drawn.
+
+    Raises:
+        ParameterError, UnknownNameError: for a bad option, naming it.
+    """
     nominal = robot_from_args(args).params
-    return WalkConfig(
+    true_params, drawn = true_robot(args, nominal)
+    config = WalkConfig(
         steps=args.steps,
         controller=args.controller,
         settings=controller_settings(args),
-        true_params=true_parameters(args, nominal),
+        true_params=true_params,
         nominal_params=nominal,
         dt_control=args.dt_control,
         impact=args.impact,
@@ -86,6 +93,7 @@ def config_from_args(args: argparse.Namespace, record: bool) -> WalkConfig:
         kick_trigger=args.kick_trigger,
         record=record,
     )
+    return config, drawn
 
 
 def format_table(metrics: RunMetrics) -> str:
@@ -153,10 +161,18 @@ def save_outputs(result: WalkResult, out: Path, robot_params: RobotParameters) -
 
 
 def run(args: argparse.Namespace) -> int:
-    """Walk, print the table (or JSON), save and animate as asked; 0 if the run is ok, else 1."""
-    config = config_from_args(args, record=args.out is not None or args.animate)
+    """Walk, print the table (or JSON), save and animate as asked; 0 if the run is ok, else 1.
+
+    The metrics printed by --json and saved in metrics.json carry, in ``extra["true_robot"]``,
+    how the plant was drawn (`biped9.cli.walk_options.true_robot`).
+    """
+    config, drawn = config_from_args(args, record=args.out is not None or args.animate)
     assert config.true_params is not None  # config_from_args always sets the plant
     result = walk(config)
+    metrics = dataclasses.replace(
+        result.metrics, extra={**result.metrics.extra, "true_robot": drawn}
+    )
+    result = dataclasses.replace(result, metrics=metrics)
     if args.json:
         print(json.dumps(result.metrics.to_dict()))
     else:

@@ -1,18 +1,79 @@
-"""Options shared by ``biped9 walk``, ``reproduce`` and ``sweep``: the controller and the plant."""
+"""Options shared by ``biped9 walk``, ``reproduce`` and ``sweep``: the controller and the plant.
+
+A box of relative errors is one option of four comma-separated fractions in the paper's order,
+mass, inertia, length, c.o.g. distance (em, eI, el, ed), or the word ``paper`` for its
+45/45/10/20 %: ``--assumed-errors`` (the controller's), ``--errors`` (the true robot's) and
+``biped9 sweep --box`` all read it with `parse_errors`.
+"""
 
 from __future__ import annotations
 
 import argparse
+import dataclasses
 from pathlib import Path
+from typing import Any
 
 from biped9.control.base import CONTROLLER_NAMES, ControllerSettings
-from biped9.control.bounds import UncertaintyBounds
+from biped9.errors import ParameterError
 from biped9.model.parameters import RobotParameters, load_parameters
-from biped9.model.perturb import DRAWS, ParameterErrors, draw_parameters
+from biped9.model.perturb import draw_factors, scale_parameters
+from biped9.model.uncertainty import DRAWS, PAPER_ERRORS, ParameterErrors, UncertaintyModel
+
+#: The fields of `ParameterErrors`, in the order an errors option lists them.
+ERROR_FIELDS = tuple(f.name for f in dataclasses.fields(ParameterErrors))
+#: What an errors option looks like, for --help and messages.
+ERRORS_METAVAR = "M,I,L,C"
+
+
+def errors_text(errors: ParameterErrors) -> str:
+    """``errors`` as an errors option reads it: "0.45,0.45,0.1,0.2"."""
+    return ",".join(format(getattr(errors, name), "g") for name in ERROR_FIELDS)
+
+
+def parse_errors(option: str, text: str) -> ParameterErrors:
+    """The box an errors option states: "paper", or four fractions mass,inertia,length,com.
+
+    Raises:
+        ParameterError: one line naming the option, for a wrong count, a non-number, or an
+            error that is negative or not finite.
+    """
+    if text.strip() == "paper":
+        return PAPER_ERRORS
+    parts = [part.strip() for part in text.split(",")]
+    if len(parts) != len(ERROR_FIELDS):
+        raise ParameterError(
+            f"{option}: expected 4 fractions mass,inertia,length,com (e.g. "
+            f"{errors_text(PAPER_ERRORS)}) or 'paper', got {len(parts)} in {text!r}"
+        )
+    values = {}
+    for name, part in zip(ERROR_FIELDS, parts, strict=True):
+        try:
+            value = float(part)
+        except ValueError:
+            raise ParameterError(
+                f"{option}: {name} error: expected a number, got {part!r}"
+            ) from None
+        values[name] = value
+    try:
+        return ParameterErrors(**values)
+    except ParameterError as error:  # negative or not finite: say which option
+        raise ParameterError(f"{option}: {error}") from None
+
+
+def parse_fraction(option: str, text: str) -> float:
+    """A fraction option (``--mismatch``) as a float.
+
+    Raises:
+        ParameterError: one line naming the option, for a non-number.
+    """
+    try:
+        return float(text)
+    except ValueError:
+        raise ParameterError(f"{option}: expected a number, got {text!r}") from None
 
 
 def add_controller_options(parser: argparse.ArgumentParser) -> None:
-    """--lambda, --phi, --eta, the assumed bounds, --dt-control."""
+    """--lambda, --phi, --eta, --assumed-errors, --dt-control."""
     defaults = ControllerSettings()
     group = parser.add_argument_group("controller")
     group.add_argument(
@@ -33,33 +94,26 @@ def add_controller_options(parser: argparse.ArgumentParser) -> None:
         default=defaults.eta,
         help=f"sliding margin eta [N m] (eq. 18; default {defaults.eta})",
     )
-    bounds = UncertaintyBounds()
-    for name, value in (
-        ("mass", bounds.mass),
-        ("inertia", bounds.inertia),
-        ("length", bounds.length),
-        ("com", bounds.com),
-    ):
-        group.add_argument(
-            f"--assumed-{name}-error",
-            type=float,
-            default=value,
-            help=f"the controller's assumed relative {name} error (default {value})",
-        )
+    group.add_argument(
+        "--assumed-errors",
+        default="paper",
+        metavar=ERRORS_METAVAR,
+        help="the relative mass, inertia, length and c.o.g. errors the sliding-mode gain K "
+        f"assumes (eq. 18), or 'paper' (default: {errors_text(defaults.bounds)})",
+    )
     group.add_argument(
         "--dt-control", type=float, default=0.002, help="control period [s] (default 0.002)"
     )
 
 
 def controller_settings(args: argparse.Namespace) -> ControllerSettings:
-    """The `ControllerSettings` of the parsed options."""
-    bounds = UncertaintyBounds(
-        args.assumed_mass_error,
-        args.assumed_inertia_error,
-        args.assumed_length_error,
-        args.assumed_com_error,
-    )
-    fields = {"lambda_": args.lambda_, "eta": args.eta, "bounds": bounds}
+    """The `ControllerSettings` of the parsed options.
+
+    Raises:
+        ParameterError: for a bad gain or --assumed-errors.
+    """
+    bounds = parse_errors("--assumed-errors", args.assumed_errors)
+    fields: dict[str, Any] = {"lambda_": args.lambda_, "eta": args.eta, "bounds": bounds}
     if args.phi is not None:
         fields["phi"] = _phi(args.phi)
     return ControllerSettings(**fields)
@@ -73,20 +127,33 @@ def _phi(text: str) -> float | str:
 
 
 def add_plant_options(parser: argparse.ArgumentParser) -> None:
-    """The true robot: --mass-error ... --draw, --seed, --true-params."""
+    """The true robot: --errors, --draw, --independent-links, --mismatch, --seed, --true-params."""
     group = parser.add_argument_group("true robot (the plant)")
-    for name in ("mass", "inertia", "length", "com"):
-        group.add_argument(
-            f"--{name}-error",
-            type=float,
-            default=0.0,
-            help=f"relative {name} error of the true robot (fraction, default 0)",
-        )
+    group.add_argument(
+        "--errors",
+        default="0,0,0,0",
+        metavar=ERRORS_METAVAR,
+        help="relative mass, inertia, length and c.o.g. errors of the true robot, fractions, "
+        "e.g. 0.45,0.45,0.10,0.20 or 'paper' (default 0,0,0,0: the nominal robot)",
+    )
     group.add_argument(
         "--draw",
         choices=DRAWS,
         default="uniform",
         help="how the true parameters are drawn from the errors (default: uniform in [1-e, 1+e])",
+    )
+    group.add_argument(
+        "--independent-links",
+        action="store_true",
+        help="draw each of the nine links on its own, so the legs differ (default: the left "
+        "and right links share one draw, a robot built symmetric)",
+    )
+    group.add_argument(
+        "--mismatch",
+        default="0",
+        metavar="E",
+        help="largest relative difference between a left link and its right counterpart, "
+        "drawn on top of the symmetric robot (fraction, default 0)",
     )
     group.add_argument("--seed", type=int, default=0, help="seed of the draw (default 0)")
     group.add_argument(
@@ -98,12 +165,39 @@ def add_plant_options(parser: argparse.ArgumentParser) -> None:
     )
 
 
-def true_parameters(args: argparse.Namespace, nominal: RobotParameters) -> RobotParameters:
-    """The plant's parameters from the options."""
+def uncertainty_model(args: argparse.Namespace) -> UncertaintyModel:
+    """The `UncertaintyModel` of --errors, --draw, --independent-links and --mismatch.
+
+    Raises:
+        ParameterError: one line naming the bad option or value.
+    """
+    return UncertaintyModel(
+        errors=parse_errors("--errors", args.errors),
+        draw=args.draw,
+        symmetric=not args.independent_links,
+        mismatch=parse_fraction("--mismatch", args.mismatch),
+    )
+
+
+def true_robot(
+    args: argparse.Namespace, nominal: RobotParameters
+) -> tuple[RobotParameters, dict[str, Any]]:
+    """The plant's parameters from the options, and the record of where they came from.
+
+    Returns:
+        (the parameters, the record): ``{"true_params": FILE}`` for --true-params, otherwise the
+        uncertainty model (``errors``, ``draw``, ``symmetric``, ``mismatch``), the ``seed`` and
+        the drawn ``factors`` per link and field.
+
+    Raises:
+        ParameterError: for a bad option, or a file that cannot be read.
+    """
     if args.true_params is not None:
-        return load_parameters(args.true_params)
-    errors = ParameterErrors(args.mass_error, args.inertia_error, args.length_error, args.com_error)
-    return draw_parameters(nominal, errors, args.seed, args.draw)
+        return load_parameters(args.true_params), {"true_params": str(args.true_params)}
+    model = uncertainty_model(args)
+    factors = draw_factors(model, args.seed)
+    record = {**model.to_dict(), "seed": args.seed, "factors": factors}
+    return scale_parameters(nominal, factors), record
 
 
 def add_common_walk_options(parser: argparse.ArgumentParser) -> None:

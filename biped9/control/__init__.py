@@ -9,7 +9,7 @@ from biped9.control.base import (
     check_gain,
     make_controller,
 )
-from biped9.control.bounds import ModelErrorBound, UncertaintyBounds, UnsupportedModelError
+from biped9.control.bounds import ModelErrorBound, UnsupportedModelError
 from biped9.control.computed_torque import ComputedTorqueController
 from biped9.control.pd import PDController
 from biped9.control.reference import Reference
@@ -34,7 +34,6 @@ __all__ = [
     "Reference",
     "SlidingModeController",
     "SlidingModeState",
-    "UncertaintyBounds",
     "UnsupportedModelError",
     "check_gain",
     "make_controller",

@@ -4,15 +4,14 @@ from __future__ import annotations
 
 from abc import ABC, abstractmethod
 from collections.abc import Callable
-from dataclasses import dataclass, field, fields, replace
+from dataclasses import dataclass, fields, replace
 from typing import Any, Generic, TypeVar
 
 import numpy as np
 
-from biped9.control.bounds import UncertaintyBounds
 from biped9.control.reference import Reference
 from biped9.errors import ParameterError, ShapeError, UnknownNameError, check_shape
-from biped9.model import RigidBodyDynamics
+from biped9.model import PAPER_ERRORS, ParameterErrors, RigidBodyDynamics
 
 #: A scalar gain, or one value per joint.
 Gain = float | tuple[float, ...]
@@ -169,7 +168,8 @@ class ControllerSettings:
             "balanced" (default): Kbar_i / Phi_i = lambda_i m_i at every tick (the paper's rule
             of Section 4, normalized by each joint's effective inertia m_i).
         eta: sliding margin eta [N m] (eq. 18), scalar or one per joint; 0 allowed.
-        bounds: the relative parameter bounds the sliding-mode gain K is computed from.
+        bounds: the relative parameter bounds the sliding-mode gain K is computed from
+            (default: the paper's box, `biped9.model.PAPER_ERRORS`).
 
     Raises:
         ParameterError: for a negative, zero (lambda_, phi) or non-finite gain.
@@ -178,14 +178,14 @@ class ControllerSettings:
     lambda_: Gain = 100.0
     phi: Gain | str = BALANCED
     eta: Gain = 0.1
-    bounds: UncertaintyBounds = field(default_factory=UncertaintyBounds)
+    bounds: ParameterErrors = PAPER_ERRORS
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "lambda_", check_gain("lambda_", self.lambda_))
         object.__setattr__(self, "phi", check_phi(self.phi))
         object.__setattr__(self, "eta", check_gain("eta", self.eta, strictly_positive=False))
-        if not isinstance(self.bounds, UncertaintyBounds):
-            raise ParameterError(f"bounds must be UncertaintyBounds, got {self.bounds!r}")
+        if not isinstance(self.bounds, ParameterErrors):
+            raise ParameterError(f"bounds must be ParameterErrors, got {self.bounds!r}")
 
 
 def _smc(settings: ControllerSettings) -> Controller:

@@ -1,7 +1,8 @@
 """Bounds of the model error D~, C~, G~ from relative parameter bounds (paper eq. 18).
 
 The paper bounds each entry of D~ = D^ - D term by term from the relative uncertainties em, eI,
-el, ed of the masses, rotational inertias, link lengths and c.o.g. radii, e.g. (Section 4)
+el, ed of the masses, rotational inertias, link lengths and c.o.g. radii (a
+`biped9.model.ParameterErrors`), e.g. (Section 4)
 
     |D~11| <= eI I1 + m1 d1^2 [(1+em)(1+ed)^2 - 1] + (m3+..+m9) l1^2 [(1+em)(1+el)^2 - 1].
 
@@ -39,13 +40,11 @@ small matrix products.
 
 from __future__ import annotations
 
-import math
-from dataclasses import dataclass, fields
-
 import numpy as np
 import pinocchio as pin
 
-from biped9.errors import Biped9Error, ParameterError, check_shape
+from biped9.errors import Biped9Error, check_shape
+from biped9.model.uncertainty import PAPER_ERRORS, ParameterErrors
 
 #: Axes closer than this (|a x b|) are taken as parallel.
 _PARALLEL_TOL = 1e-9
@@ -53,44 +52,6 @@ _PARALLEL_TOL = 1e-9
 
 class UnsupportedModelError(Biped9Error, ValueError):
     """The model is not a fixed-base planar serial chain of revolute joints with parallel axes."""
-
-
-@dataclass(frozen=True)
-class UncertaintyBounds:
-    """Relative bounds of the parameter errors (paper Section 4: 45 %, 45 %, 10 %, 20 %).
-
-    |m_i - m^_i| <= em m^_i, |I_i - I^_i| <= eI I^_i, |l_i - l^_i| <= el l^_i,
-    |d_i - d^_i| <= ed d^_i.
-
-    Attributes:
-        mass: em, of every body's mass.
-        inertia: eI, of every body's rotational inertia about its c.o.g.
-        length: el, of every joint-to-joint vector (link length).
-        com: ed, of every joint-to-c.o.g. vector (the c.o.g. radius d_i).
-
-    Raises:
-        ParameterError: naming the field, unless every bound is finite and >= 0.
-    """
-
-    mass: float = 0.45
-    inertia: float = 0.45
-    length: float = 0.10
-    com: float = 0.20
-
-    def __post_init__(self) -> None:
-        for f in fields(self):
-            value = getattr(self, f.name)
-            try:
-                number = float(value)
-            except (TypeError, ValueError):
-                raise ParameterError(
-                    f"uncertainty bound {f.name} must be a number, got {value!r}"
-                ) from None
-            if not math.isfinite(number) or number < 0.0:
-                raise ParameterError(
-                    f"uncertainty bound {f.name} must be finite and >= 0, got {value!r}"
-                )
-            object.__setattr__(self, f.name, number)
 
 
 def _check_chain(model: pin.Model) -> None:
@@ -169,7 +130,7 @@ class ModelErrorBound:
 
     Args:
         model: the nominal Pinocchio model (read only; the bound makes its own data).
-        bounds: the relative parameter bounds (default: the paper's).
+        bounds: the relative parameter bounds em, eI, el, ed (default: the paper's box).
 
     Raises:
         UnsupportedModelError: unless the model is a fixed-base planar serial chain of revolute
@@ -183,8 +144,7 @@ class ModelErrorBound:
         (8, 8)
     """
 
-    def __init__(self, model: pin.Model, bounds: UncertaintyBounds | None = None) -> None:
-        bounds = bounds if bounds is not None else UncertaintyBounds()
+    def __init__(self, model: pin.Model, bounds: ParameterErrors = PAPER_ERRORS) -> None:
         _check_chain(model)
         self.bounds = bounds
         n = model.njoints - 1

@@ -18,10 +18,10 @@ from biped9.control.base import (
     check_state,
     gain_vector,
 )
-from biped9.control.bounds import ModelErrorBound, UncertaintyBounds
+from biped9.control.bounds import ModelErrorBound
 from biped9.control.reference import Reference
 from biped9.errors import ParameterError, ShapeError, UnknownNameError, check_shape
-from biped9.model import RigidBodyDynamics
+from biped9.model import PAPER_ERRORS, ParameterErrors, RigidBodyDynamics
 
 SWITCHINGS = ("sat", "sign")
 #: Joints that drive less than this effective inertia [kg m^2] (the biped's swing ankle and
@@ -104,12 +104,12 @@ class SlidingModeController(Controller):
         phi: boundary-layer thickness Phi [rad/s], scalar or (nv,), > 0; or "balanced" (the
             default: Kbar_i / Phi_i = lambda_i m_i at every tick, see above).
         eta: margin eta [N m], scalar or (nv,); >= 0 (the paper: > 0).
-        bounds: relative parameter bounds (default: the paper's 45 %, 45 %, 10 %, 20 %).
+        bounds: relative parameter bounds (default: the paper's box, `PAPER_ERRORS`).
         switching: "sat" (eq. 21) or "sign" (eq. 16).
 
     Raises:
         ParameterError: for a negative, zero (lambda_, phi) or non-finite gain, or bounds that
-            are not `UncertaintyBounds`.
+            are not `ParameterErrors`.
         UnknownNameError: for an unknown switching.
     """
 
@@ -118,7 +118,7 @@ class SlidingModeController(Controller):
         lambda_: Gain = 20.0,
         phi: Gain | str = BALANCED,
         eta: Gain = 0.1,
-        bounds: UncertaintyBounds | None = None,
+        bounds: ParameterErrors = PAPER_ERRORS,
         switching: str = "sat",
     ) -> None:
         if switching not in SWITCHINGS:
@@ -126,9 +126,9 @@ class SlidingModeController(Controller):
         self.lambda_ = check_gain("lambda_", lambda_)
         self.phi = check_phi(phi)
         self.eta = check_gain("eta", eta, strictly_positive=False)
-        self.bounds = bounds if bounds is not None else UncertaintyBounds()
-        if not isinstance(self.bounds, UncertaintyBounds):
-            raise ParameterError(f"bounds must be UncertaintyBounds, got {bounds!r}")
+        if not isinstance(bounds, ParameterErrors):
+            raise ParameterError(f"bounds must be ParameterErrors, got {bounds!r}")
+        self.bounds = bounds
         self.switching = switching
         self.state: SlidingModeState | None = None
         self._per_model: PerModel[_ModelTerms] = PerModel()

@@ -1,8 +1,9 @@
 """The paper's two experiments (Section 5) and the table that sets our numbers beside its own.
 
 1. 45 % uncertainty (Figs. 6-9): the controller assumes em = eI = 0.45, el = 0.10, ed = 0.20
-   and the true robot is drawn inside that box, (a) uniformly from a seed and (b) at its upper
-   corner. The paper reports a mean tracking error of 0.017 rad in step 1 and 0.062 rad in step 2.
+   (`PAPER_ERRORS`) and the true robot is drawn inside that box, (a) uniformly from a seed,
+   built symmetric (`UncertaintyModel`), and (b) at its upper corner. The paper reports a mean
+   tracking error of 0.017 rad in step 1 and 0.062 rad in step 2.
 2. 200 % mass and inertia error (Fig. 10): the true masses and inertias are x3 while the
    controller still assumes 45 %; the paper says it still walks.
 
@@ -17,14 +18,14 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from biped9.model.parameters import RobotParameters, nominal_parameters
-from biped9.model.perturb import ParameterErrors, draw_parameters
+from biped9.model.perturb import draw_parameters
+from biped9.model.uncertainty import PAPER_ERRORS, ParameterErrors, UncertaintyModel
 from biped9.sim.config import WalkConfig
 from biped9.sim.metrics import StepMetrics
 from biped9.sim.simulator import WalkResult, walk
 
 #: The paper's mean tracking errors under 45 % uncertainty [rad], steps 1 and 2 (Section 5).
 PAPER_STEP_ERRORS_RAD = (0.017, 0.062)
-PAPER_ERRORS = ParameterErrors(mass=0.45, inertia=0.45, length=0.10, com=0.20)
 
 
 @dataclass(frozen=True)
@@ -34,27 +35,32 @@ class Experiment:
     name: str
     description: str
     paper: str
-    errors: ParameterErrors
-    draw: str
+    uncertainty: UncertaintyModel
     seed: int
     steps: int
 
     def true_parameters(self, nominal: RobotParameters) -> RobotParameters:
         """The plant of this experiment."""
-        return draw_parameters(nominal, self.errors, self.seed, self.draw)
+        return draw_parameters(nominal, self.uncertainty, self.seed)
 
 
 def experiments(steps: int = 5, long_steps: int = 10, seed: int = 0) -> tuple[Experiment, ...]:
     """The walks `reproduce` runs."""
     step_errors = f"{PAPER_STEP_ERRORS_RAD[0]} / {PAPER_STEP_ERRORS_RAD[1]} rad"
     return (
-        Experiment("nominal", "true robot = Table I", "-", ParameterErrors(), "upper", seed, steps),
+        Experiment(
+            "nominal",
+            "true robot = Table I",
+            "-",
+            UncertaintyModel(ParameterErrors(), "upper"),
+            seed,
+            steps,
+        ),
         Experiment(
             "45% uniform",
-            f"45/45/10/20 % box, uniform draw, seed {seed}",
+            f"45/45/10/20 % box, uniform symmetric draw, seed {seed}",
             step_errors,
-            PAPER_ERRORS,
-            "uniform",
+            UncertaintyModel(PAPER_ERRORS, "uniform"),
             seed,
             steps,
         ),
@@ -62,8 +68,7 @@ def experiments(steps: int = 5, long_steps: int = 10, seed: int = 0) -> tuple[Ex
             "45% upper",
             "45/45/10/20 % box, every parameter at its upper bound",
             step_errors,
-            PAPER_ERRORS,
-            "upper",
+            UncertaintyModel(PAPER_ERRORS, "upper"),
             seed,
             steps,
         ),
@@ -71,8 +76,7 @@ def experiments(steps: int = 5, long_steps: int = 10, seed: int = 0) -> tuple[Ex
             "200% mass+inertia",
             "true masses and inertias x3, controller assumes 45 %",
             "walks (Fig. 10)",
-            ParameterErrors(mass=2.0, inertia=2.0),
-            "upper",
+            UncertaintyModel(ParameterErrors(mass=2.0, inertia=2.0), "upper"),
             seed,
             long_steps,
         ),

@@ -10,6 +10,7 @@ from biped9.model.coordinates import (
 )
 from biped9.model.foot import FootGeometry, foot_geometry
 from biped9.model.parameters import (
+    LINK_FIELDS,
     LINK_NAMES,
     SIDES,
     HeelShape,
@@ -21,24 +22,20 @@ from biped9.model.parameters import (
     save_parameters,
     validate,
 )
-from biped9.model.perturb import (
-    DRAWS,
-    PAPER_ERRORS,
-    ParameterErrors,
-    draw_factors,
-    draw_parameters,
-    scale_parameters,
-)
+from biped9.model.perturb import SYMMETRIC_LINKS, draw_factors, draw_parameters, scale_parameters
 from biped9.model.phase_model import PHASES, PhaseModel, RigidBodyDynamics
 from biped9.model.robot import Robot
+from biped9.model.uncertainty import DRAWS, PAPER_ERRORS, ParameterErrors, UncertaintyModel
 from biped9.model.urdf import build_urdf, joint_names, other_side, urdf_xml, write_urdfs
 
 __all__ = [
     "DRAWS",
+    "LINK_FIELDS",
     "LINK_NAMES",
     "PAPER_ERRORS",
     "PHASES",
     "SIDES",
+    "SYMMETRIC_LINKS",
     "FootGeometry",
     "HeelShape",
     "LinkParameters",
@@ -48,6 +45,7 @@ __all__ = [
     "RigidBodyDynamics",
     "Robot",
     "RobotParameters",
+    "UncertaintyModel",
     "air_state",
     "build_urdf",
     "draw_factors",

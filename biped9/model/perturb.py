@@ -1,10 +1,11 @@
-"""Perturbed robots: every link's mass, inertia, length and c.o.g. scaled by a relative amount.
+"""Perturbed robots: every link's mass, inertia, length and c.o.g. scaled by a factor.
 
 The paper's uncertainty (Section 5) is a relative error per kind of parameter: em (mass),
-eI (inertia), el (length) and ed (c.o.g. distance), 45 %, 45 %, 10 % and 20 %. The controller
-keeps the nominal parameters; the plant gets "true" ones, drawn per link and per parameter in
-the box [1 - e, 1 + e] x nominal, or set to a corner of it (the paper's second experiment has
-the masses and inertias 200 % off: ``draw="upper"`` with em = eI = 2, i.e. x 3).
+eI (inertia), el (length) and ed (c.o.g. distance), 45 %, 45 %, 10 % and 20 %
+(`biped9.model.PAPER_ERRORS`). The controller keeps the nominal parameters; the plant gets
+"true" ones, drawn from an `UncertaintyModel` (the box, how factors are drawn in it, symmetric
+or not, the left/right mismatch) and a seed, or set to a corner of the box (the paper's second
+experiment has the masses and inertias 200 % off: ``draw="upper"`` with em = eI = 2, i.e. x 3).
 
 A perturbed robot is just other parameters: ``Robot(draw_parameters(...))`` has its own URDFs
 and Pinocchio models. The heel's shape (its angles) is not perturbed; its c.o.g. keeps its
@@ -19,65 +20,23 @@ from collections.abc import Mapping
 
 import numpy as np
 
-from biped9.errors import ParameterError, UnknownNameError
+from biped9.errors import ParameterError
 from biped9.model.parameters import (
+    LEG_SEGMENTS,
     LINK_FIELDS,
     LINK_NAMES,
     RobotParameters,
     heel_com_from_heel_point,
     validate,
 )
-
-#: How `draw_factors` draws a factor from a relative error e.
-DRAWS = ("uniform", "log-uniform", "upper", "lower")
+from biped9.model.uncertainty import UncertaintyModel
 
 #: Factors per link and field, e.g. ``{"left_shin": {"mass": 1.2}}``; absent entries are 1.
 Factors = Mapping[str, Mapping[str, float]]
 
-
-@dataclasses.dataclass(frozen=True)
-class ParameterErrors:
-    """Relative parameter errors (fractions, >= 0): the paper's em, eI, el, ed.
-
-    Attributes:
-        mass: em, relative error of every link mass (0.45 is 45 %).
-        inertia: eI, relative error of every moment of inertia.
-        length: el, relative error of every link length.
-        com: ed, relative error of every c.o.g. distance d.
-
-    Raises:
-        ParameterError: for a negative or non-finite error, naming the field.
-    """
-
-    mass: float = 0.0
-    inertia: float = 0.0
-    length: float = 0.0
-    com: float = 0.0
-
-    def __post_init__(self) -> None:
-        for f in dataclasses.fields(self):
-            value = getattr(self, f.name)
-            if (
-                isinstance(value, bool)
-                or not isinstance(value, int | float)
-                or not math.isfinite(value)
-                or value < 0.0
-            ):
-                raise ParameterError(
-                    f"parameter errors, field {f.name!r}: expected a finite fraction >= 0, "
-                    f"got {value!r}"
-                )
-            object.__setattr__(self, f.name, float(value))
-
-    def of(self, field: str) -> float:
-        """The relative error of link field ``field`` ("mass", "inertia", "length", "com")."""
-        if field not in LINK_FIELDS:
-            raise UnknownNameError("field", field, LINK_FIELDS)
-        return float(getattr(self, field))
-
-
-#: The paper's bounds (Section 5): em = eI = 45 %, el = 10 %, ed = 20 %.
-PAPER_ERRORS = ParameterErrors(mass=0.45, inertia=0.45, length=0.10, com=0.20)
+#: The links a symmetric draw draws (the right ones copy their left counterparts): the left
+#: half of `LINK_NAMES`, in its order.
+SYMMETRIC_LINKS = tuple(name for name in LINK_NAMES if not name.startswith("right_"))
 
 
 def scale_parameters(params: RobotParameters, factors: Factors) -> RobotParameters:
@@ -125,69 +84,77 @@ def scale_parameters(params: RobotParameters, factors: Factors) -> RobotParamete
     return validate(dataclasses.replace(params, links=links, heel=heel))
 
 
-def draw_factors(
-    errors: ParameterErrors, seed: int | None, draw: str = "uniform"
-) -> dict[str, dict[str, float]]:
-    """Factors for every link and field, from the relative ``errors``.
+def _row(values: np.ndarray) -> dict[str, float]:
+    """One link's factors, (4,) in `LINK_FIELDS` order, as a dict by field."""
+    return {f: float(v) for f, v in zip(LINK_FIELDS, values, strict=True)}
+
+
+def draw_factors(model: UncertaintyModel, seed: int | None) -> dict[str, dict[str, float]]:
+    """Factors for every link and field, drawn from ``model`` with ``seed``.
+
+    The random numbers a seed gives: ``rng = numpy.random.default_rng(seed)`` draws, in order,
+
+    1. for a "uniform" or "log-uniform" draw, one array w of shape (links, 4), uniform in
+       [-1, 1): its rows are the links drawn, in `LINK_NAMES` order (all nine; or, for a
+       symmetric draw, `SYMMETRIC_LINKS`: left toe, heel, shin, thigh, trunk), its columns the
+       fields in `LINK_FIELDS` order (inertia, mass, com, length). A factor is 1 + e w
+       ("uniform") or (1 + e)^w ("log-uniform"). "upper" and "lower" draw nothing;
+    2. with a mismatch (symmetric draws only), one array v of shape (4, 4), uniform in
+       [-1, 1): rows the pairs in `LEG_SEGMENTS` order (toe, heel, shin, thigh), columns the
+       fields. With u = mismatch v, the left link's factor is f (1 + u/2) and the right one's
+       f (1 - u/2), f the pair's factor from step 1.
+
+    So a seed gives the same robot on every machine, and a symmetric robot's left side and
+    trunk (without a mismatch) are those of the independent draw with the same seed: w's first
+    five rows.
 
     Args:
-        errors: the relative errors e per field.
-        seed: seed of ``numpy.random.default_rng`` (used by the random draws only). The draws
-            are taken as one (9, 4) array, links in `LINK_NAMES` order by rows, fields in
-            `LINK_FIELDS` order by columns, so a seed gives the same robot on every machine.
-        draw: "uniform": each factor uniform in [1 - e, 1 + e] (the paper's box; needs e < 1);
-            "log-uniform": each factor in [1/(1 + e), 1 + e], uniform in log, so it stays > 0 for
-            any e (use it for sweeps to e >= 1: at e = 2 a factor lies in [1/3, 3]);
-            "upper": every factor 1 + e; "lower": every factor 1 - e (needs e < 1).
+        model: the uncertainty model (box, draw, symmetric, mismatch).
+        seed: seed of ``numpy.random.default_rng`` (None: fresh entropy).
 
     Returns:
-        factors[link][field] for `scale_parameters`.
-
-    Raises:
-        UnknownNameError: for an unknown ``draw``.
-        ParameterError: for "uniform" or "lower" with an e >= 1, which would make a mass,
-            inertia, length or c.o.g. distance <= 0.
+        factors[link][field] for `scale_parameters`, links in `LINK_NAMES` order, fields in
+        `LINK_FIELDS` order.
     """
-    if draw not in DRAWS:
-        raise UnknownNameError("draw", draw, DRAWS)
-    e = np.array([errors.of(f) for f in LINK_FIELDS])
-    if draw in ("uniform", "lower"):
-        # every field (mass, inertia, length, c.o.g. distance) must stay > 0
-        for field, value in zip(LINK_FIELDS, e, strict=True):
-            if value >= 1.0:
-                raise ParameterError(
-                    f"parameter errors, field {field!r}: draw {draw!r} at e = {value:g} makes "
-                    f"{field} 1 - e = {1.0 - value:g} times nominal, not > 0; use "
-                    "draw='log-uniform' or 'upper' for e >= 1"
-                )
-    shape = (len(LINK_NAMES), len(LINK_FIELDS))
-    if draw == "uniform":
-        table = 1.0 + e * np.random.default_rng(seed).uniform(-1.0, 1.0, size=shape)
-    elif draw == "log-uniform":
-        log_e = np.log1p(e)
-        table = np.exp(log_e * np.random.default_rng(seed).uniform(-1.0, 1.0, size=shape))
-    elif draw == "upper":
+    rng = np.random.default_rng(seed)
+    e = np.array([model.errors.of(f) for f in LINK_FIELDS])
+    drawn = SYMMETRIC_LINKS if model.symmetric else LINK_NAMES
+    shape = (len(drawn), len(LINK_FIELDS))
+    if model.draw == "uniform":
+        table = 1.0 + e * rng.uniform(-1.0, 1.0, size=shape)
+    elif model.draw == "log-uniform":
+        table = np.exp(np.log1p(e) * rng.uniform(-1.0, 1.0, size=shape))
+    elif model.draw == "upper":
         table = np.broadcast_to(1.0 + e, shape)
     else:
         table = np.broadcast_to(1.0 - e, shape)
-    return {
-        name: {f: float(table[i, k]) for k, f in enumerate(LINK_FIELDS)}
-        for i, name in enumerate(LINK_NAMES)
-    }
+    factors = {name: _row(row) for name, row in zip(drawn, table, strict=True)}
+    if model.symmetric:
+        pairs = (len(LEG_SEGMENTS), len(LINK_FIELDS))
+        # without a mismatch both sides take the pair's factors, and no number is drawn
+        split = (
+            model.mismatch * rng.uniform(-1.0, 1.0, size=pairs)
+            if model.mismatch
+            else np.zeros(pairs)
+        )
+        for segment, u_pair in zip(LEG_SEGMENTS, split, strict=True):
+            pair = np.array(list(factors[f"left_{segment}"].values()))
+            factors[f"left_{segment}"] = _row(pair * (1.0 + u_pair / 2.0))
+            factors[f"right_{segment}"] = _row(pair * (1.0 - u_pair / 2.0))
+    return {name: factors[name] for name in LINK_NAMES}
 
 
 def draw_parameters(
-    params: RobotParameters, errors: ParameterErrors, seed: int | None, draw: str = "uniform"
+    params: RobotParameters, model: UncertaintyModel, seed: int | None
 ) -> RobotParameters:
-    """A perturbed robot: ``params`` scaled by `draw_factors` (errors, seed, draw).
+    """A perturbed robot: ``params`` scaled by `draw_factors` (model, seed).
 
     Example:
-        >>> from biped9.model import Robot, nominal_parameters
-        >>> true = draw_parameters(nominal_parameters(), PAPER_ERRORS, seed=7)
+        >>> from biped9.model import PAPER_ERRORS, Robot, UncertaintyModel, nominal_parameters
+        >>> true = draw_parameters(nominal_parameters(), UncertaintyModel(PAPER_ERRORS), seed=7)
         >>> plant = Robot(true)  # its own URDFs and Pinocchio models
 
     Raises:
-        UnknownNameError: for an unknown ``draw``.
-        ParameterError: see `draw_factors`.
+        ParameterError: for a result that is not physical (see `scale_parameters`).
     """
-    return scale_parameters(params, draw_factors(errors, seed, draw))
+    return scale_parameters(params, draw_factors(model, seed))

@@ -13,7 +13,7 @@ Example:
     >>> summarize(rows)  # doctest: +SKIP
 """
 
-from biped9.sweep.case import VARY_GROUPS, SweepCase
+from biped9.sweep.case import EVERY_GROUP, SweepCase
 from biped9.sweep.errors import ForeignSweepError, SweepBusyError, SweepError
 from biped9.sweep.executors import dask_client, dask_local, local_pool
 from biped9.sweep.report import write_summary
@@ -24,9 +24,9 @@ from biped9.sweep.store import load_rows, read_manifest, stored_ids
 from biped9.sweep.summary import summarize, summary_markdown, worst_case
 
 __all__ = [
+    "EVERY_GROUP",
     "NONDETERMINISTIC_COLUMNS",
     "SWEEP_DRAWS",
-    "VARY_GROUPS",
     "ForeignSweepError",
     "SweepBusyError",
     "SweepCase",

@@ -1,10 +1,11 @@
 """One case of a sweep: a perturbed robot under one controller, as plain (picklable) data.
 
-A case carries no robot and no model, only what defines it: the relative error ``level``
-applied to the parameter groups in ``vary``, the ``seed`` and ``draw`` the true parameters are
-drawn with, the controller and its settings, the number of steps. The true parameters are drawn
-from them where the case runs (`SweepCase.true_parameters`), so a worker on another machine needs
-nothing from the process that made the case, and the same case gives the same robot everywhere.
+A case carries no robot and no model, only what defines it: the ``level`` that scales the
+sweep's ``box`` of relative errors, how the true parameters are drawn in it (``draw``,
+``symmetric``, ``mismatch``: `SweepCase.uncertainty`) and from which ``seed``, the controller
+and its settings, the number of steps. The true parameters are drawn from them where the case
+runs (`SweepCase.true_parameters`), so a worker on another machine needs nothing from the
+process that made the case, and the same case gives the same robot everywhere.
 """
 
 from __future__ import annotations
@@ -16,38 +17,19 @@ from dataclasses import dataclass, field
 from typing import Any
 
 from biped9.control.base import ControllerSettings
-from biped9.errors import UnknownNameError
+from biped9.errors import ParameterError
 from biped9.model.parameters import RobotParameters, nominal_parameters
-from biped9.model.perturb import DRAWS, ParameterErrors, draw_parameters
+from biped9.model.perturb import draw_factors, scale_parameters
+from biped9.model.uncertainty import ParameterErrors, UncertaintyModel
 from biped9.sim.config import WalkConfig
 from biped9.sweep.errors import SweepError
 
-#: The parameter groups a level applies to (`ParameterErrors`' fields: em, eI, el, ed).
-VARY_GROUPS = ("mass", "inertia", "length", "com")
-
-#: Draws that give the same robot for every seed: one sample per level is enough.
-DETERMINISTIC_DRAWS = ("upper", "lower")
+#: The default box of a sweep: every group at the level, so a level is the relative error of
+#: every mass, inertia, length and c.o.g. distance (pass the paper's box to make level 1 it).
+EVERY_GROUP = ParameterErrors(mass=1.0, inertia=1.0, length=1.0, com=1.0)
 
 #: Case ids name files, so they keep to these characters.
 _CASE_ID = re.compile(r"^[A-Za-z0-9][A-Za-z0-9._-]*$")
-
-
-def check_vary(vary: tuple[str, ...] | list[str]) -> tuple[str, ...]:
-    """``vary`` as a tuple of distinct groups in `VARY_GROUPS` order.
-
-    Raises:
-        UnknownNameError: for a group that is not one of `VARY_GROUPS`.
-        SweepError: for an empty or repeated list.
-    """
-    groups = tuple(vary)
-    for group in groups:
-        if group not in VARY_GROUPS:
-            raise UnknownNameError("parameter group", group, VARY_GROUPS)
-    if not groups:
-        raise SweepError(f"vary: expected at least one of {', '.join(VARY_GROUPS)}, got none")
-    if len(set(groups)) != len(groups):
-        raise SweepError(f"vary: a group is repeated in {', '.join(groups)}")
-    return tuple(g for g in VARY_GROUPS if g in groups)
 
 
 def check_level(level: object) -> float:
@@ -63,23 +45,28 @@ def check_level(level: object) -> float:
     return float(level)
 
 
-def check_draw(draw: str, level: float) -> str:
-    """``draw`` if it can draw at ``level``.
+def check_box(box: object) -> None:
+    """Raise `SweepError` unless ``box`` is `ParameterErrors`."""
+    if not isinstance(box, ParameterErrors):
+        raise SweepError(f"box must be ParameterErrors, got {box!r}")
+
+
+def check_uncertainty(
+    level: float, box: ParameterErrors, draw: str, symmetric: bool, mismatch: float
+) -> UncertaintyModel:
+    """The `UncertaintyModel` of a case at ``level``: the box scaled by the level.
 
     Raises:
-        UnknownNameError: for a draw not in `DRAWS`.
-        SweepError: for "uniform" or "lower" at a level >= 1, where a factor 1 - e <= 0 would
-            make a mass, inertia, length or c.o.g. distance zero or negative.
+        SweepError: for a box that is not `ParameterErrors`, or a draw, symmetry or mismatch
+            that `UncertaintyModel` refuses at this level (e.g. "uniform" at level 2, where a
+            factor 1 - e <= 0 would make a mass or length zero or negative), naming the level.
+        UnknownNameError: for a draw not in `biped9.model.DRAWS`.
     """
-    if draw not in DRAWS:
-        raise UnknownNameError("draw", draw, DRAWS)
-    if draw in ("uniform", "lower") and level >= 1.0:
-        raise SweepError(
-            f"draw {draw!r} at level {level:g} reaches a factor 1 - e = {1.0 - level:g}, "
-            "which makes masses or lengths <= 0; use draw 'log-uniform' (factors in "
-            "[1/(1+e), 1+e]) or 'auto' for levels >= 1"
-        )
-    return draw
+    check_box(box)
+    try:
+        return UncertaintyModel(box.scaled(level), draw, symmetric, mismatch)
+    except ParameterError as error:
+        raise SweepError(f"level {level:g}: {error}") from None
 
 
 def check_walk_options(
@@ -100,14 +87,18 @@ class SweepCase:
     Attributes:
         case_id: unique name within the sweep; it names the row's file, so letters, digits,
             ".", "_" and "-" only.
-        level: relative error e applied to every group in ``vary`` (0.45 is 45 %).
+        level: the factor the box is scaled by (with the default box, the relative error of
+            every group: 0.45 is 45 %).
         controller: a name in `biped9.control.CONTROLLER_NAMES`.
         sample: index of the robot drawn at this level (several controllers share it).
-        seed: seed of the draw of the true parameters (`biped9.model.draw_parameters`).
+        seed: seed of the draw of the true parameters (`biped9.model.draw_factors`).
         steps: steps to walk.
         settings: the controller's settings (gains and assumed bounds).
         draw: how the factors are drawn ("uniform", "log-uniform", "upper", "lower").
-        vary: the parameter groups the level applies to; the others stay nominal.
+        box: the relative errors at level 1 (a group at 0 stays nominal).
+        symmetric: the left and right links share their factors (a robot built symmetric).
+        mismatch: the largest relative left/right difference drawn on top (not scaled by the
+            level; see `biped9.model.UncertaintyModel`).
         dt_control: control period [s].
 
     Raises:
@@ -122,7 +113,9 @@ class SweepCase:
     steps: int = 5
     settings: ControllerSettings = field(default_factory=ControllerSettings)
     draw: str = "uniform"
-    vary: tuple[str, ...] = VARY_GROUPS
+    box: ParameterErrors = EVERY_GROUP
+    symmetric: bool = True
+    mismatch: float = 0.0
     dt_control: float = 0.002
 
     def __post_init__(self) -> None:
@@ -142,19 +135,27 @@ class SweepCase:
             raise SweepError(
                 f"case {self.case_id}: settings must be ControllerSettings, got {self.settings!r}"
             )
-        object.__setattr__(self, "vary", check_vary(self.vary))
-        check_draw(self.draw, self.level)
+        uncertainty = check_uncertainty(
+            self.level, self.box, self.draw, self.symmetric, self.mismatch
+        )
+        object.__setattr__(self, "mismatch", uncertainty.mismatch)
         # the walk's own checks (steps, controller name, control period), without a robot
         check_walk_options(self.steps, self.controller, self.settings, self.dt_control)
 
     @property
-    def errors(self) -> ParameterErrors:
-        """The relative errors of the true robot: ``level`` on the groups in ``vary``, else 0."""
-        return ParameterErrors(**{group: self.level for group in self.vary})
+    def uncertainty(self) -> UncertaintyModel:
+        """How the true robot is drawn: the box scaled by the level, the draw, the symmetry."""
+        return UncertaintyModel(
+            self.box.scaled(self.level), self.draw, self.symmetric, self.mismatch
+        )
+
+    def factors(self) -> dict[str, dict[str, float]]:
+        """The factors of the true robot, per link and field (`biped9.model.draw_factors`)."""
+        return draw_factors(self.uncertainty, self.seed)
 
     def true_parameters(self) -> RobotParameters:
-        """The plant's parameters: Table I scaled by factors drawn from (errors, seed, draw)."""
-        return draw_parameters(nominal_parameters(), self.errors, self.seed, self.draw)
+        """The plant's parameters: Table I scaled by `factors`."""
+        return scale_parameters(nominal_parameters(), self.factors())
 
     def walk_config(self, record: bool = False) -> WalkConfig:
         """The `WalkConfig` of this case (the controller keeps Table I's nominal parameters)."""
@@ -168,7 +169,5 @@ class SweepCase:
         )
 
     def to_dict(self) -> dict[str, Any]:
-        """The case as JSON-ready data (settings as a nested dict, vary as a list)."""
-        data = dataclasses.asdict(self)
-        data["vary"] = list(self.vary)
-        return data
+        """The case as JSON-ready data (settings and box as nested dicts)."""
+        return dataclasses.asdict(self)

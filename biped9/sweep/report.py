@@ -9,6 +9,7 @@ recorded and its joint tracking errors plotted against time, as the paper's Fig.
 
 from __future__ import annotations
 
+import dataclasses
 import json
 from collections.abc import Sequence
 from pathlib import Path
@@ -110,12 +111,13 @@ def _worst_case_figure(folder: Path, case: SweepCase, executor: Any) -> Path | N
     from biped9.plots.walk import plot_errors
 
     coordinates = case.true_parameters().paper_coordinates
-    vary = ", ".join(case.vary)
+    errors = case.uncertainty.errors
+    box = ", ".join(f"{name} {100 * e:g} %" for name, e in dataclasses.asdict(errors).items())
     fig = plot_errors(
         trajectory,
         coordinates,
         title=f"Tracking errors of the worst case {case.case_id}: {case.controller}, "
-        f"{vary} off by up to {100 * case.level:g} % ({case.draw}) (cf. Fig. 10)",
+        f"errors up to {box} ({case.draw}) (cf. Fig. 10)",
     )
     path = _save(fig, folder / "worst_case_errors.png")
     import matplotlib.pyplot as plt

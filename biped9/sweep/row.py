@@ -1,7 +1,9 @@
 """Run one case and flatten what it reports into one row (a dict of scalars) of the sweep table.
 
-A row holds the case (id, level, controller, sample, seed, draw, vary, steps, settings), every
-true parameter (``left_shin.mass``, ...), the run's status and reason, run-wide figures, the
+A row holds the case (id, level, controller, sample, seed, steps, settings), how its robot was
+drawn (the errors ``mass_error`` ... ``com_error`` of the box at this level, ``draw``,
+``symmetric``, ``mismatch``, and the drawn ``factors`` as JSON), every true parameter
+(``left_shin.mass``, ...), the run's status and reason, run-wide figures, the
 figures of every step as ``step<i>_<figure>`` (``step0_mean_abs_error_rad``; empty for steps not
 reached), the wall time and the worker. Every row of a case with ``steps`` steps has the same
 columns with the same types (`row_schema`), whatever the run did, so the rows of a sweep stack
@@ -86,8 +88,14 @@ def row_schema(steps: int) -> pa.Schema:
         ("controller", pa.string()),
         ("sample", pa.int64()),
         ("seed", pa.int64()),
+        ("mass_error", pa.float64()),
+        ("inertia_error", pa.float64()),
+        ("length_error", pa.float64()),
+        ("com_error", pa.float64()),
         ("draw", pa.string()),
-        ("vary", pa.string()),
+        ("symmetric", pa.bool_()),
+        ("mismatch", pa.float64()),
+        ("factors", pa.string()),
         ("steps", pa.int64()),
         ("dt_control", pa.float64()),
         ("lambda_", pa.float64()),
@@ -118,16 +126,24 @@ def _gain(value: object) -> float:
 
 
 def case_columns(case: SweepCase) -> dict[str, Any]:
-    """The columns that describe the case itself."""
+    """The columns that describe the case itself, and how its robot is drawn."""
     s = case.settings
+    uncertainty = case.uncertainty
+    errors = uncertainty.errors
     return {
         "case_id": case.case_id,
         "level": case.level,
         "controller": case.controller,
         "sample": case.sample,
         "seed": case.seed,
-        "draw": case.draw,
-        "vary": ",".join(case.vary),
+        "mass_error": errors.mass,
+        "inertia_error": errors.inertia,
+        "length_error": errors.length,
+        "com_error": errors.com,
+        "draw": uncertainty.draw,
+        "symmetric": uncertainty.symmetric,
+        "mismatch": uncertainty.mismatch,
+        "factors": json.dumps(case.factors()),
         "steps": case.steps,
         "dt_control": case.dt_control,
         "lambda_": _gain(s.lambda_),

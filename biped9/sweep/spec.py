@@ -6,13 +6,21 @@ meet the same robots (a paired comparison), and across levels sample ``k`` keeps
 direction in parameter space, scaled by the level (common random numbers: the curves over the
 levels are smoother than with independent robots).
 
-Draws: "auto" is uniform in [1 - e, 1 + e] (the paper's box) below e = 1, and log-uniform in
-[1/(1 + e), 1 + e] from e = 1 on, where the box would reach zero or negative masses and lengths.
-The log-uniform factor is symmetric in ratio (x 3 and / 3 are as likely at e = 2), stays
-physical at any level, and is recorded per row (column ``draw``).
+Levels: a level scales the sweep's ``box`` of relative errors (mass, inertia, length, c.o.g.).
+With the default box, `EVERY_GROUP`, a level is the relative error of every group; with the
+paper's box (`biped9.model.PAPER_ERRORS`), level 1 is the paper's 45/45/10/20 %.
 
-Level 0, and the deterministic draws "upper" and "lower", give the same robot for every seed:
-such a level runs one case per controller (sample 0) instead of ``samples`` identical ones.
+Draws: "auto" is uniform in [1 - e, 1 + e] (the paper's box) while every error e of the level
+is below 1, and log-uniform in [1/(1 + e), 1 + e] from there on, where the box would reach zero
+or negative masses and lengths. The log-uniform factor is symmetric in ratio (x 3 and / 3 are
+as likely at e = 2), stays physical at any level, and is recorded per row (column ``draw``).
+The robots are built symmetric (the left and right links share their factors) unless
+``symmetric`` is False; ``mismatch`` then adds a left/right difference, the same at every level
+(`biped9.model.UncertaintyModel`).
+
+A level where every seed gives the same robot (level 0, or the deterministic draws "upper" and
+"lower", without a mismatch) runs one case per controller (sample 0) instead of ``samples``
+identical ones.
 """
 
 from __future__ import annotations
@@ -25,13 +33,13 @@ import numpy as np
 
 from biped9.control.base import CONTROLLER_NAMES, ControllerSettings
 from biped9.errors import UnknownNameError
+from biped9.model.uncertainty import ParameterErrors, UncertaintyModel
 from biped9.sweep.case import (
-    DETERMINISTIC_DRAWS,
-    VARY_GROUPS,
+    EVERY_GROUP,
     SweepCase,
-    check_draw,
+    check_box,
     check_level,
-    check_vary,
+    check_uncertainty,
     check_walk_options,
 )
 from biped9.sweep.errors import SweepError
@@ -45,18 +53,20 @@ def sample_seed(seed: int, sample: int) -> int:
     return int(np.random.SeedSequence([seed, sample]).generate_state(1)[0])
 
 
-def resolve_draw(draw: str, level: float) -> str:
-    """The draw used at ``level``: "auto" is "uniform" below 1 and "log-uniform" from 1 on.
+def resolve_draw(draw: str, errors: ParameterErrors) -> str:
+    """The draw used for a level's ``errors``: "auto" resolves to "uniform" or "log-uniform".
+
+    "auto" is "uniform" while every error is below 1 and "log-uniform" from there on; the other
+    draws are themselves.
 
     Raises:
         UnknownNameError: for a draw not in `SWEEP_DRAWS`.
-        SweepError: for a draw that is not physical at ``level`` (see `check_draw`).
     """
     if draw not in SWEEP_DRAWS:
         raise UnknownNameError("draw", draw, SWEEP_DRAWS)
     if draw == "auto":
-        return "log-uniform" if level >= 1.0 else "uniform"
-    return check_draw(draw, level)
+        return "log-uniform" if errors.largest >= 1.0 else "uniform"
+    return draw
 
 
 def level_label(level: float) -> str:
@@ -69,14 +79,17 @@ class SweepSpec:
     """The definition of a sweep; `cases` expands it, the manifest records `to_dict`.
 
     Attributes:
-        levels: relative errors e (fractions >= 0), e.g. (0, 0.2, 0.45, 1, 2).
+        levels: the factors the box is scaled by (>= 0), e.g. (0, 0.2, 0.45, 1, 2).
         controllers: controller names (`CONTROLLER_NAMES`).
         samples: robots drawn per level (one at level 0 or with a deterministic draw).
         seed: the sweep's seed (see `sample_seed`).
         steps: steps per walk.
         settings: the controllers' settings (gains, assumed bounds).
         draw: one of `SWEEP_DRAWS` (default "auto").
-        vary: the parameter groups the levels apply to.
+        box: the relative errors at level 1 (default `EVERY_GROUP`: 1 for every group; a group
+            at 0 stays nominal).
+        symmetric: the left and right links share their factors (default True).
+        mismatch: the largest relative left/right difference, at every level (default 0).
         dt_control: control period [s].
 
     Raises:
@@ -90,7 +103,9 @@ class SweepSpec:
     steps: int = 5
     settings: ControllerSettings = field(default_factory=ControllerSettings)
     draw: str = "auto"
-    vary: tuple[str, ...] = VARY_GROUPS
+    box: ParameterErrors = EVERY_GROUP
+    symmetric: bool = True
+    mismatch: float = 0.0
     dt_control: float = 0.002
 
     def __post_init__(self) -> None:
@@ -114,15 +129,23 @@ class SweepSpec:
             value = getattr(self, name)
             if isinstance(value, bool) or not isinstance(value, int) or value < low:
                 raise SweepError(f"{name} must be an integer >= {low}, got {value!r}")
-        object.__setattr__(self, "vary", check_vary(self.vary))
+        check_box(self.box)
         for level in levels:
-            resolve_draw(self.draw, level)
+            self.uncertainty_at(level)
         check_walk_options(self.steps, controllers[0], self.settings, self.dt_control)
+
+    def uncertainty_at(self, level: float) -> UncertaintyModel:
+        """How the robots of ``level`` are drawn (the box scaled by it, the resolved draw).
+
+        Raises:
+            SweepError, UnknownNameError: for a draw, box or mismatch refused at ``level``.
+        """
+        draw = resolve_draw(self.draw, self.box.scaled(level))
+        return check_uncertainty(level, self.box, draw, self.symmetric, self.mismatch)
 
     def samples_at(self, level: float) -> int:
         """How many robots are drawn at ``level`` (1 where every seed gives the same robot)."""
-        draw = resolve_draw(self.draw, level)
-        return 1 if level == 0.0 or draw in DETERMINISTIC_DRAWS else self.samples
+        return self.samples if self.uncertainty_at(level).depends_on_seed else 1
 
     def cases(self) -> tuple[SweepCase, ...]:
         """The cases, level by level, sample by sample, controller by controller.
@@ -131,7 +154,7 @@ class SweepSpec:
         """
         cases = []
         for level in self.levels:
-            draw = resolve_draw(self.draw, level)
+            draw = self.uncertainty_at(level).draw
             for sample in range(self.samples_at(level)):
                 seed = sample_seed(self.seed, sample)
                 for controller in self.controllers:
@@ -145,7 +168,9 @@ class SweepSpec:
                             steps=self.steps,
                             settings=self.settings,
                             draw=draw,
-                            vary=self.vary,
+                            box=self.box,
+                            symmetric=self.symmetric,
+                            mismatch=self.mismatch,
                             dt_control=self.dt_control,
                         )
                     )
@@ -154,6 +179,6 @@ class SweepSpec:
     def to_dict(self) -> dict[str, Any]:
         """The definition as JSON-ready data (what the manifest records and compares)."""
         data = dataclasses.asdict(self)
-        for name in ("levels", "controllers", "vary"):
+        for name in ("levels", "controllers"):
             data[name] = list(data[name])
         return data

@@ -316,9 +316,11 @@ def test_the_run_s_own_true_parameters_are_drawn(tmp_path) -> None:  # type: ign
     from biped9.cli.animate_command import PARAMS_FILE, _robot_of_run
     from biped9.model import nominal_parameters
     from biped9.model.parameters import save_parameters
-    from biped9.model.perturb import ParameterErrors, draw_parameters
+    from biped9.model.perturb import draw_parameters
+    from biped9.model.uncertainty import ParameterErrors, UncertaintyModel
 
-    true = draw_parameters(nominal_parameters(), ParameterErrors(length=0.1), seed=3)
+    model = UncertaintyModel(ParameterErrors(length=0.1), symmetric=False)
+    true = draw_parameters(nominal_parameters(), model, seed=3)
     save_parameters(true, tmp_path / PARAMS_FILE)
     args = argparse.Namespace(run_file=tmp_path / "trajectory.npz", params=None)
     assert _robot_of_run(args).params == true

@@ -9,7 +9,13 @@ from pathlib import Path
 import pytest
 
 from biped9.cli.main import main
-from biped9.model import PAPER_ERRORS, draw_parameters, nominal_parameters, save_parameters
+from biped9.model import (
+    PAPER_ERRORS,
+    UncertaintyModel,
+    draw_parameters,
+    nominal_parameters,
+    save_parameters,
+)
 
 
 def test_info_prints_the_model(capsys: pytest.CaptureFixture[str]) -> None:
@@ -32,7 +38,7 @@ def test_info_prints_the_model(capsys: pytest.CaptureFixture[str]) -> None:
 
 
 def test_info_with_a_parameter_file(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
-    true = draw_parameters(nominal_parameters(), PAPER_ERRORS, seed=2)
+    true = draw_parameters(nominal_parameters(), UncertaintyModel(PAPER_ERRORS), seed=2)
     path = save_parameters(true, tmp_path / "true.toml")
     assert main(["info", "--params", str(path)]) == 0
     out = capsys.readouterr().out

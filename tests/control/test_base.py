@@ -14,12 +14,11 @@ from biped9.control import (
     PerModel,
     Reference,
     SlidingModeController,
-    UncertaintyBounds,
     check_gain,
     make_controller,
 )
 from biped9.errors import ParameterError, UnknownNameError
-from biped9.model import RigidBodyDynamics
+from biped9.model import PAPER_ERRORS, ParameterErrors, RigidBodyDynamics
 
 
 def test_registry_names() -> None:
@@ -41,7 +40,7 @@ def test_unknown_controller_lists_the_names() -> None:
 
 
 def test_settings_reach_the_controller() -> None:
-    bounds = UncertaintyBounds(mass=2.0)
+    bounds = ParameterErrors(mass=2.0)
     settings = ControllerSettings(lambda_=50.0, phi=0.02, eta=(0.1, 0.2), bounds=bounds)
     smc = make_controller("smc", settings, lambda_=60.0)
     assert isinstance(smc, SlidingModeController)
@@ -65,12 +64,17 @@ def test_unknown_setting_lists_the_settings() -> None:
         ({"phi": 0.0}, "phi must be finite and > 0"),
         ({"eta": -1e-3}, "eta must be finite and >= 0"),
         ({"eta": float("inf")}, "eta must be finite and >= 0"),
-        ({"bounds": 0.45}, "bounds must be UncertaintyBounds"),
+        ({"bounds": 0.45}, "bounds must be ParameterErrors"),
     ],
 )
 def test_settings_are_validated(kwargs: dict[str, object], message: str) -> None:
     with pytest.raises(ParameterError, match=message):
         ControllerSettings(**kwargs)  # type: ignore[arg-type]
+
+
+def test_the_assumed_bounds_default_to_the_papers_box() -> None:
+    assert ControllerSettings().bounds is PAPER_ERRORS
+    assert make_controller("smc").bounds is PAPER_ERRORS  # type: ignore[attr-defined]
 
 
 def test_settings_are_hashable_values() -> None:

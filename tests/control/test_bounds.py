@@ -10,9 +10,9 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from biped9.control import ModelErrorBound, UncertaintyBounds, UnsupportedModelError
-from biped9.errors import ParameterError, ShapeError
-from biped9.model import RigidBodyDynamics, Robot
+from biped9.control import ModelErrorBound, UnsupportedModelError
+from biped9.errors import ShapeError
+from biped9.model import PAPER_ERRORS, ParameterErrors, RigidBodyDynamics, Robot
 
 CHAINS = ["kick", "foot_flat", "double_pendulum"]
 #: Rounding slack of a bound check, relative to the size of the terms compared.
@@ -20,7 +20,7 @@ RTOL = 1e-9
 
 unit = st.floats(-1.0, 1.0, allow_nan=False)
 box = st.builds(
-    UncertaintyBounds,
+    ParameterErrors,
     mass=st.floats(0.0, 0.6),
     inertia=st.floats(0.0, 0.6),
     length=st.floats(0.0, 0.2),
@@ -58,7 +58,7 @@ def test_bounds_hold_for_every_model_in_the_box(
     perturb: Callable[..., RigidBodyDynamics],
     name: str,
     data: st.DataObject,
-    bounds: UncertaintyBounds,
+    bounds: ParameterErrors,
 ) -> None:
     nominal = chains[name]
     n = nominal.nv
@@ -83,7 +83,7 @@ def test_bounds_hold_at_the_corners_of_the_box(
     # the errors are multilinear in the relative errors: their extremes are at the corners
     nominal = chains[name]
     n = nominal.nv
-    b = UncertaintyBounds()
+    b = PAPER_ERRORS
     bound = ModelErrorBound(nominal.model, b)
     rng = np.random.default_rng(7)
     for _ in range(20):
@@ -124,7 +124,7 @@ def test_derivative_bound_holds(
 
 def test_last_joint_matches_the_papers_formula(double_pendulum: RigidBodyDynamics) -> None:
     # the paper: |D~| <= eI I + m d^2 [(1 + em)(1 + ed)^2 - 1] for a joint carrying one body
-    b = UncertaintyBounds()
+    b = PAPER_ERRORS
     body = double_pendulum.model.inertias[2]
     I_axis = body.inertia[0, 0]  # the joints turn about x
     d2 = body.lever[1] ** 2 + body.lever[2] ** 2  # the lever in the plane of motion
@@ -140,7 +140,7 @@ def test_bound_of_the_last_joint_is_reached(
 ) -> None:
     # every parameter at the top of the box: the last diagonal entry's error equals its bound
     nominal = chains[name]
-    b = UncertaintyBounds()
+    b = PAPER_ERRORS
     true = perturb(
         nominal.model, mass=1 + b.mass, inertia=1 + b.inertia, length=1 + b.length, com=1 + b.com
     )
@@ -150,7 +150,7 @@ def test_bound_of_the_last_joint_is_reached(
 
 
 def test_no_uncertainty_no_bound(kick: RigidBodyDynamics) -> None:
-    bound = ModelErrorBound(kick.model, UncertaintyBounds(0.0, 0.0, 0.0, 0.0))
+    bound = ModelErrorBound(kick.model, ParameterErrors())
     q, v = np.full(8, 0.3), np.full(8, -2.0)
     assert not bound.mass_matrix(q).any()
     assert not bound.coriolis_matrix(q, v).any()
@@ -180,20 +180,28 @@ def test_bounds_are_symmetric_and_nonnegative(kick: RigidBodyDynamics) -> None:
     assert (dD >= 0).all() and (bound.gravity(q) >= 0).all()
 
 
-def test_uncertainty_bounds_default_to_the_papers() -> None:
-    assert UncertaintyBounds() == UncertaintyBounds(mass=0.45, inertia=0.45, length=0.1, com=0.2)
+def test_the_default_bounds_are_the_papers_box(kick: RigidBodyDynamics) -> None:
+    assert ModelErrorBound(kick.model).bounds is PAPER_ERRORS
 
 
-@pytest.mark.parametrize("field", ["mass", "inertia", "length", "com"])
-@pytest.mark.parametrize("value", [-0.1, float("nan"), float("inf")])
-def test_uncertainty_bounds_must_be_finite_and_nonnegative(field: str, value: float) -> None:
-    with pytest.raises(ParameterError, match=f"uncertainty bound {field} must be finite"):
-        UncertaintyBounds(**{field: value})
-
-
-def test_uncertainty_bounds_must_be_numbers() -> None:
-    with pytest.raises(ParameterError, match="uncertainty bound com must be a number"):
-        UncertaintyBounds(com="a lot")  # type: ignore[arg-type]
+def test_the_gain_of_the_papers_box_is_unchanged(kick: RigidBodyDynamics) -> None:
+    """K - eta of eq. (18) for the paper's box, pinned to the values the controller's former
+    bounds type, `UncertaintyBounds()`, gave (commit 6fcdff8) at a state of the left kick."""
+    rng = np.random.default_rng(3)
+    q, v = rng.uniform(-0.5, 0.5, 8), rng.uniform(-1, 1, 8)
+    qd_r, qdd_r = rng.uniform(-1, 1, 8), rng.uniform(-5, 5, 8)
+    pinned = [
+        905.8824384571625,
+        860.164517227619,
+        494.77082465526087,
+        242.84333649623073,
+        104.52678248555772,
+        47.52575658502294,
+        14.905309404771788,
+        13.86941619555495,
+    ]
+    bound = ModelErrorBound(kick.model, PAPER_ERRORS)
+    np.testing.assert_allclose(bound.torque_error(q, v, qd_r, qdd_r), pinned, rtol=1e-12)
 
 
 def test_shapes_are_checked(kick: RigidBodyDynamics) -> None:

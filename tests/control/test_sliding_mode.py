@@ -16,14 +16,13 @@ from biped9.control import (
     Reference,
     SlidingModeController,
     SlidingModeState,
-    UncertaintyBounds,
     model_error,
     premise_violations,
 )
 from biped9.errors import ParameterError, ShapeError, UnknownNameError
-from biped9.model import RigidBodyDynamics
+from biped9.model import PAPER_ERRORS, ParameterErrors, RigidBodyDynamics
 
-NO_UNCERTAINTY = UncertaintyBounds(0.0, 0.0, 0.0, 0.0)
+NO_UNCERTAINTY = ParameterErrors()
 
 
 def _random_call(model: RigidBodyDynamics, seed: int) -> tuple[np.ndarray, np.ndarray, Reference]:
@@ -111,7 +110,7 @@ def test_sliding_condition(
     with the boundary layer, outside it: <= sum (Phi - eta) |s| (eq. 20, K_bar = K - Phi)."""
     nominal = chains[name]
     n = nominal.nv
-    b = UncertaintyBounds()
+    b = PAPER_ERRORS
     unit = st.lists(st.floats(-1, 1), min_size=n, max_size=n).map(np.array)
     true = perturb(
         nominal.model,
@@ -281,7 +280,7 @@ def test_bad_gains_are_refused(kwargs: dict[str, object], message: str) -> None:
 
 
 def test_bounds_must_be_uncertainty_bounds() -> None:
-    with pytest.raises(ParameterError, match=r"bounds must be UncertaintyBounds, got 0\.45"):
+    with pytest.raises(ParameterError, match=r"bounds must be ParameterErrors, got 0\.45"):
         SlidingModeController(bounds=0.45)  # type: ignore[arg-type]
 
 

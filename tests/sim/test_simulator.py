@@ -6,7 +6,8 @@ import numpy as np
 import pytest
 
 from biped9.model import nominal_parameters
-from biped9.model.perturb import ParameterErrors, draw_parameters, scale_parameters
+from biped9.model.perturb import draw_parameters, scale_parameters
+from biped9.model.uncertainty import PAPER_ERRORS, UncertaintyModel
 from biped9.sim.config import WalkConfig
 from biped9.sim.metrics import STATUSES
 from biped9.sim.simulator import walk
@@ -78,9 +79,7 @@ def test_without_recording_only_metrics_come_back() -> None:
 def test_the_paper_s_upper_corner_walks_within_its_errors() -> None:
     """45 % box, every parameter at its upper bound: the paper's 0.017 rad in step 1, 0.062 in
     step 2 (measured 0.0069 / 0.0065), and a feasible ground reaction throughout."""
-    true = draw_parameters(
-        nominal_parameters(), ParameterErrors(0.45, 0.45, 0.10, 0.20), 0, "upper"
-    )
+    true = draw_parameters(nominal_parameters(), UncertaintyModel(PAPER_ERRORS, "upper"), 0)
     m = walk(WalkConfig(steps=2, true_params=true, record=False)).metrics
     assert m.status == "ok", m.reason
     assert m.steps[0].mean_abs_error_rad <= 0.017

@@ -1,6 +1,5 @@
 from __future__ import annotations
 
-import dataclasses
 import json
 import pickle
 
@@ -8,8 +7,16 @@ import numpy as np
 import pytest
 
 from biped9.errors import ParameterError, UnknownNameError
-from biped9.model import LINK_NAMES, nominal_parameters
-from biped9.sweep import SweepCase, SweepError
+from biped9.model import (
+    LINK_NAMES,
+    PAPER_ERRORS,
+    ParameterErrors,
+    UncertaintyModel,
+    draw_factors,
+    nominal_parameters,
+)
+from biped9.model.parameters import LEG_SEGMENTS
+from biped9.sweep import EVERY_GROUP, SweepCase, SweepError
 
 
 def case(**changes: object) -> SweepCase:
@@ -35,12 +42,31 @@ def test_true_parameters_are_drawn_from_the_seed_alone() -> None:
     assert pickle.loads(pickle.dumps(case())).true_parameters() == a
 
 
-def test_the_level_applies_only_to_the_groups_in_vary(nominal) -> None:
-    only_mass = case(vary=("mass",))
-    assert only_mass.errors.mass == 0.45 and only_mass.errors.length == 0.0
+def test_the_level_scales_the_box(nominal) -> None:
+    assert case().uncertainty == UncertaintyModel(ParameterErrors(0.45, 0.45, 0.45, 0.45))
+    only_mass = case(box=ParameterErrors(mass=1.0))
+    assert only_mass.uncertainty.errors == ParameterErrors(mass=0.45)
     f = factors(only_mass.true_parameters(), nominal)
     assert np.all(np.abs(f[:, 0] - 1) <= 0.45) and np.any(f[:, 0] != 1)
     np.testing.assert_allclose(f[:, 1], 1.0)
+    # with the paper's box, level 1 is the paper's 45/45/10/20 %
+    assert case(level=1.0, box=PAPER_ERRORS).uncertainty.errors == PAPER_ERRORS
+    assert case(level=2.0, box=PAPER_ERRORS).uncertainty.errors == PAPER_ERRORS.scaled(2.0)
+
+
+def test_robots_are_symmetric_unless_asked_otherwise() -> None:
+    symmetric, independent = case().true_parameters(), case(symmetric=False).true_parameters()
+    for segment in LEG_SEGMENTS:
+        assert symmetric.link(f"left_{segment}") == symmetric.link(f"right_{segment}")
+        assert independent.link(f"left_{segment}") != independent.link(f"right_{segment}")
+
+
+def test_the_mismatch_is_the_same_at_every_level() -> None:
+    for level in (0.0, 0.45):
+        c = case(level=level, mismatch=0.05)
+        assert c.uncertainty.mismatch == 0.05
+        assert c.factors() == draw_factors(c.uncertainty, c.seed)
+    assert case(level=0.0, mismatch=0.05).true_parameters() != nominal_parameters()
 
 
 def test_log_uniform_stays_physical_at_200_percent(nominal) -> None:
@@ -65,8 +91,10 @@ def test_the_walk_config_carries_the_case() -> None:
 
 def test_to_dict_is_json() -> None:
     data = json.loads(json.dumps(case().to_dict()))
-    assert data["vary"] == ["mass", "inertia", "length", "com"]
+    assert data["box"] == {"mass": 1.0, "inertia": 1.0, "length": 1.0, "com": 1.0}
+    assert (data["symmetric"], data["mismatch"]) == (True, 0.0)
     assert data["settings"]["bounds"]["mass"] == 0.45
+    assert ParameterErrors(1.0, 1.0, 1.0, 1.0) == EVERY_GROUP
 
 
 @pytest.mark.parametrize(
@@ -80,18 +108,14 @@ def test_to_dict_is_json() -> None:
         ({"seed": -1}, SweepError, "seed must be an integer >= 0"),
         ({"steps": 0}, ParameterError, "steps must be a positive integer"),
         ({"dt_control": 1.0}, ParameterError, "dt_control"),
-        ({"vary": ("mass", "colour")}, UnknownNameError, "parameter groups are: mass"),
-        ({"vary": ()}, SweepError, "at least one"),
+        ({"box": 0.45}, SweepError, "box must be ParameterErrors, got 0.45"),
         ({"draw": "normal"}, UnknownNameError, "draws are"),
-        ({"level": 1.0, "draw": "uniform"}, SweepError, "use draw 'log-uniform'"),
-        ({"level": 2.0, "draw": "lower"}, SweepError, "masses or lengths <= 0"),
+        ({"level": 1.0, "draw": "uniform"}, SweepError, "level 1: .* use draw 'log-uniform'"),
+        ({"level": 2.0, "draw": "lower"}, SweepError, "level 2: .*draw 'lower' at e = 2 makes"),
+        ({"mismatch": -0.1}, SweepError, "mismatch: expected a finite fraction >= 0"),
+        ({"mismatch": 0.1, "symmetric": False}, SweepError, "mismatch: needs a symmetric"),
     ],
 )
 def test_invalid_cases_are_refused(changes: dict, error: type, match: str) -> None:
     with pytest.raises(error, match=match):
         case(**changes)
-
-
-def test_vary_is_normalized_to_the_group_order() -> None:
-    assert case(vary=("com", "mass")).vary == ("mass", "com")
-    assert dataclasses.replace(case(), vary=["inertia"]).vary == ("inertia",)

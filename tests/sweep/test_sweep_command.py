@@ -15,8 +15,9 @@ import pytest
 from sweep_helpers import row_files
 
 from biped9.cli import sweep_command
-from biped9.cli.main import main
-from biped9.sweep import load_rows
+from biped9.cli.main import build_parser, main
+from biped9.model import PAPER_ERRORS, ParameterErrors
+from biped9.sweep import EVERY_GROUP, SweepSpec, load_rows
 
 #: 60 one-step cases: enough that the first rows land well before the last.
 GRID = ["--levels", "0.45", "--samples", "20", "--steps", "1"]
@@ -123,8 +124,17 @@ def free_port() -> int:
         (["--controllers", "smc,lqr"], "unknown controller 'lqr'; controllers are: smc"),
         (["--levels=-0.5,1"], "level must be >= 0 (a relative error), got -0.5"),
         (["--levels", "0.45,x"], "--levels: expected a number, got 'x'"),
-        (["--vary", "mass,colour"], "unknown parameter group 'colour'"),
-        (["--draw", "uniform", "--levels", "2"], "draw 'uniform' at level 2"),
+        (["--box", "0.45,0.45,0.1"], "--box: expected 4 fractions mass,inertia,length,com"),
+        (["--box", "0.45,x,0.1,0.2"], "--box: inertia error: expected a number, got 'x'"),
+        (["--box=-1,0,0,0"], "--box: parameter errors, field 'mass': expected a finite"),
+        (["--mismatch", "some"], "--mismatch: expected a number, got 'some'"),
+        (["--mismatch=-0.1"], "mismatch: expected a finite fraction >= 0, got -0.1"),
+        (["--mismatch", "0.1", "--independent-links"], "mismatch: needs a symmetric draw"),
+        (["--assumed-errors", "0.45"], "--assumed-errors: expected 4 fractions"),
+        (
+            ["--draw", "uniform", "--levels", "2"],
+            "level 2: parameter errors, field 'inertia': draw 'uniform' at e = 2 makes",
+        ),
         (["--workers", "0"], "--workers must be at least 1 worker, got 0"),
         (["--workers", "2", "--dask-local", "2"], "give one of --workers, --scheduler"),
         (["--steps", "0"], "steps must be a positive integer, got 0"),
@@ -157,5 +167,23 @@ def test_the_command_is_registered() -> None:
         check=False,
     )
     assert result.returncode == 0
-    for option in ("--samples", "--levels", "--vary", "--scheduler", "--dask-local", "--seed"):
+    options = ("--samples", "--levels", "--box", "--independent-links", "--mismatch", "--seed")
+    for option in (*options, "--assumed-errors", "--scheduler", "--dask-local"):
         assert option in result.stdout
+
+
+def test_the_uncertainty_options_reach_the_spec() -> None:
+    def spec(*args: str) -> SweepSpec:
+        return sweep_command.spec_from_args(
+            build_parser().parse_args(["sweep", "--out", "x", *args])
+        )
+
+    default = spec()
+    assert (default.box, default.symmetric, default.mismatch) == (EVERY_GROUP, True, 0.0)
+    assert default.settings.bounds == PAPER_ERRORS
+    paper = spec("--box", "paper", "--levels", "0,1,2", "--mismatch", "0.02")
+    assert (paper.box, paper.mismatch, paper.levels) == (PAPER_ERRORS, 0.02, (0.0, 1.0, 2.0))
+    assert spec("--box", "0.45, 0.45, 0.1, 0.2").box == PAPER_ERRORS
+    independent = spec("--independent-links", "--assumed-errors", "1,1,0.1,0.2")
+    assert not independent.symmetric
+    assert independent.settings.bounds == ParameterErrors(1.0, 1.0, 0.1, 0.2)

@@ -5,6 +5,7 @@ import json
 import pyarrow as pa
 import pytest
 
+from biped9.model import nominal_parameters
 from biped9.sweep import SweepSpec, row_schema, run_case
 from biped9.sweep.row import execute_case, parameter_columns, row_table
 
@@ -24,7 +25,12 @@ def test_a_row_holds_the_case_its_robot_and_its_figures(fake_walk, one_case) -> 
         one_case.seed,
         "uniform",
     )
-    assert row["vary"] == "mass,inertia,length,com"
+    # how the robot was drawn: the box at this level, the draw, symmetric, mismatch, factors
+    assert [row[f"{g}_error"] for g in ("mass", "inertia", "length", "com")] == [0.45] * 4
+    assert (row["symmetric"], row["mismatch"]) == (True, 0.0)
+    assert json.loads(row["factors"]) == one_case.factors()
+    ratio = true.link("left_shin").mass / nominal_parameters().link("left_shin").mass
+    assert json.loads(row["factors"])["left_shin"]["mass"] == pytest.approx(ratio, rel=1e-15)
     assert row["left_shin.mass"] == true.link("left_shin").mass
     assert row["trunk.inertia"] == true.link("trunk").inertia
     assert row["status"] == "ok" and row["steps_completed"] == 3

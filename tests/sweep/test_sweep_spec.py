@@ -5,6 +5,7 @@ import json
 import pytest
 
 from biped9.errors import ParameterError, UnknownNameError
+from biped9.model import PAPER_ERRORS, ParameterErrors
 from biped9.sweep import SweepError, SweepSpec, resolve_draw, sample_seed
 
 
@@ -23,6 +24,12 @@ def test_level_zero_and_deterministic_draws_run_one_robot() -> None:
     assert len(spec.cases()) == 2 + 4 * 2
     upper = SweepSpec(levels=(0.45, 2.0), controllers=("smc",), samples=4, draw="upper")
     assert [c.case_id for c in upper.cases()] == ["e0.45-smc-0000", "e2-smc-0000"]
+    # a mismatch makes every level random, level 0 and the corners too
+    mismatched = SweepSpec(levels=(0.0, 0.45), controllers=("smc",), samples=4, mismatch=0.02)
+    assert len(mismatched.cases()) == 8
+    upper = SweepSpec(levels=(0.45,), controllers=("smc",), samples=4, draw="upper", mismatch=0.02)
+    assert len(upper.cases()) == 4
+    assert all(c.mismatch == 0.02 and c.symmetric for c in upper.cases())
 
 
 def test_controllers_and_levels_share_the_robots_of_a_sample() -> None:
@@ -40,12 +47,23 @@ def test_sample_seeds_depend_on_the_sweep_seed() -> None:
     assert len({sample_seed(s, k) for s in range(3) for k in range(3)}) == 9
 
 
-def test_auto_draw_switches_to_log_uniform_at_level_one() -> None:
-    assert resolve_draw("auto", 0.45) == "uniform"
-    assert resolve_draw("auto", 1.0) == "log-uniform"
-    assert resolve_draw("log-uniform", 0.2) == "log-uniform"
+def test_auto_draw_switches_to_log_uniform_where_an_error_reaches_one() -> None:
+    assert resolve_draw("auto", PAPER_ERRORS) == "uniform"
+    assert resolve_draw("auto", ParameterErrors(com=1.0)) == "log-uniform"
+    assert resolve_draw("log-uniform", PAPER_ERRORS) == "log-uniform"
     draws = {c.level: c.draw for c in SweepSpec(levels=(0.45, 1.0, 2.0), samples=1).cases()}
     assert draws == {0.45: "uniform", 1.0: "log-uniform", 2.0: "log-uniform"}
+    # with the paper's box a level is a multiple of it: level 2 is still inside e < 1
+    paper = SweepSpec(levels=(1.0, 2.0, 3.0), samples=1, box=PAPER_ERRORS)
+    draws = {c.level: c.draw for c in paper.cases()}
+    assert draws == {1.0: "uniform", 2.0: "uniform", 3.0: "log-uniform"}
+
+
+def test_the_cases_carry_the_box_and_the_symmetry() -> None:
+    spec = SweepSpec(levels=(1.0,), samples=2, box=PAPER_ERRORS, symmetric=False)
+    for c in spec.cases():
+        assert (c.box, c.symmetric, c.mismatch) == (PAPER_ERRORS, False, 0.0)
+        assert c.uncertainty.errors == PAPER_ERRORS
 
 
 def test_to_dict_is_json_and_complete() -> None:
@@ -58,7 +76,9 @@ def test_to_dict_is_json_and_complete() -> None:
         "steps",
         "settings",
         "draw",
-        "vary",
+        "box",
+        "symmetric",
+        "mismatch",
         "dt_control",
     }
 
@@ -73,7 +93,9 @@ def test_to_dict_is_json_and_complete() -> None:
         ({"levels": (0.45, 0.45)}, SweepError, "repeated"),
         ({"controllers": ("smc", "lqr")}, UnknownNameError, "controllers are: smc"),
         ({"controllers": ()}, SweepError, "at least one controller"),
-        ({"draw": "uniform", "levels": (2.0,)}, SweepError, "log-uniform"),
+        ({"draw": "uniform", "levels": (2.0,)}, SweepError, "level 2: .*log-uniform"),
+        ({"box": (0.45, 0.45, 0.1, 0.2)}, SweepError, "box must be ParameterErrors"),
+        ({"mismatch": 2.0}, SweepError, "mismatch: expected a fraction < 2"),
         ({"draw": "gauss"}, UnknownNameError, "draws are: auto"),
         ({"steps": 0}, ParameterError, "steps"),
         ({"dt_control": -1.0}, ParameterError, "dt_control"),
