@@ -22,6 +22,7 @@ from biped9.cli.walk_options import (
     errors_text,
     parse_errors,
 )
+from biped9.model.uncertainty import PAPER_ERRORS
 from biped9.sweep.errors import SweepError
 from biped9.sweep.executors import (
     CONNECT_TIMEOUT_S,
@@ -55,8 +56,8 @@ def add_parser(subparsers: argparse._SubParsersAction) -> argparse.ArgumentParse
         "--samples",
         default=str(_DEFAULT_SPEC.samples),
         metavar="N",
-        help=f"robots drawn per level (default {_DEFAULT_SPEC.samples}; one at level 0 and "
-        "for the draws upper/lower, where every seed gives the same robot)",
+        help=f"robots drawn per level (default {_DEFAULT_SPEC.samples}; one where every seed "
+        "gives the same robot: level 0, or the draws upper/lower, without a mismatch)",
     )
     grid.add_argument(
         "--levels",
@@ -70,8 +71,8 @@ def add_parser(subparsers: argparse._SubParsersAction) -> argparse.ArgumentParse
         default=errors_text(_DEFAULT_SPEC.box),
         metavar=ERRORS_METAVAR,
         help="relative mass, inertia, length and c.o.g. errors at level 1, or 'paper' "
-        "(0.45,0.45,0.1,0.2: level 1 is the paper's box); a group at 0 stays nominal "
-        "(default %(default)s)",
+        f"({errors_text(PAPER_ERRORS)}: level 1 is the paper's box); a group at 0 stays "
+        "nominal (default %(default)s)",
     )
     grid.add_argument(
         "--independent-links",
@@ -83,8 +84,9 @@ def add_parser(subparsers: argparse._SubParsersAction) -> argparse.ArgumentParse
         "--mismatch",
         default="0",
         metavar="E",
-        help="largest relative difference between a left link and its right counterpart, "
-        "drawn on top of the symmetric robot, the same at every level (default 0)",
+        help="largest relative difference |left - right| / their mean between a left link and "
+        "its right counterpart, drawn around the symmetric robot, the same at every level "
+        "(default 0)",
     )
     grid.add_argument(
         "--controllers",

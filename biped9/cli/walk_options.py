@@ -134,7 +134,7 @@ def add_plant_options(parser: argparse.ArgumentParser) -> None:
         default="0,0,0,0",
         metavar=ERRORS_METAVAR,
         help="relative mass, inertia, length and c.o.g. errors of the true robot, fractions, "
-        "e.g. 0.45,0.45,0.10,0.20 or 'paper' (default 0,0,0,0: the nominal robot)",
+        f"e.g. {errors_text(PAPER_ERRORS)} or 'paper' (default 0,0,0,0: the nominal robot)",
     )
     group.add_argument(
         "--draw",
@@ -152,8 +152,8 @@ def add_plant_options(parser: argparse.ArgumentParser) -> None:
         "--mismatch",
         default="0",
         metavar="E",
-        help="largest relative difference between a left link and its right counterpart, "
-        "drawn on top of the symmetric robot (fraction, default 0)",
+        help="largest relative difference |left - right| / their mean between a left link and "
+        "its right counterpart, drawn around the symmetric robot (fraction, default 0)",
     )
     group.add_argument("--seed", type=int, default=0, help="seed of the draw (default 0)")
     group.add_argument(

@@ -106,8 +106,9 @@ class UncertaintyModel:
       it lies in [1/3, 3]); "upper": 1 + e; "lower": 1 - e (needs e < 1).
     - ``symmetric`` (default): the left and right toe, heel, shin and thigh share one factor per
       field, so the robot is built symmetric; the trunk has its own. Otherwise each of the nine
-      links is drawn on its own, and at the paper's 10 % the legs differ in length by up to
-      ~14 cm (docs/sweeps.md): a different robot, not an uncertain one.
+      links is drawn on its own, and in the paper's box the legs of one robot differ in length
+      by 4 cm in the median, up to 16 cm (14 cm at seed 0; 1000 seeds, docs/sweeps.md): a
+      different robot, not an uncertain one.
     - ``mismatch`` e_lr (symmetric draws only): then each pair is split, left = f (1 + u/2),
       right = f (1 - u/2) with f the pair's factor and u uniform in [-e_lr, e_lr], per pair and
       field. So a link and its counterpart differ by at most e_lr relative to their mean,
