@@ -24,3 +24,14 @@ def test_bench_model_runs(capsys: pytest.CaptureFixture[str]) -> None:
     out = capsys.readouterr().out
     for term in ("D  crba", "C  coriolis", "G  gravity", "ABA", "J  right_A", "J  right_B"):
         assert term in out
+
+
+def test_leg_length_difference(capsys: pytest.CaptureFixture[str]) -> None:
+    assert load("leg_length_difference.py")["main"](["--seeds", "20", "--mismatches", "0.1"]) == 0
+    out = capsys.readouterr().out
+    lines = {line.split(" | ")[0].strip("| "): line for line in out.splitlines()}
+    assert "| 0.0 | 0.0 | 0.0 | 0.0 | 0 % |" in lines["symmetric"]  # equal legs, every seed
+    independent = [float(v) for v in lines["independent links"].split(" | ")[1:5]]
+    assert 13.0 < independent[0] < 15.0  # seed 0: the 14 cm of docs/sweeps.md
+    mismatch = [float(v) for v in lines["symmetric, mismatch 0.1"].split(" | ")[1:5]]
+    assert 0.0 < mismatch[3] <= 10.0  # at most 10 % of a ~0.97 m leg
