@@ -33,7 +33,7 @@ _CASE_ID = re.compile(r"^[A-Za-z0-9][A-Za-z0-9._-]*$")
 
 
 def check_level(level: object) -> float:
-    """A level (relative error, a fraction) as a float.
+    """A level (the factor a sweep's box is scaled by, >= 0) as a float.
 
     Raises:
         SweepError: unless it is a finite number >= 0.
