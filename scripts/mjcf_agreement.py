@@ -14,7 +14,14 @@ from collections.abc import Sequence
 
 import numpy as np
 
-from biped9.model import PAPER_ERRORS, Robot, RobotParameters, draw_parameters, nominal_parameters
+from biped9.model import (
+    PAPER_ERRORS,
+    Robot,
+    RobotParameters,
+    UncertaintyModel,
+    draw_parameters,
+    nominal_parameters,
+)
 from biped9.mujoco import MujocoBiped
 
 
@@ -43,7 +50,9 @@ def main(argv: Sequence[str] | None = None) -> dict[str, np.ndarray]:
     found = {"nominal": largest_differences(nominal, args.states, seed=0)}
     perturbed = [
         largest_differences(
-            draw_parameters(nominal, PAPER_ERRORS, seed=s, draw="uniform"), args.states, seed=s
+            draw_parameters(nominal, UncertaintyModel(PAPER_ERRORS, symmetric=False), seed=s),
+            args.states,
+            seed=s,
         )
         for s in range(args.robots)
     ]

@@ -6,7 +6,7 @@ import argparse
 from pathlib import Path
 
 from biped9.cli.options import add_params_option, robot_from_args
-from biped9.cli.walk_options import add_plant_options, true_parameters
+from biped9.cli.walk_options import add_plant_options, true_robot
 from biped9.errors import Biped9Error
 from biped9.mujoco.mjcf import MJCF_FILENAME, write_mjcf
 
@@ -36,7 +36,7 @@ def add_parser(subparsers: argparse._SubParsersAction) -> argparse.ArgumentParse
 
 def run(args: argparse.Namespace) -> int:
     """Write the MJCF of the robot the options give and print its path."""
-    params = true_parameters(args, robot_from_args(args).params)
+    params, _ = true_robot(args, robot_from_args(args).params)
     try:
         path = write_mjcf(params, args.out)
     except OSError as error:

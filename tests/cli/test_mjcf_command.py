@@ -12,6 +12,7 @@ import pytest
 from biped9.cli.main import main
 from biped9.model import (
     PAPER_ERRORS,
+    UncertaintyModel,
     draw_parameters,
     load_parameters,
     nominal_parameters,
@@ -42,10 +43,9 @@ def test_params_file(tmp_path: Path) -> None:
 
 
 def test_the_true_robot_of_walks_options(tmp_path: Path) -> None:
-    argv = ["mjcf", "--mass-error", "0.45", "--inertia-error", "0.45", "--length-error", "0.1"]
-    argv += ["--com-error", "0.2", "--draw", "uniform", "--seed", "3", "--out", str(tmp_path)]
-    assert main(argv) == 0
-    drawn = draw_parameters(nominal_parameters(), PAPER_ERRORS, seed=3, draw="uniform")
+    argv = ["mjcf", "--errors", "0.45,0.45,0.1,0.2", "--draw", "uniform", "--seed", "3"]
+    assert main([*argv, "--out", str(tmp_path)]) == 0
+    drawn = draw_parameters(nominal_parameters(), UncertaintyModel(PAPER_ERRORS), seed=3)
     assert (tmp_path / "biped9.xml").read_text() == mjcf_xml(drawn)
     true_file = save_parameters(drawn, tmp_path / "true.toml")
     assert main(["mjcf", "--true-params", str(true_file), "--out", str(tmp_path / "b")]) == 0
@@ -82,8 +82,8 @@ def test_writes_without_mujoco(tmp_path: Path) -> None:
     [
         (["--params", "missing.toml"], "cannot read parameter file 'missing.toml'"),
         (["--true-params", "missing.toml"], "cannot read parameter file 'missing.toml'"),
-        (["--mass-error", "-0.1"], "field 'mass': expected a finite fraction >= 0, got -0.1"),
-        (["--mass-error", "1.5"], "draw 'uniform' at e = 1.5 makes mass"),
+        (["--errors=-0.1,0,0,0"], "mass"),
+        (["--errors", "1.5,0,0,0"], "draw 'uniform' at e = 1.5 makes mass"),
     ],
 )
 def test_bad_input_is_one_line_and_exit_2(

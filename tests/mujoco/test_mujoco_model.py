@@ -16,6 +16,7 @@ from biped9.model import (
     PAPER_ERRORS,
     Robot,
     RobotParameters,
+    UncertaintyModel,
     draw_parameters,
     nominal_parameters,
 )
@@ -65,7 +66,9 @@ def test_nominal_mass_matrix_and_bias_agree_with_pinocchio(biped: MujocoBiped, s
 @given(seed=seeds)
 def test_perturbed_robots_agree_with_pinocchio(seed: int) -> None:
     # every link's mass, inertia, length and c.o.g. drawn on its own: legs of unequal lengths
-    params = draw_parameters(nominal_parameters(), PAPER_ERRORS, seed=seed, draw="uniform")
+    params = draw_parameters(
+        nominal_parameters(), UncertaintyModel(PAPER_ERRORS, symmetric=False), seed
+    )
     assert params.link("left_shin").length != params.link("right_shin").length
     biped = MujocoBiped(params)
     assert float(biped.model.body_mass.sum()) == pytest.approx(params.total_mass, abs=1e-12)

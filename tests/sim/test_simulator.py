@@ -11,7 +11,8 @@ import pytest
 
 from biped9.hybrid.contacts import CONTACT_POINTS
 from biped9.model import Robot, nominal_parameters
-from biped9.model.perturb import PAPER_ERRORS, draw_parameters, scale_parameters
+from biped9.model.perturb import draw_parameters, scale_parameters
+from biped9.model.uncertainty import PAPER_ERRORS, UncertaintyModel
 from biped9.sim.config import WalkConfig
 from biped9.sim.simulator import walk
 
@@ -147,7 +148,7 @@ def test_the_upper_corner_lands_on_its_toe_first() -> None:
     """45 % box, every parameter at its upper bound: the first step walks (measured mean error
     6.9e-3 rad), and its longer swing leg lands on its toe tip B first, heel up; the walk is
     consistent through it (no point below the touchdown depth, the energy balanced)."""
-    true = draw_parameters(nominal_parameters(), PAPER_ERRORS, 0, "upper")
+    true = draw_parameters(nominal_parameters(), UncertaintyModel(PAPER_ERRORS, "upper"), 0)
     m = walk(WalkConfig(steps=1, true_params=true, record=False)).metrics
     assert m.status == "ok", m.reason
     assert m.steps[0].landing == "right_B"
