@@ -14,8 +14,8 @@ import timeit
 import numpy as np
 import pinocchio as pin
 
-from biped9.control.base import make_controller
 from biped9.control.reference import Reference
+from biped9.control.registry import make_controller
 from biped9.gait.pattern import GaitPattern
 from biped9.gait.walking_reference import cached_walking_reference
 from biped9.model.parameters import nominal_parameters

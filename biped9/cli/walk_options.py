@@ -5,8 +5,9 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
-from biped9.control.base import CONTROLLER_NAMES, ControllerSettings
 from biped9.control.bounds import UncertaintyBounds
+from biped9.control.registry import CONTROLLER_NAMES
+from biped9.control.settings import ControllerSettings
 from biped9.model.parameters import RobotParameters, load_parameters
 from biped9.model.perturb import DRAWS, ParameterErrors, draw_parameters
 

@@ -1,18 +1,14 @@
 """Controllers on one interface: sliding mode (paper Section 4), computed torque, PD."""
 
-from biped9.control.base import (
-    CONTROLLER_NAMES,
-    Controller,
-    ControllerSettings,
-    Gain,
-    PerModel,
-    check_gain,
-    make_controller,
-)
+from biped9.control.base import NO_DIAGNOSTICS, Controller, ControllerDiagnostics
 from biped9.control.bounds import ModelErrorBound, UncertaintyBounds, UnsupportedModelError
 from biped9.control.computed_torque import ComputedTorqueController
+from biped9.control.gains import BALANCED, Gain, check_gain
 from biped9.control.pd import PDController
+from biped9.control.per_model import PerModel
 from biped9.control.reference import Reference
+from biped9.control.registry import CONTROLLER_NAMES, make_controller
+from biped9.control.settings import ControllerSettings
 from biped9.control.sliding_mode import (
     SWITCHINGS,
     SlidingModeController,
@@ -22,10 +18,13 @@ from biped9.control.sliding_mode import (
 )
 
 __all__ = [
+    "BALANCED",
     "CONTROLLER_NAMES",
+    "NO_DIAGNOSTICS",
     "SWITCHINGS",
     "ComputedTorqueController",
     "Controller",
+    "ControllerDiagnostics",
     "ControllerSettings",
     "Gain",
     "ModelErrorBound",

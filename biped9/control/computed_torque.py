@@ -4,8 +4,11 @@ from __future__ import annotations
 
 import numpy as np
 
-from biped9.control.base import Controller, Gain, PerModel, check_gain, check_state, gain_vector
-from biped9.control.reference import Reference
+from biped9.control.base import Controller
+from biped9.control.gains import Gain, gain_vector
+from biped9.control.per_model import PerModel
+from biped9.control.reference import Reference, check_state
+from biped9.control.settings import ControllerSettings
 from biped9.model import RigidBodyDynamics
 
 
@@ -18,21 +21,23 @@ class ComputedTorqueController(Controller):
     when it is not (the closed loop is then eq. 7). Evaluated by one RNEA call.
 
     Args:
-        lambda_: bandwidth lambda [rad/s], scalar or (nv,); > 0.
-
-    Raises:
-        ParameterError: for a gain that is not finite and > 0.
+        settings: the settings (default `ControllerSettings()`); computed torque uses lambda_.
     """
 
-    def __init__(self, lambda_: Gain = 20.0) -> None:
-        self.lambda_ = check_gain("lambda_", lambda_)
+    def __init__(self, settings: ControllerSettings | None = None) -> None:
+        self.settings = settings if settings is not None else ControllerSettings()
         self._per_model: PerModel[tuple[np.ndarray, np.ndarray]] = PerModel()
+
+    @property
+    def lambda_(self) -> Gain:
+        """The bandwidth lambda [rad/s]."""
+        return self.settings.lambda_
 
     def __repr__(self) -> str:
         return f"ComputedTorqueController(lambda_={self.lambda_})"
 
     def _gains(self, model: RigidBodyDynamics) -> tuple[np.ndarray, np.ndarray]:
-        lam = gain_vector("lambda_", self.lambda_, model.nv)
+        lam = gain_vector("lambda", self.lambda_, model.nv)
         return lam**2, 2.0 * lam
 
     def torque(

@@ -4,8 +4,11 @@ from __future__ import annotations
 
 import numpy as np
 
-from biped9.control.base import Controller, Gain, PerModel, check_gain, check_state, gain_vector
-from biped9.control.reference import Reference
+from biped9.control.base import Controller
+from biped9.control.gains import Gain, check_gain, gain_vector
+from biped9.control.per_model import PerModel
+from biped9.control.reference import Reference, check_state
+from biped9.control.settings import ControllerSettings
 from biped9.model import RigidBodyDynamics
 
 
@@ -15,27 +18,35 @@ class PDController(Controller):
     The "simple decentralized controller" the paper's Section 4 contrasts with global control:
     each joint on its own, no gravity or coupling compensation, so it leaves a steady error
     under gravity. Unless given, the gains are fixed once per model, at the model's first call,
-    from the nominal inertia each joint drives there, m_i = 1 / (D^-1)_ii(q): Kp_i = lambda^2 m_i,
-    Kd_i = 2 lambda m_i (critically damped for the joint alone). They do not change afterwards
-    and no model
-    term is evaluated in the loop; `reset` forgets them.
+    from the bandwidth lambda of the settings and the nominal inertia each joint drives there,
+    m_i = 1 / (D^-1)_ii(q): Kp_i = lambda^2 m_i, Kd_i = 2 lambda m_i (critically damped for the
+    joint alone). They do not change afterwards and no model term is evaluated in the loop;
+    `reset` forgets them.
 
     Args:
-        lambda_: bandwidth lambda [rad/s] for the default gains, scalar or (nv,); > 0.
-        kp: explicit Kp [N m/rad], scalar or (nv,), >= 0 (default: from lambda_, as above).
-        kd: explicit Kd [N m s/rad], scalar or (nv,), >= 0 (default: from lambda_, as above).
+        settings: the settings (default `ControllerSettings()`); PD uses lambda_.
+        kp: explicit Kp [N m/rad], scalar or (nv,), >= 0 (default: from lambda, as above).
+        kd: explicit Kd [N m s/rad], scalar or (nv,), >= 0 (default: from lambda, as above).
 
     Raises:
-        ParameterError: for a gain that is not finite, or negative (or zero, for lambda_).
+        ParameterError: for a kp or kd that is not finite, or negative.
     """
 
     def __init__(
-        self, lambda_: Gain = 20.0, kp: Gain | None = None, kd: Gain | None = None
+        self,
+        settings: ControllerSettings | None = None,
+        kp: Gain | None = None,
+        kd: Gain | None = None,
     ) -> None:
-        self.lambda_ = check_gain("lambda_", lambda_)
+        self.settings = settings if settings is not None else ControllerSettings()
         self.kp = None if kp is None else check_gain("kp", kp, strictly_positive=False)
         self.kd = None if kd is None else check_gain("kd", kd, strictly_positive=False)
         self._per_model: PerModel[tuple[np.ndarray, np.ndarray]] = PerModel()
+
+    @property
+    def lambda_(self) -> Gain:
+        """The bandwidth lambda [rad/s] of the default gains."""
+        return self.settings.lambda_
 
     def __repr__(self) -> str:
         return f"PDController(lambda_={self.lambda_}, kp={self.kp}, kd={self.kd})"
@@ -57,7 +68,7 @@ class PDController(Controller):
         def build(model: RigidBodyDynamics) -> tuple[np.ndarray, np.ndarray]:
             nv = model.nv
             at = np.zeros(model.nq) if q is None else np.asarray(q, dtype=float)
-            lam = gain_vector("lambda_", self.lambda_, nv)
+            lam = gain_vector("lambda", self.lambda_, nv)
             # the inertia each joint drives with the others free, 1 / (D^-1)_ii: D^_ii would
             # overstate a distal joint's by up to ~170x at 2 ms and make the loop unstable
             inertia = 1.0 / np.diag(np.linalg.inv(model.mass_matrix(at)))

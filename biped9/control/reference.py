@@ -1,4 +1,7 @@
-"""The desired motion handed to a controller at one instant: q_d, q_d', q_d''."""
+"""The desired motion handed to a controller at one instant: q_d, q_d', q_d''.
+
+`check_state` checks that a controller's state and reference fit its model.
+"""
 
 from __future__ import annotations
 
@@ -6,7 +9,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from biped9.errors import ShapeError
+from biped9.errors import ShapeError, check_shape
+from biped9.model import RigidBodyDynamics
 
 _FIELDS = ("q", "qd", "qdd")
 
@@ -62,3 +66,21 @@ class Reference:
         """
         q = np.asarray(q, dtype=float)
         return cls(q=q, qd=np.zeros_like(q), qdd=np.zeros_like(q))
+
+
+def check_state(
+    model: RigidBodyDynamics, q: np.ndarray, v: np.ndarray, ref: Reference
+) -> tuple[np.ndarray, np.ndarray]:
+    """Check a controller's inputs against ``model``; return q and v as float arrays.
+
+    Raises:
+        ShapeError: naming the array and giving the expected and actual shapes.
+    """
+    q = np.asarray(q, dtype=float)
+    v = np.asarray(v, dtype=float)
+    nv = model.nv
+    check_shape("q", q, (model.nq,))
+    check_shape("v", v, (nv,))
+    if ref.q.shape != (nv,):
+        raise ShapeError(f"expected reference of shape ({nv},), got {ref.q.shape}")
+    return q, v

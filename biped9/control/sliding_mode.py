@@ -8,19 +8,13 @@ from typing import NamedTuple
 import numpy as np
 import pinocchio as pin
 
-from biped9.control.base import (
-    BALANCED,
-    Controller,
-    Gain,
-    PerModel,
-    check_gain,
-    check_phi,
-    check_state,
-    gain_vector,
-)
+from biped9.control.base import Controller, ControllerDiagnostics
 from biped9.control.bounds import ModelErrorBound, UncertaintyBounds
-from biped9.control.reference import Reference
-from biped9.errors import ParameterError, ShapeError, UnknownNameError, check_shape
+from biped9.control.gains import Gain, gain_vector
+from biped9.control.per_model import PerModel
+from biped9.control.reference import Reference, check_state
+from biped9.control.settings import ControllerSettings
+from biped9.errors import ShapeError, UnknownNameError, check_shape
 from biped9.model import RigidBodyDynamics
 
 SWITCHINGS = ("sat", "sign")
@@ -100,38 +94,44 @@ class SlidingModeController(Controller):
     After each call, `state` holds s, K, q_r', q_r'' of that call.
 
     Args:
-        lambda_: Lambda (diagonal) [rad/s], scalar or (nv,); > 0.
-        phi: boundary-layer thickness Phi [rad/s], scalar or (nv,), > 0; or "balanced" (the
-            default: Kbar_i / Phi_i = lambda_i m_i at every tick, see above).
-        eta: margin eta [N m], scalar or (nv,); >= 0 (the paper: > 0).
-        bounds: relative parameter bounds (default: the paper's 45 %, 45 %, 10 %, 20 %).
+        settings: lambda_ (Lambda, diagonal [rad/s]), phi (Phi [rad/s], or "balanced": the
+            default, Kbar_i / Phi_i = lambda_i m_i at every tick, see above), eta [N m] and
+            the relative parameter bounds (default `ControllerSettings()`: the paper's 45 %,
+            45 %, 10 %, 20 %).
         switching: "sat" (eq. 21) or "sign" (eq. 16).
 
     Raises:
-        ParameterError: for a negative, zero (lambda_, phi) or non-finite gain, or bounds that
-            are not `UncertaintyBounds`.
         UnknownNameError: for an unknown switching.
     """
 
-    def __init__(
-        self,
-        lambda_: Gain = 20.0,
-        phi: Gain | str = BALANCED,
-        eta: Gain = 0.1,
-        bounds: UncertaintyBounds | None = None,
-        switching: str = "sat",
-    ) -> None:
+    def __init__(self, settings: ControllerSettings | None = None, switching: str = "sat") -> None:
         if switching not in SWITCHINGS:
             raise UnknownNameError("switching", switching, SWITCHINGS)
-        self.lambda_ = check_gain("lambda_", lambda_)
-        self.phi = check_phi(phi)
-        self.eta = check_gain("eta", eta, strictly_positive=False)
-        self.bounds = bounds if bounds is not None else UncertaintyBounds()
-        if not isinstance(self.bounds, UncertaintyBounds):
-            raise ParameterError(f"bounds must be UncertaintyBounds, got {bounds!r}")
+        self.settings = settings if settings is not None else ControllerSettings()
         self.switching = switching
         self.state: SlidingModeState | None = None
+        self._model: RigidBodyDynamics | None = None  # the nominal model of the last call
         self._per_model: PerModel[_ModelTerms] = PerModel()
+
+    @property
+    def lambda_(self) -> Gain:
+        """Lambda [rad/s]."""
+        return self.settings.lambda_
+
+    @property
+    def phi(self) -> Gain | str:
+        """Phi [rad/s], or "balanced"."""
+        return self.settings.phi
+
+    @property
+    def eta(self) -> Gain:
+        """Eta [N m]."""
+        return self.settings.eta
+
+    @property
+    def bounds(self) -> UncertaintyBounds:
+        """The relative parameter bounds K is computed from."""
+        return self.settings.bounds
 
     def __repr__(self) -> str:
         return (
@@ -143,7 +143,7 @@ class SlidingModeController(Controller):
         nv = model.nv
         return _ModelTerms(
             ModelErrorBound(model.model, self.bounds),
-            gain_vector("lambda_", self.lambda_, nv),
+            gain_vector("lambda", self.lambda_, nv),
             None if isinstance(self.phi, str) else gain_vector("phi", self.phi, nv),
             gain_vector("eta", self.eta, nv),
         )
@@ -178,11 +178,27 @@ class SlidingModeController(Controller):
         else:
             tau = tau_hat - K * np.sign(s)
         self.state = SlidingModeState(s, K, qd_r, qdd_r, terms.eta)
+        self._model = model
         return tau
+
+    def diagnostics(
+        self, plant: RigidBodyDynamics, q: np.ndarray, v: np.ndarray
+    ) -> ControllerDiagnostics:
+        """The premise check of the last call: joints whose true model error exceeds K - eta.
+
+        See `premise_violations`; the model error (`model_error`) is that of ``plant`` against
+        the nominal model of the last `torque` call, at its q_r', q_r''.
+        """
+        if self.state is None or self._model is None:
+            return ControllerDiagnostics()
+        state = self.state
+        error = model_error(plant, self._model, q, v, state.qd_r, state.qdd_r)
+        return ControllerDiagnostics(sliding_violations=state.premise_violations(error))
 
     def reset(self) -> None:
         """Forget the last state (the per-model precomputations are kept: they are pure)."""
         self.state = None
+        self._model = None
 
 
 def reference_torque(

@@ -5,7 +5,8 @@ from __future__ import annotations
 import numbers
 from dataclasses import dataclass, field
 
-from biped9.control.base import CONTROLLER_NAMES, ControllerSettings
+from biped9.control.registry import CONTROLLER_NAMES
+from biped9.control.settings import ControllerSettings
 from biped9.errors import ParameterError, UnknownNameError
 from biped9.gait.pattern import GaitPattern
 from biped9.model.parameters import RobotParameters

@@ -19,9 +19,9 @@ from dataclasses import dataclass, field, replace
 import numpy as np
 import pinocchio as pin
 
-from biped9.control.base import Controller, make_controller
+from biped9.control.base import Controller
 from biped9.control.reference import Reference
-from biped9.control.sliding_mode import SlidingModeController, model_error
+from biped9.control.registry import make_controller
 from biped9.dynamics.ground_reaction import GroundReaction, GroundReactionModel
 from biped9.gait.step_reference import StepReference
 from biped9.gait.walking_reference import WalkingReference, cached_walking_reference
@@ -239,14 +239,7 @@ class _Walk:
             ref_j, ref_jd, ref_jdd = recovery.reference(k, grid)
             ref = Reference(ref_j[cut], ref_jd[cut], ref_jdd[cut])
             tau = self.controller.torque(t, nom, q, v, ref)
-            violations = 0
-            if (
-                isinstance(self.controller, SlidingModeController)
-                and self.controller.state is not None
-            ):
-                state = self.controller.state
-                err = model_error(plant, nom, q, v, state.qd_r, state.qdd_r)
-                violations = state.premise_violations(err)
+            violations = self.controller.diagnostics(plant, q, v).sliding_violations
             a = plant.forward_dynamics(q, v, tau)
             jdd = np.zeros(8)
             jdd[cut] = a

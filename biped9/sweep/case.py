@@ -15,7 +15,7 @@ import re
 from dataclasses import dataclass, field
 from typing import Any
 
-from biped9.control.base import ControllerSettings
+from biped9.control.settings import ControllerSettings
 from biped9.errors import UnknownNameError
 from biped9.model.parameters import RobotParameters, nominal_parameters
 from biped9.model.perturb import DRAWS, ParameterErrors, draw_parameters

@@ -23,7 +23,8 @@ from typing import Any
 
 import numpy as np
 
-from biped9.control.base import CONTROLLER_NAMES, ControllerSettings
+from biped9.control.registry import CONTROLLER_NAMES
+from biped9.control.settings import ControllerSettings
 from biped9.errors import UnknownNameError
 from biped9.sweep.case import (
     DETERMINISTIC_DRAWS,

@@ -13,7 +13,7 @@ import math
 import numpy as np
 import pandas as pd
 
-from biped9.control.base import CONTROLLER_NAMES
+from biped9.control.registry import CONTROLLER_NAMES
 from biped9.sim.metrics import STATUSES
 from biped9.sweep.errors import SweepError
 

@@ -12,6 +12,7 @@ from hypothesis import strategies as st
 
 from biped9.control import (
     ComputedTorqueController,
+    ControllerSettings,
     ModelErrorBound,
     Reference,
     SlidingModeController,
@@ -20,7 +21,7 @@ from biped9.control import (
     model_error,
     premise_violations,
 )
-from biped9.errors import ParameterError, ShapeError, UnknownNameError
+from biped9.errors import ShapeError, UnknownNameError
 from biped9.model import RigidBodyDynamics
 
 NO_UNCERTAINTY = UncertaintyBounds(0.0, 0.0, 0.0, 0.0)
@@ -38,7 +39,7 @@ def _random_call(model: RigidBodyDynamics, seed: int) -> tuple[np.ndarray, np.nd
 # --- the laws ---------------------------------------------------------------------------------
 def test_state_follows_eqs_11_to_13(double_pendulum: RigidBodyDynamics) -> None:
     lam = np.array([15.0, 30.0])
-    smc = SlidingModeController(lambda_=lam)
+    smc = SlidingModeController(ControllerSettings(lambda_=lam))
     assert smc.state is None
     q, v, ref = _random_call(double_pendulum, 0)
     smc.torque(0.0, double_pendulum, q, v, ref)
@@ -58,7 +59,9 @@ def test_torque_is_eq_17_minus_the_switching_term(
     double_pendulum: RigidBodyDynamics, switching: str
 ) -> None:
     phi = np.array([0.05, 0.5])
-    smc = SlidingModeController(lambda_=20.0, phi=phi, eta=0.2, switching=switching)
+    smc = SlidingModeController(
+        ControllerSettings(lambda_=20.0, phi=phi, eta=0.2), switching=switching
+    )
     q, v, ref = _random_call(double_pendulum, 1)
     tau = smc.torque(0.0, double_pendulum, q, v, ref)
     state = smc.state
@@ -75,7 +78,7 @@ def test_torque_is_eq_17_minus_the_switching_term(
 
 
 def test_gain_is_the_bound_plus_eta(double_pendulum: RigidBodyDynamics) -> None:
-    smc = SlidingModeController(eta=[0.1, 0.3])
+    smc = SlidingModeController(ControllerSettings(lambda_=20.0, eta=[0.1, 0.3]))
     q, v, ref = _random_call(double_pendulum, 2)
     smc.torque(0.0, double_pendulum, q, v, ref)
     state = smc.state
@@ -86,7 +89,9 @@ def test_gain_is_the_bound_plus_eta(double_pendulum: RigidBodyDynamics) -> None:
 
 def test_k_bar_is_clamped_at_zero(double_pendulum: RigidBodyDynamics) -> None:
     # K - Phi < 0 (no uncertainty, Phi > eta): no switching term at all, only eq. (17)
-    smc = SlidingModeController(phi=1.0, eta=0.1, bounds=NO_UNCERTAINTY)
+    smc = SlidingModeController(
+        ControllerSettings(lambda_=20.0, phi=1.0, eta=0.1, bounds=NO_UNCERTAINTY)
+    )
     q, v, ref = _random_call(double_pendulum, 3)
     tau = smc.torque(0.0, double_pendulum, q, v, ref)
     state = smc.state
@@ -125,7 +130,9 @@ def test_sliding_condition(
     ref = Reference(q - 0.2 * data.draw(unit), v - data.draw(unit), 5 * data.draw(unit))
     eta, phi = 0.05, 1e-3
     for switching in ("sign", "sat"):
-        smc = SlidingModeController(lambda_=20.0, phi=phi, eta=eta, bounds=b, switching=switching)
+        smc = SlidingModeController(
+            ControllerSettings(lambda_=20.0, phi=phi, eta=eta, bounds=b), switching=switching
+        )
         tau = smc.torque(0.0, nominal, q, v, ref)
         state = smc.state
         assert state is not None
@@ -146,7 +153,7 @@ def test_reference_velocity_and_acceleration_by_finite_differences(
     # along a smooth state trajectory and a smooth reference, q_r'' = d/dt q_r' and
     # s = d/dt q~ + Lambda q~
     lam = np.array([10.0, 25.0])
-    smc = SlidingModeController(lambda_=lam)
+    smc = SlidingModeController(ControllerSettings(lambda_=lam))
 
     def q_of(t: float) -> tuple[np.ndarray, np.ndarray]:
         return np.array([np.sin(1.3 * t), t**2]), np.array([1.3 * np.cos(1.3 * t), 2 * t])
@@ -184,7 +191,9 @@ def test_exact_model_tracks_to_the_sampling_error(
     # 2 ms, about half of it at 1 ms.
     errors = []
     for dt in (2e-3, 1e-3):
-        smc = SlidingModeController(lambda_=20.0, phi=0.05, eta=0.06, bounds=NO_UNCERTAINTY)
+        smc = SlidingModeController(
+            ControllerSettings(lambda_=20.0, phi=0.05, eta=0.06, bounds=NO_UNCERTAINTY)
+        )
         run = closed_loop(
             double_pendulum, double_pendulum, smc, pendulum_reference, 3.0, dt, substeps=4
         )
@@ -202,10 +211,14 @@ def test_robust_to_a_plant_in_the_box_where_computed_torque_is_not(
     # the plant: masses and inertias x1.4, link lengths x1.08, c.o.g. offsets x1.15 (all inside
     # the paper's box); the controllers keep the nominal model
     plant = perturb(double_pendulum.model, mass=1.4, inertia=1.4, length=1.08, com=1.15)
-    smc = SlidingModeController(lambda_=20.0, phi=0.05, eta=0.05)
+    smc = SlidingModeController(ControllerSettings(lambda_=20.0, phi=0.05, eta=0.05))
     smc_run = closed_loop(plant, double_pendulum, smc, pendulum_reference, 4.0)
     ct_run = closed_loop(
-        plant, double_pendulum, ComputedTorqueController(20.0), pendulum_reference, 4.0
+        plant,
+        double_pendulum,
+        ComputedTorqueController(ControllerSettings(lambda_=20.0)),
+        pendulum_reference,
+        4.0,
     )
     smc_error = smc_run.max_error
     ct_error = ct_run.max_error
@@ -220,13 +233,53 @@ def test_premise_fails_outside_the_box(
     perturb: Callable[..., RigidBodyDynamics],
 ) -> None:
     plant = perturb(double_pendulum.model, mass=3.0, inertia=3.0)  # the paper's 200 %
-    smc = SlidingModeController()
+    smc = SlidingModeController(ControllerSettings(lambda_=20.0))
     q, v, ref = _random_call(double_pendulum, 4)
     smc.torque(0.0, double_pendulum, q, v, ref)
     state = smc.state
     assert state is not None
     error = model_error(plant, double_pendulum, q, v, state.qd_r, state.qdd_r)
     assert state.premise_violations(error) == premise_violations(error, state.K, 0.1) > 0
+
+
+def test_diagnostics_count_the_premise_violations_of_the_last_call(
+    double_pendulum: RigidBodyDynamics,
+    perturb: Callable[..., RigidBodyDynamics],
+) -> None:
+    plant = perturb(double_pendulum.model, mass=3.0, inertia=3.0)
+    smc = SlidingModeController(ControllerSettings(lambda_=20.0))
+    q, v, ref = _random_call(double_pendulum, 4)
+    assert smc.diagnostics(plant, q, v).sliding_violations == 0  # no call yet
+    smc.torque(0.0, double_pendulum, q, v, ref)
+    state = smc.state
+    assert state is not None
+    error = model_error(plant, double_pendulum, q, v, state.qd_r, state.qdd_r)
+    expected = premise_violations(error, state.K, 0.1)
+    assert smc.diagnostics(plant, q, v).sliding_violations == expected > 0
+    # the exact plant breaks nothing
+    assert smc.diagnostics(double_pendulum, q, v).sliding_violations == 0
+
+
+@pytest.mark.parametrize("phi", ["balanced", 0.05])
+@pytest.mark.parametrize("switching", ["sat", "sign"])
+def test_no_margin_and_no_uncertainty_gives_the_nominal_torque(
+    double_pendulum: RigidBodyDynamics, phi: str | float, switching: str
+) -> None:
+    """eta = 0 and zero bounds make K = 0: no robust term, eq. (17) alone, never NaN."""
+    settings_ = ControllerSettings(lambda_=20.0, phi=phi, eta=0.0, bounds=NO_UNCERTAINTY)
+    smc = SlidingModeController(settings_, switching=switching)
+    q, v, ref = _random_call(double_pendulum, 6)
+    on_track = Reference(q, v, ref.qdd)  # s = 0: the balanced layer's 0 / 0
+    for reference in (ref, on_track):
+        tau = smc.torque(0.0, double_pendulum, q, v, reference)
+        state = smc.state
+        assert state is not None
+        assert not state.K.any()
+        m = double_pendulum
+        tau_hat = (
+            m.mass_matrix(q) @ state.qdd_r + m.coriolis_matrix(q, v) @ state.qd_r + m.gravity(q)
+        )
+        np.testing.assert_allclose(tau, tau_hat, rtol=1e-12, atol=1e-12)
 
 
 # --- model_error and premise_violations ---------------------------------------------------------
@@ -263,35 +316,13 @@ def test_model_error_checks_sizes(
 
 
 # --- bad inputs ---------------------------------------------------------------------------------
-@pytest.mark.parametrize(
-    ("kwargs", "message"),
-    [
-        ({"lambda_": -1.0}, "lambda_ must be finite and > 0"),
-        ({"lambda_": 0.0}, "lambda_ must be finite and > 0"),
-        ({"phi": -0.1}, "phi must be finite and > 0"),
-        ({"eta": -0.1}, "eta must be finite and >= 0"),
-        ({"eta": [0.1, float("nan")]}, "eta must be finite and >= 0"),
-        ({"phi": [[0.1]]}, r"phi must be a number or a 1-D array, got shape \(1, 1\)"),
-        ({"lambda_": "fast"}, "lambda_ must be a number or a 1-D array"),
-    ],
-)
-def test_bad_gains_are_refused(kwargs: dict[str, object], message: str) -> None:
-    with pytest.raises(ParameterError, match=message):
-        SlidingModeController(**kwargs)  # type: ignore[arg-type]
-
-
-def test_bounds_must_be_uncertainty_bounds() -> None:
-    with pytest.raises(ParameterError, match=r"bounds must be UncertaintyBounds, got 0\.45"):
-        SlidingModeController(bounds=0.45)  # type: ignore[arg-type]
-
-
 def test_unknown_switching() -> None:
     with pytest.raises(UnknownNameError, match="unknown switching 'tanh'; switchings are: sat"):
         SlidingModeController(switching="tanh")
 
 
 def test_shapes_are_checked(kick: RigidBodyDynamics) -> None:
-    smc = SlidingModeController()
+    smc = SlidingModeController(ControllerSettings(lambda_=20.0))
     ref = Reference.hold(np.zeros(8))
     with pytest.raises(ShapeError, match=r"expected q of shape \(8,\), got \(7,\)"):
         smc.torque(0.0, kick, np.zeros(7), np.zeros(8), ref)
@@ -299,8 +330,8 @@ def test_shapes_are_checked(kick: RigidBodyDynamics) -> None:
         smc.torque(0.0, kick, np.zeros(8), np.zeros((8, 1)), ref)
     with pytest.raises(ShapeError, match=r"expected reference of shape \(8,\), got \(7,\)"):
         smc.torque(0.0, kick, np.zeros(8), np.zeros(8), Reference.hold(np.zeros(7)))
-    with pytest.raises(ShapeError, match=r"expected lambda_ of shape \(8,\), got \(7,\)"):
-        SlidingModeController(lambda_=np.full(7, 10.0)).torque(
+    with pytest.raises(ShapeError, match=r"expected lambda of shape \(8,\), got \(7,\)"):
+        SlidingModeController(ControllerSettings(lambda_=np.full(7, 10.0))).torque(
             0.0, kick, np.zeros(8), np.zeros(8), ref
         )
 
@@ -309,7 +340,7 @@ def test_per_model_gains_follow_the_phase(
     kick: RigidBodyDynamics, foot_flat: RigidBodyDynamics
 ) -> None:
     # one controller, two phase models of different sizes, alternating
-    smc = SlidingModeController()
+    smc = SlidingModeController(ControllerSettings(lambda_=20.0))
     for model in (kick, foot_flat, kick):
         q, v, ref = _random_call(model, model.nv)
         tau = smc.torque(0.0, model, q, v, ref)
@@ -324,7 +355,7 @@ def test_balanced_layer_gives_bandwidth_lambda_inside_the_layer(kick: RigidBodyD
     from biped9.control import SlidingModeController
 
     lam = 50.0
-    smc = SlidingModeController(lambda_=lam)  # phi="balanced" by default
+    smc = SlidingModeController(ControllerSettings(lambda_=lam))  # phi="balanced" by default
     q = np.linspace(-0.3, 0.3, 8)
     ref = Reference(q, np.zeros(8), np.zeros(8))
     tau0 = smc.torque(0.0, kick, q, np.zeros(8), ref)

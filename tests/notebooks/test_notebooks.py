@@ -63,6 +63,7 @@ def test_stored_without_outputs(path: Path) -> None:
 @pytest.mark.parametrize("path", NOTEBOOKS, ids=_id)
 def test_imports_from_biped9_and_defines_no_algorithm(path: Path) -> None:
     imported = set()
+    modules = set()
     for source in _code_cells(path):
         for node in ast.walk(ast.parse(source)):
             assert not isinstance(
@@ -72,8 +73,19 @@ def test_imports_from_biped9_and_defines_no_algorithm(path: Path) -> None:
                 imported |= {alias.name.split(".")[0] for alias in node.names}
             elif isinstance(node, ast.ImportFrom):
                 imported.add((node.module or "").split(".")[0])
+                modules.add(node.module or "")
     assert "biped9" in imported
     assert imported <= ALLOWED_IMPORTS, imported - ALLOWED_IMPORTS
+    # the library, not the command line's internals
+    assert not [m for m in modules if m.startswith("biped9.cli")], modules
+
+
+@pytest.mark.parametrize("path", NOTEBOOKS, ids=_id)
+def test_names_the_paper_s_authors_right(path: Path) -> None:
+    nb = nbformat.read(path, as_version=4)
+    for cell in nb.cells:
+        if cell.cell_type == "markdown" and "Tzafestas" in cell.source:
+            assert "Tzafestas, Krikochoritis and Tzafestas" in cell.source, cell.source[:120]
 
 
 @pytest.fixture(scope="session")

@@ -1,0 +1,43 @@
+"""The settings of the registered controllers: one place for their defaults and their checks."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+from biped9.control.bounds import UncertaintyBounds
+from biped9.control.gains import BALANCED, Gain, check_gain, check_phi
+from biped9.errors import ParameterError
+
+
+@dataclass(frozen=True)
+class ControllerSettings:
+    """Everything that configures one of the registered controllers (the CLI fills it).
+
+    Each controller is built from one (`biped9.control.make_controller`, or its class) and
+    uses the fields it needs; the fields are validated here only.
+
+    Attributes:
+        lambda_: control bandwidth lambda [rad/s] (eq. 10), a scalar or one per joint; the paper
+            keeps it <= 100 rad/s for 2 ms sampling. Kp = lambda^2, Kd = 2 lambda for the
+            computed-torque and PD baselines.
+        phi: boundary-layer thickness Phi [rad/s] (eq. 21), scalar or one per joint, or
+            "balanced" (default): Kbar_i / Phi_i = lambda_i m_i at every tick (the paper's rule
+            of Section 4, normalized by each joint's effective inertia m_i).
+        eta: sliding margin eta [N m] (eq. 18), scalar or one per joint; 0 allowed.
+        bounds: the relative parameter bounds the sliding-mode gain K is computed from.
+
+    Raises:
+        ParameterError: for a negative, zero (lambda, phi) or non-finite gain.
+    """
+
+    lambda_: Gain = 100.0
+    phi: Gain | str = BALANCED
+    eta: Gain = 0.1
+    bounds: UncertaintyBounds = field(default_factory=UncertaintyBounds)
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "lambda_", check_gain("lambda", self.lambda_))
+        object.__setattr__(self, "phi", check_phi(self.phi))
+        object.__setattr__(self, "eta", check_gain("eta", self.eta, strictly_positive=False))
+        if not isinstance(self.bounds, UncertaintyBounds):
+            raise ParameterError(f"bounds must be UncertaintyBounds, got {self.bounds!r}")
