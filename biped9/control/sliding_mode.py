@@ -169,12 +169,12 @@ class SlidingModeController(Controller):
                 bandwidth = lam * np.where(
                     inertia < LIGHT_JOINT_INERTIA, LIGHT_JOINT_LAYER_FACTOR, 1.0
                 )
-                phi = K / (bandwidth * inertia)
-                K_bar = K
+                # K sat(s / Phi) with Phi = K / (bandwidth m) is clip(bandwidth m s, -K, K),
+                # which stays finite where K = 0 (eta = 0, no uncertainty: Phi = 0)
+                tau = tau_hat - np.clip(bandwidth * inertia * s, -K, K)
             else:
-                phi = terms.phi
-                K_bar = np.maximum(K - phi, 0.0)
-            tau = tau_hat - K_bar * np.minimum(np.maximum(s / phi, -1.0), 1.0)  # sat
+                K_bar = np.maximum(K - terms.phi, 0.0)
+                tau = tau_hat - K_bar * np.minimum(np.maximum(s / terms.phi, -1.0), 1.0)  # sat
         else:
             tau = tau_hat - K * np.sign(s)
         self.state = SlidingModeState(s, K, qd_r, qdd_r, terms.eta)
