@@ -9,7 +9,7 @@ from dataclasses import replace
 import numpy as np
 import pytest
 
-from biped9.sim.metrics import STATUSES, RunMetrics, StepMetrics, step_metrics
+from biped9.sim.metrics import RunMetrics, StepMetrics, step_metrics
 
 DT = 0.5
 
@@ -112,7 +112,7 @@ def test_to_dict_is_json_with_nan_as_none() -> None:
     text = json.dumps(data, allow_nan=False)  # raises on nan/inf or numpy scalars left over
     back = json.loads(text)
     assert back == data
-    assert back["status"] == "infeasible-contact" and back["status"] in STATUSES
+    assert back["status"] == "infeasible-contact"
     assert back["min_normal_force_n"] is None and back["max_friction_ratio"] is None
     assert back["steps_completed"] == 2 and back["distance_m"] == 1.055
     assert back["extra"] == {"old_toe_z": [0.009, None], "lifts": False}

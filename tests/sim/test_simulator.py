@@ -8,7 +8,6 @@ import pytest
 from biped9.model import nominal_parameters
 from biped9.model.perturb import ParameterErrors, draw_parameters, scale_parameters
 from biped9.sim.config import WalkConfig
-from biped9.sim.metrics import STATUSES
 from biped9.sim.simulator import walk
 
 
@@ -19,13 +18,15 @@ def nominal_walk():  # type: ignore[no-untyped-def]
 
 def test_smc_walks_the_nominal_robot_with_near_zero_error(nominal_walk) -> None:  # type: ignore[no-untyped-def]
     """Exact model, no uncertainty: the references are the nominal hybrid dynamics' own, so the
-    sliding-mode controller tracks to near zero (measured ~4e-5 / 1e-4 rad mean per step)."""
+    sliding-mode controller tracks to near zero (measured 2.19e-5 / 6.67e-5 rad mean and
+    5.2e-4 / 5.94e-3 rad max in steps 1 / 2; pinned to 25 %)."""
     m = nominal_walk.metrics
     assert m.status == "ok", m.reason
     assert m.steps_completed == 2
-    for step in m.steps:
-        assert step.mean_abs_error_rad < 1e-3
-        assert step.max_abs_error_rad < 2e-2
+    measured = ((2.19e-5, 5.23e-4), (6.67e-5, 5.94e-3))  # (mean, max) |error| [rad] per step
+    for step, (mean, peak) in zip(m.steps, measured, strict=True):
+        assert step.mean_abs_error_rad == pytest.approx(mean, rel=0.25)
+        assert step.max_abs_error_rad == pytest.approx(peak, rel=0.25)
         assert step.min_normal_force_n > 0.0
         assert step.min_cop_margin_m > 0.0
         assert step.max_friction_ratio < 0.8
@@ -57,7 +58,6 @@ def test_a_robot_that_cannot_stand_is_reported_not_raised() -> None:
     m = walk(config).metrics
     assert m.status == "scuffed"
     assert "cannot stand" in m.reason
-    assert m.status in STATUSES
 
 
 def test_strict_contact_stops_at_the_first_infeasible_reaction() -> None:
@@ -76,12 +76,13 @@ def test_without_recording_only_metrics_come_back() -> None:
 
 
 def test_the_paper_s_upper_corner_walks_within_its_errors() -> None:
-    """45 % box, every parameter at its upper bound: the paper's 0.017 rad in step 1, 0.062 in
-    step 2 (measured 0.0069 / 0.0065), and a feasible ground reaction throughout."""
+    """45 % box, every parameter at its upper bound: the paper reports 0.017 rad in step 1 and
+    0.062 in step 2 (docs/walking.md); measured 0.00689 / 0.00652, pinned to 15 %, and a feasible
+    ground reaction throughout."""
     true = draw_parameters(
         nominal_parameters(), ParameterErrors(0.45, 0.45, 0.10, 0.20), 0, "upper"
     )
     m = walk(WalkConfig(steps=2, true_params=true, record=False)).metrics
     assert m.status == "ok", m.reason
-    assert m.steps[0].mean_abs_error_rad <= 0.017
-    assert m.steps[1].mean_abs_error_rad <= 0.062
+    assert m.steps[0].mean_abs_error_rad == pytest.approx(0.00689, rel=0.15)
+    assert m.steps[1].mean_abs_error_rad == pytest.approx(0.00652, rel=0.15)

@@ -41,8 +41,12 @@ def test_rows_are_identical_across_executors_and_worker_counts(tmp_path: Path) -
     assert by_pool["step0_mean_abs_error_rad"].notna().any()  # the walk ran and was measured
     assert set(by_pool.loc[by_pool["level"] == 2.0, "draw"]) == {"log-uniform"}
     pd.testing.assert_frame_equal(deterministic(by_pool), deterministic(by_dask))
-    assert by_dask["worker"].nunique() >= 1
+    # every case ran in a worker process ("host:pid"), none in this one; the pool has one
+    here = str(os.getpid())
+    for rows in (by_pool, by_dask):
+        assert all(worker.rpartition(":")[2] not in ("", here) for worker in rows["worker"])
     assert by_pool["worker"].nunique() == 1
+    assert set(by_dask["worker"]).isdisjoint(by_pool["worker"])
 
 
 def test_local_workers_run_in_fresh_processes(tmp_path: Path) -> None:
