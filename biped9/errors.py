@@ -28,6 +28,10 @@ class UnknownNameError(Biped9Error, KeyError):
         return str(self.args[0])
 
 
+class OutputError(Biped9Error):
+    """An output file or directory cannot be written; the message names the path and why."""
+
+
 class MissingDependencyError(Biped9Error, ImportError):
     """An optional dependency is not installed; the message says what to install."""
 

@@ -3,19 +3,24 @@
 Each subcommand lives in its own module with ``add_parser(subparsers)`` and ``run(args) -> int``;
 to add one (walk, reproduce, sweep, animate, ...), write the module and add it to `COMMANDS`.
 A library error (`Biped9Error`) becomes one line on stderr, ``biped9: error: ...``, and exit
-code 2, without a traceback.
+code 2; any other exception is a bug: one line, ``biped9: internal error: ...``, exit code 3,
+and its traceback with ``BIPED9_DEBUG=1`` (the codes: `biped9.cli.exit_codes`).
 """
 
 from __future__ import annotations
 
 import argparse
+import os
 import sys
+import textwrap
+import traceback
 from collections.abc import Sequence
 from types import ModuleType
 
 from biped9 import __version__
 from biped9.cli import (
     animate_command,
+    exit_codes,
     info_command,
     reproduce_command,
     sweep_command,
@@ -34,8 +39,24 @@ COMMANDS: list[ModuleType] = [
     animate_command,
 ]
 
-#: Exit code of a run that failed on a library error (argparse's usage errors use 2 as well).
-EXIT_ERROR = 2
+
+class HelpFormatter(argparse.HelpFormatter):
+    """argparse's formatter that wraps each line of a text alone and keeps indented lines.
+
+    The descriptions are paragraphs (one line each in the source, wrapped here); the exit-code
+    tables of the epilogs are indented lines, kept as written.
+    """
+
+    def _fill_text(self, text: str, width: int, indent: str) -> str:
+        lines = []
+        for line in text.splitlines():
+            if line.startswith(" ") or not line:
+                lines.append(indent + line)
+            else:
+                lines.append(
+                    textwrap.fill(line, width, initial_indent=indent, subsequent_indent=indent)
+                )
+        return "\n".join(lines)
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -43,13 +64,23 @@ def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(
         prog="biped9",
         description="The nine-link planar biped of Tzafestas et al. (1997).",
+        epilog=exit_codes.epilog(
+            "the command ran and did what it says (walk: the robot walked, status ok)",
+            "it ran, but the robot did not walk (each command's --help says what that means)",
+        ),
+        formatter_class=HelpFormatter,
     )
     parser.add_argument("--version", action="version", version=f"biped9 {__version__}")
     subparsers = parser.add_subparsers(title="commands", dest="command", metavar="COMMAND")
     subparsers.required = True
     for command in COMMANDS:
-        command.add_parser(subparsers)
+        command.add_parser(subparsers).formatter_class = HelpFormatter
     return parser
+
+
+def _one_line(error: BaseException) -> str:
+    text = " ".join(str(error).split())
+    return f"{type(error).__name__}: {text}" if text else type(error).__name__
 
 
 def main(argv: Sequence[str] | None = None) -> int:
@@ -59,17 +90,38 @@ def main(argv: Sequence[str] | None = None) -> int:
         argv: the arguments after the program name, e.g. ``["urdf", "--out", "urdf"]``.
 
     Returns:
-        0 on success, 2 on a library error (reported on stderr), 130 on Ctrl-C.
+        the exit code of `biped9.cli.exit_codes`: 0 done, 1 the robot did not walk, 2 bad input
+        (reported on stderr), 3 internal error, 130 Ctrl-C, 141 stdout closed.
     """
     args = build_parser().parse_args(argv)
+    debug = bool(os.environ.get(exit_codes.DEBUG_VARIABLE))
     try:
-        return int(args.run(args))
+        code = int(args.run(args))
+        sys.stdout.flush()  # a closed pipe shows here, not in the interpreter's last flush
+        return code
     except Biped9Error as error:
+        if debug:
+            traceback.print_exc()
         print(f"biped9: error: {error}", file=sys.stderr)
-        return EXIT_ERROR
+        return exit_codes.BAD_INPUT
     except KeyboardInterrupt:
         print("biped9: interrupted", file=sys.stderr)
-        return 130
+        return exit_codes.INTERRUPTED
+    except BrokenPipeError:
+        # the reader of stdout is gone (biped9 info | head): stop quietly, as Unix tools do;
+        # stdout goes to /dev/null so that the interpreter's last flush does not fail again
+        devnull = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(devnull, sys.stdout.fileno())
+        return exit_codes.BROKEN_PIPE
+    except Exception as error:  # a bug: one line, the traceback on request
+        if debug:
+            traceback.print_exc()
+        print(
+            f"biped9: internal error: {_one_line(error)} (a bug in biped9; run again with "
+            f"{exit_codes.DEBUG_VARIABLE}=1 for the traceback)",
+            file=sys.stderr,
+        )
+        return exit_codes.INTERNAL_ERROR
 
 
 if __name__ == "__main__":

@@ -14,6 +14,7 @@ from __future__ import annotations
 
 import math
 import time
+from collections.abc import Callable
 from dataclasses import dataclass, field, replace
 
 import numpy as np
@@ -110,11 +111,15 @@ def _phase_slice(phase: str) -> slice:
     return slice(1, 8) if phase == "foot_flat" else slice(0, 8)
 
 
-def walk(config: WalkConfig | None = None) -> WalkResult:
+def walk(
+    config: WalkConfig | None = None, progress: Callable[[float], None] | None = None
+) -> WalkResult:
     """Walk the robot under closed-loop control (a pure function of ``config``).
 
     Args:
         config: the walk (default: `WalkConfig()`, 5 steps of the nominal robot under SMC).
+        progress: called once per control tick with the simulated time so far [s] (a progress
+            bar); it does not change the walk.
 
     Returns:
         the `WalkResult`; its ``metrics.status`` is "ok" only if the robot walked every step
@@ -128,7 +133,12 @@ def walk(config: WalkConfig | None = None) -> WalkResult:
     true = Robot(config.true_params if config.true_params is not None else nominal.params)
     reference = cached_walking_reference(nominal.params, config.pattern, "left", config.impact)
     return _Walk(
-        config, nominal, true, reference, make_controller(config.controller, config.settings)
+        config,
+        nominal,
+        true,
+        reference,
+        make_controller(config.controller, config.settings),
+        progress,
     ).run(started)
 
 
@@ -142,9 +152,11 @@ class _Walk:
         true: Robot,
         reference: WalkingReference,
         controller: Controller,
+        progress: Callable[[float], None] | None = None,
     ) -> None:
         self.config, self.nominal, self.true, self.reference = config, nominal, true, reference
         self.controller = controller
+        self.progress = progress
         self.dt = config.dt_control
         self.h = config.dt_control / config.substeps
         self.grids: dict[int, _StepGrid] = {}
@@ -227,6 +239,8 @@ class _Walk:
 
         while True:
             t = t0 + k * self.dt
+            if self.progress is not None:
+                self.progress(t)
             if k >= len(grid):
                 self.fail("fell", f"step {index + 1}: no touchdown by t={t:.3f} s")
                 break
