@@ -16,11 +16,13 @@ import webbrowser
 import zipfile
 from pathlib import Path
 
+from biped9.cli import exit_codes
 from biped9.cli.options import add_params_option, robot_from_args
 from biped9.errors import Biped9Error
 from biped9.model.parameters import RobotParameters
 from biped9.model.robot import Robot
 from biped9.sim.trajectory import Trajectory, TrajectoryFileError, load_trajectory
+from biped9.viz._deps import require
 from biped9.viz.animation import CAMERAS, animate, export_html
 from biped9.viz.errors import BrowserNotFoundError
 from biped9.viz.playback import check_trajectory
@@ -75,8 +77,8 @@ def add_parser(subparsers: argparse._SubParsersAction) -> argparse.ArgumentParse
     parser.epilog = (
         "--params gives the robot the walk was run with (default: the true_params.toml that "
         "biped9 walk --out wrote beside the trajectory, else Table I); a walk of a perturbed "
-        "robot is drawn with its own link lengths."
-    )
+        "robot is drawn with its own link lengths.\n\n"
+    ) + exit_codes.epilog("done (the HTML written, or the show ended with Ctrl-C)")
     parser.set_defaults(run=run)
     return parser
 
@@ -107,6 +109,20 @@ def _browser() -> webbrowser.BaseBrowser:
             "'biped9 animate RUN_FILE' with --no-browser (and open the URL it prints) or with "
             f"--html FILE{_SAVED_RUN}"
         ) from None
+
+
+def check_can_show(open_browser: bool = True) -> webbrowser.BaseBrowser | None:
+    """Check that a live show can start: meshcat installed and, if asked for, a browser.
+
+    Returns:
+        the browser to open (None without ``open_browser``).
+
+    Raises:
+        MissingDependencyError: without meshcat (pip install biped9[viz]).
+        BrowserNotFoundError: with ``open_browser`` and no browser to open.
+    """
+    require("meshcat", "viz")
+    return _browser() if open_browser else None
 
 
 def show(
@@ -141,7 +157,7 @@ def show(
     check_trajectory(
         trajectory.t, trajectory.q_world, trajectory.support, robot.model("left", "air").nq
     )
-    browser = _browser() if open_browser else None
+    browser = check_can_show(open_browser)
     with Viewer(port=port) as viewer:
         try:
             animate(

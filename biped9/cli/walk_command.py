@@ -1,11 +1,24 @@
-"""``biped9 walk``: walk the robot under closed-loop control and print the per-step table."""
+"""``biped9 walk``: walk the robot under closed-loop control and print the per-step table.
+
+Everything that can be refused is refused before the walk: the options, the true robot, the
+output directory (``--out``), a browser and meshcat for ``--animate``. The outputs are then
+written whole or not at all (`biped9.outputs.write_files`). A progress bar of the simulated
+time goes to stderr (not with ``--json`` or ``--no-progress``); stdout has the results only.
+"""
 
 from __future__ import annotations
 
 import argparse
+import contextlib
 import json
+import sys
+from collections.abc import Callable, Iterator
 from pathlib import Path
+from typing import Any
 
+from tqdm import tqdm
+
+from biped9.cli import exit_codes
 from biped9.cli.options import add_params_option, robot_from_args
 from biped9.cli.walk_options import (
     add_common_walk_options,
@@ -14,7 +27,8 @@ from biped9.cli.walk_options import (
     controller_settings,
     true_parameters,
 )
-from biped9.model.parameters import RobotParameters, save_parameters
+from biped9.model.parameters import RobotParameters, parameters_toml
+from biped9.outputs import Writer, check_output_dir, write_files
 from biped9.sim.config import CONTACT_MODES, KICK_TRIGGERS, WalkConfig
 from biped9.sim.simulator import WalkResult, walk
 from biped9.sim.table import format_table
@@ -28,6 +42,11 @@ def add_parser(subparsers: argparse._SubParsersAction) -> argparse.ArgumentParse
         description="Walk the robot (default: 5 steps of the nominal robot under the paper's "
         "sliding-mode controller) and print mean/max tracking error, torques, chattering and "
         "contact margins per step, and the run's status.",
+        epilog=exit_codes.epilog(
+            "the robot walked every step (status ok)",
+            "it ran, but the robot did not walk: fell, scuffed, diverged or needed a ground "
+            "reaction the ground cannot give (the status line says why and when)",
+        ),
     )
     parser.add_argument("--steps", type=int, default=5, help="steps to walk (default 5)")
     add_common_walk_options(parser)
@@ -66,6 +85,9 @@ def add_parser(subparsers: argparse._SubParsersAction) -> argparse.ArgumentParse
     parser.add_argument(
         "--animate", action="store_true", help="show the walk in meshcat afterwards"
     )
+    parser.add_argument(
+        "--no-progress", action="store_true", help="no progress bar (stderr; none with --json)"
+    )
     parser.set_defaults(run=run)
     return parser
 
@@ -88,8 +110,23 @@ def config_from_args(args: argparse.Namespace, record: bool) -> WalkConfig:
     )
 
 
-def save_outputs(result: WalkResult, out: Path, robot_params: RobotParameters) -> list[Path]:
-    """trajectory.npz, metrics.json and the figures of a walk into ``out``."""
+def _figure(plot: Callable[[], Any]) -> Writer:
+    """A writer that draws ``plot()`` and saves it as PNG (the figure is closed after)."""
+
+    def write(path: Path) -> None:
+        import matplotlib.pyplot as plt
+
+        figure = plot()
+        try:
+            figure.savefig(path, dpi=110, format="png")
+        finally:
+            plt.close(figure)
+
+    return write
+
+
+def output_writers(result: WalkResult, robot_params: RobotParameters) -> dict[str, Writer]:
+    """What ``--out`` writes: metrics.json, and with a trajectory the figures and true_params."""
     from biped9.model.robot import Robot
     from biped9.plots.walk import (
         plot_angles,
@@ -99,35 +136,98 @@ def save_outputs(result: WalkResult, out: Path, robot_params: RobotParameters) -
         plot_torques,
     )
 
-    out.mkdir(parents=True, exist_ok=True)
-    paths = [out / "metrics.json"]
-    paths[0].write_text(json.dumps(result.metrics.to_dict(), indent=2))
-    if result.trajectory is None:
-        return paths
-    paths.append(result.trajectory.save(out / "trajectory.npz"))
-    paths.append(save_parameters(robot_params, out / "true_params.toml"))
+    text = json.dumps(result.metrics.to_dict(), indent=2)
+    writers: dict[str, Writer] = {"metrics.json": lambda path: path.write_text(text)}
+    trajectory = result.trajectory
+    if trajectory is None:
+        return writers
     coords = robot_params.paper_coordinates
-    figures = {
-        "angles.png": plot_angles(result.trajectory, coords),
-        "errors.png": plot_errors(result.trajectory, coords),
-        "torques.png": plot_torques(result.trajectory, coords),
-        "stick.png": plot_stick(result.trajectory, Robot(robot_params)),
-        "ground_reaction.png": plot_ground_reaction(result.trajectory),
+    toml = parameters_toml(robot_params)
+    plots: dict[str, Callable[[], Any]] = {
+        "angles.png": lambda: plot_angles(trajectory, coords),
+        "errors.png": lambda: plot_errors(trajectory, coords),
+        "torques.png": lambda: plot_torques(trajectory, coords),
+        "stick.png": lambda: plot_stick(trajectory, Robot(robot_params)),
+        "ground_reaction.png": lambda: plot_ground_reaction(trajectory),
     }
-    import matplotlib.pyplot as plt
+    return {
+        **writers,
+        "trajectory.npz": trajectory.save,
+        "true_params.toml": lambda path: path.write_text(toml),
+        **{name: _figure(plot) for name, plot in plots.items()},
+    }
 
-    for name, fig in figures.items():
-        fig.savefig(out / name, dpi=110)
-        plt.close(fig)
-        paths.append(out / name)
-    return paths
+
+def save_outputs(result: WalkResult, out: Path, robot_params: RobotParameters) -> list[Path]:
+    """trajectory.npz, metrics.json, true_params.toml and the figures of a walk into ``out``.
+
+    Raises:
+        OutputError: if a file cannot be written; ``out`` is then as it was.
+    """
+    return write_files(out, output_writers(result, robot_params))
+
+
+def expected_sim_time(config: WalkConfig) -> float:
+    """About the simulated time of a walk that completes its steps [s], for the progress bar.
+
+    Every step counted at the pattern's step duration: the synthesized first step, from
+    upright, lands later than the pattern's first-step time (measured 2.06 s against 1.3 s)
+    and the later ones a little earlier (1.9 s against 2.0 s), so this is within a few % of a
+    walk's own.
+    """
+    return config.steps * config.pattern.step_duration
+
+
+@contextlib.contextmanager
+def progress_bar(total_s: float, show: bool) -> Iterator[Callable[[float], None] | None]:
+    """A bar of the simulated time on stderr; yields `walk`'s progress callback (None: no bar)."""
+    if not show:
+        yield None
+        return
+    bar = tqdm(
+        total=total_s,
+        desc="walk",
+        file=sys.stderr,
+        dynamic_ncols=True,
+        bar_format="{desc}: {percentage:3.0f}%|{bar}| {n:.1f}/{total:.1f} s simulated "
+        "[{elapsed}<{remaining}]",
+    )
+
+    def advance(t: float) -> None:
+        if t > bar.total:  # the steps took longer than the pattern's durations
+            bar.total = t
+        bar.update(t - bar.n)
+
+    try:
+        yield advance
+    finally:
+        bar.close()
+
+
+def check_before_walking(args: argparse.Namespace) -> None:
+    """Refuse what would fail after the walk: an unwritable --out, no browser for --animate.
+
+    Raises:
+        OutputError: for an output directory that cannot be written.
+        BrowserNotFoundError, MissingDependencyError: for --animate without a browser or
+            meshcat.
+    """
+    if args.out is not None:
+        check_output_dir(args.out)
+    if args.animate:
+        from biped9.cli.animate_command import check_can_show
+
+        check_can_show(open_browser=True)
 
 
 def run(args: argparse.Namespace) -> int:
     """Walk, print the table (or JSON), save and animate as asked; 0 if the run is ok, else 1."""
     config = config_from_args(args, record=args.out is not None or args.animate)
     assert config.true_params is not None  # config_from_args always sets the plant
-    result = walk(config)
+    check_before_walking(args)
+    show = not (args.json or args.no_progress)
+    with progress_bar(expected_sim_time(config), show) as progress:
+        result = walk(config, progress)
     if args.json:
         print(json.dumps(result.metrics.to_dict()))
     else:
@@ -135,9 +235,9 @@ def run(args: argparse.Namespace) -> int:
     if args.out is not None:
         paths = save_outputs(result, args.out, config.true_params)
         if not args.json:
-            print(f"wrote {', '.join(str(p) for p in paths)}")
+            print(f"wrote {', '.join(str(p) for p in paths)}", file=sys.stderr)
     if args.animate and result.trajectory is not None:
-        from biped9.cli.animate_command import show
+        from biped9.cli.animate_command import show as show_walk
 
-        show(result.trajectory, config.true_params)
-    return 0 if result.metrics.status == "ok" else 1
+        show_walk(result.trajectory, config.true_params)
+    return exit_codes.OK if result.metrics.status == "ok" else exit_codes.DID_NOT_WALK

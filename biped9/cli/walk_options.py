@@ -8,6 +8,7 @@ from pathlib import Path
 from biped9.control.bounds import UncertaintyBounds
 from biped9.control.registry import CONTROLLER_NAMES
 from biped9.control.settings import ControllerSettings
+from biped9.errors import ParameterError
 from biped9.model.parameters import RobotParameters, load_parameters
 from biped9.model.perturb import DRAWS, ParameterErrors, draw_parameters
 
@@ -73,23 +74,29 @@ def _phi(text: str) -> float | str:
         return text
 
 
+#: The options that draw the true robot, which --true-params replaces.
+_DRAW_OPTIONS = ("mass_error", "inertia_error", "length_error", "com_error", "draw", "seed")
+
+
 def add_plant_options(parser: argparse.ArgumentParser) -> None:
-    """The true robot: --mass-error ... --draw, --seed, --true-params."""
-    group = parser.add_argument_group("true robot (the plant)")
+    """The true robot: --mass-error ... --draw, --seed, or --true-params."""
+    group = parser.add_argument_group(
+        "true robot (the plant)", "drawn from the errors, or read with --true-params (not both)"
+    )
     for name in ("mass", "inertia", "length", "com"):
         group.add_argument(
             f"--{name}-error",
             type=float,
-            default=0.0,
+            default=None,
             help=f"relative {name} error of the true robot (fraction, default 0)",
         )
     group.add_argument(
         "--draw",
         choices=DRAWS,
-        default="uniform",
+        default=None,
         help="how the true parameters are drawn from the errors (default: uniform in [1-e, 1+e])",
     )
-    group.add_argument("--seed", type=int, default=0, help="seed of the draw (default 0)")
+    group.add_argument("--seed", type=int, default=None, help="seed of the draw (default 0)")
     group.add_argument(
         "--true-params",
         type=Path,
@@ -99,12 +106,42 @@ def add_plant_options(parser: argparse.ArgumentParser) -> None:
     )
 
 
+def check_seed(seed: int) -> int:
+    """A seed of a draw, which numpy wants >= 0.
+
+    Raises:
+        ParameterError: for a negative seed.
+    """
+    if seed < 0:
+        raise ParameterError(f"--seed must be an integer >= 0, got {seed}")
+    return seed
+
+
 def true_parameters(args: argparse.Namespace, nominal: RobotParameters) -> RobotParameters:
-    """The plant's parameters from the options."""
+    """The plant's parameters from the options.
+
+    Raises:
+        ParameterError: for --true-params together with an option of the draw, a negative
+            seed, or an unreadable parameter file.
+    """
+    given = [
+        f"--{name.replace('_', '-')}" for name in _DRAW_OPTIONS if getattr(args, name) is not None
+    ]
     if args.true_params is not None:
+        if given:
+            raise ParameterError(
+                f"--true-params gives the true robot, so {', '.join(given)} would be ignored; "
+                "give either the file or the errors of a draw"
+            )
         return load_parameters(args.true_params)
-    errors = ParameterErrors(args.mass_error, args.inertia_error, args.length_error, args.com_error)
-    return draw_parameters(nominal, errors, args.seed, args.draw)
+    seed = check_seed(0 if args.seed is None else args.seed)
+
+    def error(name: str) -> float:
+        value = getattr(args, f"{name}_error")
+        return 0.0 if value is None else value
+
+    errors = ParameterErrors(error("mass"), error("inertia"), error("length"), error("com"))
+    return draw_parameters(nominal, errors, seed, args.draw or "uniform")
 
 
 def add_common_walk_options(parser: argparse.ArgumentParser) -> None:

@@ -17,6 +17,7 @@ from typing import ClassVar
 
 import numpy as np
 import pytest
+from cli_helpers import one_error_line
 
 from biped9.cli import animate_command
 from biped9.cli.main import main
@@ -51,14 +52,6 @@ def served(url: str) -> bool:
             return bool(response.status == 200)
     except (urllib.error.URLError, ConnectionError, TimeoutError):
         return False
-
-
-def one_error_line(err: str, *fragments: str) -> None:
-    lines = err.splitlines()
-    assert len(lines) == 1, err
-    assert lines[0].startswith("biped9: error: ")
-    for fragment in fragments:
-        assert fragment in lines[0]
 
 
 # --- --html ----------------------------------------------------------------------------------
