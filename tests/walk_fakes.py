@@ -3,6 +3,10 @@ machinery, the commands) rather than of the walk itself: they cost nothing to ma
 
 from __future__ import annotations
 
+import dataclasses
+import threading
+from collections.abc import Callable
+
 import numpy as np
 
 from biped9.sim.config import WalkConfig
@@ -73,3 +77,46 @@ def fake_result(config: WalkConfig) -> WalkResult:
         control_ticks=1000 * config.steps,
     )
     return WalkResult(metrics, fake_trajectory() if config.record else None)
+
+
+@dataclasses.dataclass
+class StandInWalk:
+    """Replaces `walk`: counts its calls, reports progress, fails on request.
+
+    Attributes:
+        status: the status of the run it returns, or a function of the walk's config giving it.
+        ticks: trajectory samples (random, so that the file does not compress away).
+        error: raised instead of returning, if set.
+    """
+
+    status: str | Callable[[WalkConfig], str] = "ok"
+    ticks: int = 3
+    error: BaseException | None = None
+    calls: int = 0
+    lock: threading.Lock = dataclasses.field(default_factory=threading.Lock)
+
+    def __call__(
+        self, config: WalkConfig, progress: Callable[[float], None] | None = None
+    ) -> WalkResult:
+        with self.lock:  # walks may run in threads
+            self.calls += 1
+        if self.error is not None:
+            raise self.error
+        result = fake_result(config)
+        if progress is not None:
+            for k in range(11):
+                progress(0.2 * k)
+        status = self.status if isinstance(self.status, str) else self.status(config)
+        metrics = dataclasses.replace(
+            result.metrics, status=status, reason="" if status == "ok" else "it fell"
+        )
+        trajectory = None
+        if config.record:
+            rng = np.random.default_rng(0)
+            base = fake_trajectory(self.ticks)
+            trajectory = dataclasses.replace(
+                base,
+                joints=rng.normal(size=base.joints.shape),
+                q_world=np.tile(np.r_[0.0, 0.0, 0.0, np.zeros(8)], (self.ticks, 1)),
+            )
+        return WalkResult(metrics, trajectory)

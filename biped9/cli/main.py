@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import argparse
 import os
+import re
 import sys
 import textwrap
 import traceback
@@ -41,21 +42,32 @@ COMMANDS: list[ModuleType] = [
 
 
 class HelpFormatter(argparse.HelpFormatter):
-    """argparse's formatter that wraps each line of a text alone and keeps indented lines.
+    """argparse's formatter, wrapping each line of a description or epilog on its own.
 
-    The descriptions are paragraphs (one line each in the source, wrapped here); the exit-code
-    tables of the epilogs are indented lines, kept as written.
+    A description is a paragraph (one line in the source); an indented line is a row of a table
+    (the exit codes: "  2    bad input ..."), wrapped under its text, not under its key.
     """
 
     def _fill_text(self, text: str, width: int, indent: str) -> str:
         lines = []
         for line in text.splitlines():
-            if line.startswith(" ") or not line:
-                lines.append(indent + line)
-            else:
+            row = re.match(r"(\s+\S+\s+)(.*)", line)
+            if row is not None:
+                key, rest = row.groups()
+                lines.append(
+                    textwrap.fill(
+                        rest,
+                        width,
+                        initial_indent=indent + key,
+                        subsequent_indent=indent + " " * len(key),
+                    )
+                )
+            elif line:
                 lines.append(
                     textwrap.fill(line, width, initial_indent=indent, subsequent_indent=indent)
                 )
+            else:
+                lines.append("")
         return "\n".join(lines)
 
 

@@ -1,11 +1,20 @@
-"""``biped9 reproduce --out DIR``: the paper's experiments, its table beside ours, the figures."""
+"""``biped9 reproduce --out DIR``: the paper's experiments, its table beside ours, the figures.
+
+The table goes to stdout; a progress bar of the four walks and the list of files written go
+to stderr. Bad options and an output directory that cannot be written are refused before the
+walks; the files are written whole or not at all.
+"""
 
 from __future__ import annotations
 
 import argparse
+import sys
 from pathlib import Path
 
-from biped9.errors import ParameterError
+from tqdm import tqdm
+
+from biped9.cli import exit_codes
+from biped9.outputs import check_output_dir
 
 
 def add_parser(subparsers: argparse._SubParsersAction) -> argparse.ArgumentParser:
@@ -14,9 +23,15 @@ def add_parser(subparsers: argparse._SubParsersAction) -> argparse.ArgumentParse
         "reproduce",
         help="run the paper's experiments; write its table beside ours, the figures, an animation",
         description="Run the paper's Section 5 experiments under the sliding-mode controller: "
-        "45 %% uncertainty (Figs. 6-9; true robot drawn in the box and at its upper corner) and "
-        "200 %% mass/inertia error (Fig. 10); write table.md, table.csv, the figures and "
-        "animation.html (the 45 %% walk) into DIR, and print the table.",
+        "45 % uncertainty (Figs. 6-9; true robot drawn in the box and at its upper corner) and "
+        "200 % mass/inertia error (Fig. 10); write table.md, table.csv, the figures and "
+        "animation.html (the 45 % walk) into DIR, and print the table.",
+        epilog=exit_codes.epilog(
+            "every walk ran and every file is written; the statuses of the perturbed robots "
+            "are the findings, in the table (a fall there is an answer, not a failure)",
+            "it ran, but the nominal robot did not walk: the reference point of the table is "
+            "missing (files written all the same)",
+        ),
     )
     parser.add_argument(
         "--out",
@@ -31,36 +46,44 @@ def add_parser(subparsers: argparse._SubParsersAction) -> argparse.ArgumentParse
     )
     parser.add_argument("--seed", type=int, default=0, help="seed of the uniform draw (default 0)")
     parser.add_argument("--no-animation", action="store_true", help="skip animation.html")
+    parser.add_argument("--no-progress", action="store_true", help="no progress bar (stderr)")
     parser.set_defaults(run=run)
     return parser
 
 
 def run(args: argparse.Namespace) -> int:
-    """Reproduce, print the table and the files written; 0 when every walk ran (any status)."""
-    from biped9.experiments.paper import markdown_table, reproduce
+    """Reproduce, print the table; 0 when the nominal robot walked, 1 when it did not."""
+    from biped9.experiments.paper import experiments, markdown_table, reproduce
 
-    if args.steps < 2 or args.long_steps < 1:
-        raise ParameterError(
-            f"--steps must be >= 2 and --long-steps >= 1, got {args.steps}, {args.long_steps}"
+    # refuse bad options and an output directory in the way before the bar shows
+    total = len(experiments(args.steps, args.long_steps, args.seed))
+    check_output_dir(args.out)
+    with tqdm(
+        total=total,
+        desc="reproduce",
+        unit="walk",
+        file=sys.stderr,
+        disable=args.no_progress,
+        dynamic_ncols=True,
+    ) as bar:
+
+        def done(name: str) -> None:
+            bar.set_postfix_str(name)
+            bar.update(1)
+
+        rows, results = reproduce(
+            args.out,
+            args.steps,
+            args.long_steps,
+            args.seed,
+            animation=not args.no_animation,
+            progress=done,
         )
-    print(
-        f"running the paper's experiments into {args.out} (four closed-loop walks) ...", flush=True
-    )
-    rows, results = reproduce(args.out, args.steps, args.long_steps, args.seed)
     print(markdown_table(rows))
-    if not args.no_animation:
-        from biped9.experiments.paper import PAPER_ERRORS
-        from biped9.model.parameters import nominal_parameters
-        from biped9.model.perturb import draw_parameters
-        from biped9.model.robot import Robot
-        from biped9.viz import export_html
-
-        trajectory = results["45% upper"].trajectory
-        assert trajectory is not None
-        robot = Robot(draw_parameters(nominal_parameters(), PAPER_ERRORS, args.seed, "upper"))
-        path = export_html(
-            robot, trajectory.t, trajectory.q_world, trajectory.support, args.out / "animation.html"
-        )
-        print(f"animation: {path}")
-    print(f"wrote {args.out}/table.md, table.csv, fig6..fig10 PNGs")
-    return 0
+    print(
+        f"wrote {args.out}: table.md, table.csv, the figures"
+        + ("" if args.no_animation else ", animation.html"),
+        file=sys.stderr,
+    )
+    nominal = results["nominal"].metrics
+    return exit_codes.OK if nominal.status == "ok" else exit_codes.DID_NOT_WALK

@@ -12,12 +12,17 @@ The nominal robot is run too, as the reference point.
 from __future__ import annotations
 
 import csv
-from concurrent.futures import Executor, ProcessPoolExecutor
+import io
+from collections.abc import Callable
+from concurrent.futures import Executor, ProcessPoolExecutor, as_completed
 from dataclasses import dataclass
 from pathlib import Path
+from typing import Any
 
+from biped9.errors import ParameterError
 from biped9.model.parameters import RobotParameters, nominal_parameters
 from biped9.model.perturb import ParameterErrors, draw_parameters
+from biped9.outputs import Writer, check_output_dir, write_files
 from biped9.sim.config import WalkConfig
 from biped9.sim.metrics import StepMetrics
 from biped9.sim.simulator import WalkResult, walk
@@ -39,13 +44,32 @@ class Experiment:
     seed: int
     steps: int
 
+    def __post_init__(self) -> None:
+        if isinstance(self.seed, bool) or not isinstance(self.seed, int) or self.seed < 0:
+            raise ParameterError(f"seed must be an integer >= 0, got {self.seed!r}")
+        if self.steps < 1:
+            raise ParameterError(f"{self.name}: a walk needs at least one step, got {self.steps}")
+
     def true_parameters(self, nominal: RobotParameters) -> RobotParameters:
         """The plant of this experiment."""
         return draw_parameters(nominal, self.errors, self.seed, self.draw)
 
 
 def experiments(steps: int = 5, long_steps: int = 10, seed: int = 0) -> tuple[Experiment, ...]:
-    """The walks `reproduce` runs."""
+    """The walks `reproduce` runs.
+
+    Args:
+        steps: steps of the nominal and 45 % walks (>= 2: the table compares steps 1 and 2).
+        long_steps: steps of the 200 % walk (>= 1).
+        seed: seed of the uniform draw (>= 0).
+
+    Raises:
+        ParameterError: for fewer steps or a negative seed.
+    """
+    if steps < 2:
+        raise ParameterError(
+            f"the 45 % walks need >= 2 steps (the table compares steps 1 and 2), got {steps}"
+        )
     step_errors = f"{PAPER_STEP_ERRORS_RAD[0]} / {PAPER_STEP_ERRORS_RAD[1]} rad"
     return (
         Experiment("nominal", "true robot = Table I", "-", ParameterErrors(), "upper", seed, steps),
@@ -131,14 +155,50 @@ def markdown_table(rows: list[dict[str, str]]) -> str:
     return "\n".join(lines)
 
 
+def run_experiments(
+    chosen: tuple[Experiment, ...],
+    executor: Executor | None = None,
+    progress: Callable[[str], None] | None = None,
+) -> dict[str, WalkResult]:
+    """Walk the experiments, at once on ``executor`` (default: a process pool over the cores).
+
+    Args:
+        chosen: the experiments (`experiments`).
+        executor: where to run the walks.
+        progress: called with an experiment's name when its walk is done.
+
+    Returns:
+        the walk results by experiment name, in the order of ``chosen``.
+    """
+    own = executor is None
+    pool = ProcessPoolExecutor() if executor is None else executor
+    try:
+        futures = {pool.submit(run_experiment, e): e.name for e in chosen}
+        done = {}
+        for future in as_completed(futures):
+            done[futures[future]] = future.result()
+            if progress is not None:
+                progress(futures[future])
+    finally:
+        if own:
+            pool.shutdown(cancel_futures=True)
+    return {e.name: done[e.name] for e in chosen}
+
+
 def reproduce(
     out_dir: str | Path,
     steps: int = 5,
     long_steps: int = 10,
     seed: int = 0,
     executor: Executor | None = None,
+    *,
+    animation: bool = True,
+    progress: Callable[[str], None] | None = None,
 ) -> tuple[list[dict[str, str]], dict[str, WalkResult]]:
-    """Run the experiments and write table.md, table.csv and the figures into ``out_dir``.
+    """Run the experiments; write the table, the figures and the animation into ``out_dir``.
+
+    ``out_dir`` is checked before the walks; its files are written whole or not at all
+    (`biped9.outputs.write_files`).
 
     Args:
         out_dir: output directory (created).
@@ -146,36 +206,61 @@ def reproduce(
         long_steps: steps of the 200 % walk.
         seed: seed of the uniform draw.
         executor: where to run the walks (default: a process pool over the cores).
+        animation: also write animation.html (the 45 % upper-corner walk; needs meshcat).
+        progress: called with an experiment's name when its walk is done.
 
     Returns:
         (the table rows, the walk results by experiment name).
+
+    Raises:
+        ParameterError: for fewer steps or a negative seed (before anything runs).
+        OutputError: for an output directory that cannot be written (checked before the walks)
+            or a file that cannot be written (``out_dir`` is then as it was).
+        MissingDependencyError: with ``animation`` and no meshcat (before the walks).
     """
-    out = Path(out_dir)
-    out.mkdir(parents=True, exist_ok=True)
     chosen = experiments(steps, long_steps, seed)
-    own = executor is None
-    pool = ProcessPoolExecutor() if executor is None else executor
-    try:
-        results = dict(zip((e.name for e in chosen), pool.map(run_experiment, chosen), strict=True))
-    finally:
-        if own:
-            pool.shutdown()
+    check_output_dir(out_dir)
+    if animation:
+        from biped9.viz._deps import require
+
+        require("meshcat", "viz")  # before the walks, not after
+    results = run_experiments(chosen, executor, progress)
     rows = table_rows(results, chosen)
-    (out / "table.md").write_text(markdown_table(rows) + "\n")
-    with (out / "table.csv").open("w", newline="") as handle:
-        writer = csv.DictWriter(handle, fieldnames=list(rows[0]))
-        writer.writeheader()
-        writer.writerows(rows)
-    write_figures(out, results, chosen)
+    write_files(out_dir, result_writers(rows, results, chosen, animation))
     return rows, results
 
 
-def write_figures(
-    out: Path, results: dict[str, WalkResult], chosen: tuple[Experiment, ...]
-) -> list[Path]:
-    """Figs. 6-9 of the 45 % upper-corner walk, Fig. 10 of the 200 % walk, as PNG."""
-    import matplotlib.pyplot as plt
+def _csv(rows: list[dict[str, str]]) -> str:
+    text = io.StringIO()
+    writer = csv.DictWriter(text, fieldnames=list(rows[0]))
+    writer.writeheader()
+    writer.writerows(rows)
+    return text.getvalue()
 
+
+def _png(figure: Callable[[], Any]) -> Writer:
+    def write(path: Path) -> None:
+        import matplotlib.pyplot as plt
+
+        made = figure()
+        try:
+            made.savefig(path, dpi=110, format="png")
+        finally:
+            plt.close(made)
+
+    return write
+
+
+def result_writers(
+    rows: list[dict[str, str]],
+    results: dict[str, WalkResult],
+    chosen: tuple[Experiment, ...],
+    animation: bool = True,
+) -> dict[str, Writer]:
+    """What `reproduce` writes, by file name: table.md, table.csv, the figures, animation.html.
+
+    Figs. 6-9 are of the 45 % upper-corner walk, Fig. 10 of the 200 % walk.
+    """
     from biped9.model.robot import Robot
     from biped9.plots.walk import (
         plot_angles,
@@ -188,33 +273,39 @@ def write_figures(
     nominal = nominal_parameters()
     coords = nominal.paper_coordinates
     by_name = {e.name: e for e in chosen}
-    paths = []
-    main, heavy = results["45% upper"], results["200% mass+inertia"]
-    assert main.trajectory is not None and heavy.trajectory is not None
-    figures = {
-        "fig6_angles.png": plot_angles(
-            main.trajectory, coords, "Joint angles and references, 45 % upper corner (cf. Fig. 6)"
+    main, heavy = results["45% upper"].trajectory, results["200% mass+inertia"].trajectory
+    assert main is not None and heavy is not None
+    upper = Robot(by_name["45% upper"].true_parameters(nominal))
+    table, table_csv = markdown_table(rows) + "\n", _csv(rows)
+    figures: dict[str, Callable[[], Any]] = {
+        "fig6_angles.png": lambda: plot_angles(
+            main, coords, "Joint angles and references, 45 % upper corner (cf. Fig. 6)"
         ),
-        "fig7_errors.png": plot_errors(
-            main.trajectory, coords, "Tracking errors, 45 % upper corner (cf. Fig. 7)"
+        "fig7_errors.png": lambda: plot_errors(
+            main, coords, "Tracking errors, 45 % upper corner (cf. Fig. 7)"
         ),
-        "fig8_torques.png": plot_torques(
-            main.trajectory, coords, "Driving torques, 45 % upper corner (cf. Fig. 8)"
+        "fig8_torques.png": lambda: plot_torques(
+            main, coords, "Driving torques, 45 % upper corner (cf. Fig. 8)"
         ),
-        "fig9_stick.png": plot_stick(
-            main.trajectory,
-            Robot(by_name["45% upper"].true_parameters(nominal)),
-            title="Stick diagram, 45 % upper corner (cf. Fig. 9)",
+        "fig9_stick.png": lambda: plot_stick(
+            main, upper, title="Stick diagram, 45 % upper corner (cf. Fig. 9)"
         ),
-        "fig10_errors_200.png": plot_errors(
-            heavy.trajectory, coords, "Tracking errors, masses and inertias x3 (cf. Fig. 10)"
+        "fig10_errors_200.png": lambda: plot_errors(
+            heavy, coords, "Tracking errors, masses and inertias x3 (cf. Fig. 10)"
         ),
-        "ground_reaction_45.png": plot_ground_reaction(
-            main.trajectory, "Ground reaction, 45 % upper corner"
+        "ground_reaction_45.png": lambda: plot_ground_reaction(
+            main, "Ground reaction, 45 % upper corner"
         ),
     }
-    for name, figure in figures.items():
-        figure.savefig(out / name, dpi=110)
-        plt.close(figure)
-        paths.append(out / name)
-    return paths
+    writers: dict[str, Writer] = {
+        "table.md": lambda path: path.write_text(table),
+        "table.csv": lambda path: path.write_text(table_csv),
+        **{name: _png(figure) for name, figure in figures.items()},
+    }
+    if animation:
+        from biped9.viz import animation_html
+
+        writers["animation.html"] = lambda path: path.write_text(
+            animation_html(upper, main.t, main.q_world, main.support)
+        )
+    return writers

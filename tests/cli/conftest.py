@@ -2,58 +2,13 @@
 
 from __future__ import annotations
 
-import dataclasses
 import os
 import subprocess
-from collections.abc import Callable, Iterator
+from collections.abc import Iterator
 from pathlib import Path
 
-import numpy as np
 import pytest
-from walk_fakes import fake_result, fake_trajectory
-
-from biped9.sim.config import WalkConfig
-from biped9.sim.simulator import WalkResult
-
-
-@dataclasses.dataclass
-class StandInWalk:
-    """Replaces `walk` in ``biped9 walk``: counts its calls, reports progress, fails on request.
-
-    Attributes:
-        status: the status of the run it returns.
-        ticks: trajectory samples (random, so that the file does not compress away).
-        error: raised instead of returning, if set.
-    """
-
-    status: str = "ok"
-    ticks: int = 3
-    error: BaseException | None = None
-    calls: int = 0
-
-    def __call__(
-        self, config: WalkConfig, progress: Callable[[float], None] | None = None
-    ) -> WalkResult:
-        self.calls += 1
-        if self.error is not None:
-            raise self.error
-        result = fake_result(config)
-        if progress is not None:
-            for k in range(11):
-                progress(0.2 * k)
-        metrics = dataclasses.replace(
-            result.metrics, status=self.status, reason="" if self.status == "ok" else "it fell"
-        )
-        trajectory = None
-        if config.record:
-            rng = np.random.default_rng(0)
-            base = fake_trajectory(self.ticks)
-            trajectory = dataclasses.replace(
-                base,
-                joints=rng.normal(size=base.joints.shape),
-                q_world=np.tile(np.r_[0.0, 0.0, 0.0, np.zeros(8)], (self.ticks, 1)),
-            )
-        return WalkResult(metrics, trajectory)
+from walk_fakes import StandInWalk
 
 
 @pytest.fixture

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import os
 import subprocess
 import sys
 from pathlib import Path
@@ -96,3 +97,59 @@ def test_console_script_is_installed() -> None:
     )
     assert result.returncode == 0, result.stderr
     assert "total mass: 75.76 kg" in result.stdout
+
+
+def _help(*command: str) -> str:
+    parser = build_parser()
+    if not command:
+        return parser.format_help()
+    subparsers = parser._subparsers._group_actions[0].choices  # type: ignore[union-attr]
+    return subparsers[command[0]].format_help()
+
+
+def test_help_lists_the_exit_codes() -> None:
+    text = _help()
+    for line in (
+        "exit codes:",
+        "  0    ",
+        "  1    ",
+        "  2    bad input",
+        "  3    internal error",
+        "BIPED9_DEBUG=1",
+        "  130  interrupted",
+    ):
+        assert line in text, line
+
+    def one(command: str) -> str:  # the row of exit code 1, unwrapped
+        text = _help(command)
+        return " ".join(text[text.index("\n  1    ") : text.index("\n  2    ")].split())
+
+    assert one("walk").startswith("1 it ran, but the robot did not walk: fell")
+    assert one("reproduce").startswith("1 it ran, but the nominal robot did not walk")
+    assert one("sweep").startswith("1 it ran, but some cases raised")
+    assert "  1    " not in _help("info")  # info never exits with 1
+
+
+def test_reproduce_help_shows_percent_signs_once() -> None:
+    text = " ".join(_help("reproduce").split())
+    assert "45 % uncertainty" in text and "%%" not in text
+
+
+@pytest.mark.slow
+def test_a_closed_pipe_ends_quietly() -> None:
+    """``biped9 info | head -0``: the reader is gone before the first write."""
+    read, write = os.pipe()
+    os.close(read)
+    try:
+        result = subprocess.run(
+            [sys.executable, "-m", "biped9.cli.main", "info"],
+            stdout=write,
+            stderr=subprocess.PIPE,
+            text=True,
+            timeout=120,
+            check=False,
+        )
+    finally:
+        os.close(write)
+    assert result.returncode == 141
+    assert result.stderr == ""

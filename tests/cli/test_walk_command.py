@@ -15,7 +15,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 from cli_helpers import one_error_line
-from conftest import StandInWalk
+from walk_fakes import StandInWalk
 
 from biped9.cli import walk_command
 from biped9.cli.main import main
