@@ -79,7 +79,8 @@ def write_atomic(path: str | Path, write: Writer) -> Path:
     Raises:
         OutputError: if the write or the rename fails (the temp file is removed).
     """
-    return write_files(Path(path).parent, {Path(path).name: write})[0]
+    path = Path(path)
+    return _write_all(path.parent, {path.name: write})[0]
 
 
 def write_files(out_dir: str | Path, writers: Mapping[str, Writer]) -> list[Path]:
@@ -98,13 +99,20 @@ def write_files(out_dir: str | Path, writers: Mapping[str, Writer]) -> list[Path
             directory of that name); ``out_dir`` is then as it was before the call.
     """
     out_dir = Path(out_dir)
-    finals = [out_dir / name for name in writers]
-    for name, final in zip(writers, finals, strict=True):
+    for name in writers:
         if Path(name).name != name:
             raise OutputError(f"an output name must be a file name, got {name!r}")
-        if final.is_dir():
-            raise OutputError(f"cannot write {final}: a directory of that name is in the way")
+        if (out_dir / name).is_dir():
+            raise OutputError(
+                f"cannot write {out_dir / name}: a directory of that name is in the way"
+            )
     check_output_dir(out_dir)
+    return _write_all(out_dir, writers)
+
+
+def _write_all(out_dir: Path, writers: Mapping[str, Writer]) -> list[Path]:
+    """`write_files` without the checks: stage every file, then rename them all into place."""
+    finals = [out_dir / name for name in writers]
     made = [p for p in (out_dir, *out_dir.parents) if not p.exists()][::-1]
     staged: list[Path] = []
     current = out_dir

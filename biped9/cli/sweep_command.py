@@ -15,21 +15,28 @@ from collections.abc import Iterator
 from pathlib import Path
 from typing import Any
 
+import pandas as pd
+
+from biped9.cli import exit_codes
 from biped9.cli.walk_options import add_controller_options, controller_settings
 from biped9.sweep.case import VARY_GROUPS
 from biped9.sweep.errors import SweepError
 from biped9.sweep.executors import (
     CONNECT_TIMEOUT_S,
+    WORKER_MEMORY_B,
+    available_memory,
     dask_client,
     dask_local,
     default_workers,
     local_pool,
+    workers_that_fit,
 )
 from biped9.sweep.report import SUMMARY_MD, write_summary
-from biped9.sweep.runner import run_sweep
+from biped9.sweep.runner import damaged_message, run_cases
 from biped9.sweep.spec import SWEEP_DRAWS, SweepSpec
-from biped9.sweep.store import check_dir, load_rows, stored_ids
+from biped9.sweep.store import check_dir, open_store, stored_ids
 from biped9.sweep.summary import summarize, summary_markdown
+from biped9.sweep.verify import load_rows
 
 _DEFAULT_SPEC = SweepSpec()
 
@@ -43,6 +50,11 @@ def add_parser(subparsers: argparse._SubParsersAction) -> argparse.ArgumentParse
         "Parquet row per case into DIR as cases finish, then a summary (success rate and "
         "tracking error per level x controller, markdown + CSV) and plots. Running the same "
         "command again on DIR resumes where it stopped.",
+        epilog=exit_codes.epilog(
+            "every case ran and is stored; its statuses (ok, fell, scuffed, ...) are the "
+            "sweep's findings, in the summary",
+            "it ran, but some cases raised (status error: a bug, with its reason in the rows)",
+        ),
     )
     parser.add_argument("--out", required=True, type=Path, metavar="DIR", help="sweep directory")
     grid = parser.add_argument_group("the sweep")
@@ -189,7 +201,16 @@ def executor_choice(args: argparse.Namespace) -> tuple[str, Any]:
     workers = default_workers() if workers is None else _integer(option, workers)
     if workers < 1:
         raise SweepError(f"{option} must be at least 1 worker, got {workers}")
-    return kind, workers
+    available = available_memory()
+    fit = workers_that_fit(workers, available)
+    if fit < workers and available is not None:
+        print(
+            f"biped9: warning: {option} {workers} would need ~{workers * WORKER_MEMORY_B / 1e9:.0f}"
+            f" GB ({WORKER_MEMORY_B / 1e6:.0f} MB a worker), {available / 1e9:.1f} GB is "
+            f"available: starting {fit}",
+            file=sys.stderr,
+        )
+    return kind, fit
 
 
 @contextlib.contextmanager
@@ -211,6 +232,11 @@ def start_executor(kind: str, value: Any) -> Iterator[tuple[Any, str]]:
             yield pool, f"{value} local worker process{'es' if value > 1 else ''}"
 
 
+def _exit_code(rows: pd.DataFrame) -> int:
+    """0 when every case ran to an answer, 1 when some raised (status "error")."""
+    return exit_codes.DID_NOT_WALK if (rows["status"] == "error").any() else exit_codes.OK
+
+
 def run(args: argparse.Namespace) -> int:
     """Run (or resume) the sweep, write the summary, print the summary table."""
     spec = spec_from_args(args)
@@ -218,29 +244,32 @@ def run(args: argparse.Namespace) -> int:
     cases = spec.cases()
     definition = spec.to_dict()
     progress = not args.no_progress
-    # refuse a foreign DIR, and find a finished sweep, before starting anything or writing
-    pending = check_dir(args.out, cases, definition)
-    if not pending:
+    # refuse a foreign DIR, find damaged rows and a finished sweep, before starting anything
+    state = check_dir(args.out, cases, definition)
+    for damaged in state.damaged:
+        print(f"biped9: warning: {damaged_message(damaged)}", file=sys.stderr)
+    if not state.pending:
         print(f"{args.out}: all {len(cases)} cases already stored; nothing to run", file=sys.stderr)
-        rows = load_rows(args.out)
+        rows = load_rows(args.out, cases)
         if not (args.out / SUMMARY_MD).exists():
             write_summary(args.out, rows, cases, None, plots=not args.no_plots)
         print(summary_markdown(summarize(rows)), end="")
-        return 0
-    with start_executor(kind, value) as (executor, where):
+        return _exit_code(rows)
+    if kind != "scheduler":  # no more workers than cases to run
+        value = min(value, len(state.pending))
+    with (
+        start_executor(kind, value) as (executor, where),
+        open_store(args.out, cases, definition) as store,
+    ):
+        pending = store.pending(cases)
         if progress:
             print(
                 f"{args.out}: {len(pending)} of {len(cases)} cases to run on {where}",
                 file=sys.stderr,
             )
         try:
-            rows = run_sweep(
-                cases,
-                executor,
-                args.out,
-                progress,
-                definition=definition,
-                save_trajectories=args.save_trajectories,
+            rows = run_cases(
+                store, cases, executor, progress, save_trajectories=args.save_trajectories
             )
         except KeyboardInterrupt:
             stored = len(stored_ids(args.out))
@@ -254,4 +283,4 @@ def run(args: argparse.Namespace) -> int:
     print(summary_markdown(summarize(rows)), end="")
     for path in written.values():
         print(f"wrote {path}", file=sys.stderr)
-    return 0
+    return _exit_code(rows)

@@ -2,7 +2,8 @@
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import asdict, dataclass, field
+from typing import Any
 
 from biped9.control.bounds import UncertaintyBounds
 from biped9.control.gains import BALANCED, Gain, check_gain, check_phi
@@ -41,3 +42,20 @@ class ControllerSettings:
         object.__setattr__(self, "eta", check_gain("eta", self.eta, strictly_positive=False))
         if not isinstance(self.bounds, UncertaintyBounds):
             raise ParameterError(f"bounds must be UncertaintyBounds, got {self.bounds!r}")
+
+    def to_dict(self) -> dict[str, Any]:
+        """The settings as JSON-ready data (per-joint gains as lists, the bounds as a dict)."""
+        return asdict(self)
+
+    @classmethod
+    def from_dict(cls, data: dict[str, Any]) -> ControllerSettings:
+        """The settings of `to_dict`'s data (what a sweep's manifest records).
+
+        Raises:
+            ParameterError: for data that is not such a dict, naming what is wrong.
+        """
+        try:
+            fields = {**data, "bounds": UncertaintyBounds(**data["bounds"])}
+            return cls(**fields)
+        except (KeyError, TypeError) as error:
+            raise ParameterError(f"not controller settings: {data!r} ({error})") from None

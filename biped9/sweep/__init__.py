@@ -16,12 +16,14 @@ Example:
 from biped9.sweep.case import VARY_GROUPS, SweepCase
 from biped9.sweep.errors import ForeignSweepError, SweepBusyError, SweepError
 from biped9.sweep.executors import dask_client, dask_local, local_pool
+from biped9.sweep.manifest import read_manifest
 from biped9.sweep.report import write_summary
 from biped9.sweep.row import NONDETERMINISTIC_COLUMNS, row_schema, run_case
 from biped9.sweep.runner import run_sweep
 from biped9.sweep.spec import SWEEP_DRAWS, SweepSpec, resolve_draw, sample_seed
-from biped9.sweep.store import load_rows, read_manifest, stored_ids
+from biped9.sweep.store import stored_ids
 from biped9.sweep.summary import summarize, summary_markdown, worst_case
+from biped9.sweep.verify import load_rows
 
 __all__ = [
     "NONDETERMINISTIC_COLUMNS",

@@ -30,7 +30,8 @@ from biped9.sweep.case import SweepCase
 from biped9.sweep.errors import SweepError
 from biped9.sweep.row import CaseOutcome, execute_case, failed_row
 from biped9.sweep.spec import SweepSpec
-from biped9.sweep.store import TRAJECTORIES, SweepStore, load_rows, open_store
+from biped9.sweep.store import DAMAGED, TRAJECTORIES, SweepStore, open_store
+from biped9.sweep.verify import DamagedRow, load_rows
 
 
 def as_executor(executor: Any) -> Executor:
@@ -136,29 +137,62 @@ def run_sweep(
         raise SweepError("a sweep needs at least one case")
     pool = as_executor(executor)
     with open_store(out_dir, cases, definition) as store:
-        pending = store.pending(cases)
-        stored_before = len(cases) - len(pending)
-        if not pending:
-            _say(progress, f"{out_dir}: all {len(cases)} cases already stored; nothing to run")
-        else:
-            if stored_before:
-                _say(
-                    progress,
-                    f"{out_dir}: resuming, {stored_before} of {len(cases)} cases already "
-                    f"stored, {len(pending)} to run",
-                )
-            window = max_in_flight if max_in_flight is not None else 2 * executor_width(pool)
-            _map(
-                pending,
-                pool,
-                store,
-                len(cases),
-                stored_before,
+        for damaged in store.state.damaged:
+            _say(progress, damaged_message(damaged))
+        return run_cases(
+            store,
+            cases,
+            pool,
+            progress,
+            save_trajectories=save_trajectories,
+            max_in_flight=max_in_flight,
+        )
+
+
+def damaged_message(damaged: DamagedRow) -> str:
+    """What a sweep says about a damaged row file it found (and moved aside)."""
+    return f"{damaged.path} is damaged ({damaged.why}); moved to {DAMAGED}/, its case runs again"
+
+
+def run_cases(
+    store: SweepStore,
+    cases: list[SweepCase],
+    executor: Any,
+    progress: bool = True,
+    *,
+    save_trajectories: bool = False,
+    max_in_flight: int | None = None,
+) -> pd.DataFrame:
+    """`run_sweep` into a store already open (`open_store`): run what is not stored yet.
+
+    Returns and raises as `run_sweep`.
+    """
+    pool = as_executor(executor)
+    out_dir = store.out_dir
+    pending = store.pending(cases)
+    stored_before = len(cases) - len(pending)
+    if not pending:
+        _say(progress, f"{out_dir}: all {len(cases)} cases already stored; nothing to run")
+    else:
+        if stored_before:
+            _say(
                 progress,
-                save_trajectories,
-                max(1, window),
+                f"{out_dir}: resuming, {stored_before} of {len(cases)} cases already "
+                f"stored, {len(pending)} to run",
             )
-    rows = load_rows(out_dir).set_index("case_id")
+        window = max_in_flight if max_in_flight is not None else 2 * executor_width(pool)
+        _map(
+            pending,
+            pool,
+            store,
+            len(cases),
+            stored_before,
+            progress,
+            save_trajectories,
+            max(1, window),
+        )
+    fingerprint = store.manifest["fingerprint"]
+    rows = load_rows(out_dir, cases, fingerprint).set_index("case_id")
     frame = rows.loc[[case.case_id for case in cases]].reset_index()
     frame.attrs.update(stored_before=stored_before, ran=len(pending))
     return frame

@@ -25,7 +25,7 @@ import numpy as np
 
 from biped9.control.registry import CONTROLLER_NAMES
 from biped9.control.settings import ControllerSettings
-from biped9.errors import UnknownNameError
+from biped9.errors import ParameterError, UnknownNameError
 from biped9.sweep.case import (
     DETERMINISTIC_DRAWS,
     VARY_GROUPS,
@@ -158,3 +158,18 @@ class SweepSpec:
         for name in ("levels", "controllers", "vary"):
             data[name] = list(data[name])
         return data
+
+    @classmethod
+    def from_dict(cls, data: dict[str, Any]) -> SweepSpec:
+        """The spec of `to_dict`'s data (a sweep's manifest).
+
+        Raises:
+            SweepError: for data that is not a sweep definition.
+        """
+        try:
+            fields = {name: tuple(data[name]) for name in ("levels", "controllers", "vary")}
+            settings = ControllerSettings.from_dict(data["settings"])
+            rest = {k: v for k, v in data.items() if k not in (*fields, "settings")}
+            return cls(**fields, **rest, settings=settings)
+        except (KeyError, TypeError, ParameterError) as error:
+            raise SweepError(f"not a sweep definition: {error}") from None

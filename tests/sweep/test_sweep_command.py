@@ -2,12 +2,16 @@
 
 from __future__ import annotations
 
+import argparse
+import contextlib
 import os
 import signal
 import socket
 import subprocess
 import sys
+import threading
 import time
+from collections.abc import Iterator
 from pathlib import Path
 
 import pandas as pd
@@ -17,6 +21,7 @@ from sweep_helpers import row_files
 from biped9.cli import sweep_command
 from biped9.cli.main import main
 from biped9.sweep import load_rows
+from biped9.sweep.store import open_store
 
 #: 60 one-step cases: enough that the first rows land well before the last.
 GRID = ["--levels", "0.45", "--samples", "20", "--steps", "1"]
@@ -159,3 +164,123 @@ def test_the_command_is_registered() -> None:
     assert result.returncode == 0
     for option in ("--samples", "--levels", "--vary", "--scheduler", "--dask-local", "--seed"):
         assert option in result.stdout
+
+
+SMALL = ["--levels", "0.45,2", "--controllers", "smc,pd", "--samples", "2", "--steps", "2"]
+
+
+@contextlib.contextmanager
+def server(kind: str) -> Iterator[str]:
+    """A TCP server on 127.0.0.1 that accepts and never answers ("silent"), or answers as a web
+    server ("http"); yields its address."""
+    listener = socket.create_server(("127.0.0.1", 0))
+    held: list[socket.socket] = []
+
+    def serve() -> None:
+        with contextlib.suppress(OSError):
+            while True:
+                connection, _ = listener.accept()
+                held.append(connection)
+                if kind == "http":
+                    connection.sendall(b"HTTP/1.1 400 Bad Request\r\nContent-Length: 0\r\n\r\n")
+
+    threading.Thread(target=serve, daemon=True).start()
+    try:
+        yield f"tcp://127.0.0.1:{listener.getsockname()[1]}"
+    finally:
+        listener.close()
+        for connection in held:
+            connection.close()
+
+
+@pytest.mark.dask
+@pytest.mark.slow
+@pytest.mark.parametrize(
+    ("kind", "message"),
+    [
+        ("silent", "within 2 s (no answer)"),
+        ("http", "does not answer as a Dask scheduler"),
+        ("garbage", "cannot reach the Dask scheduler at 'garbage' within 2 s"),
+    ],
+)
+def test_a_scheduler_that_is_not_one_is_one_line_within_the_timeout(
+    tmp_path: Path, kind: str, message: str
+) -> None:
+    """A port that accepts and never answers, a web server, an address that is not one: one
+    line, exit 2, in the timeout plus the start of Python and its imports (no hang, and no
+    traceback of a half-made Client at exit)."""
+    with contextlib.ExitStack() as stack:
+        address = "garbage" if kind == "garbage" else stack.enter_context(server(kind))
+        out = tmp_path / "never"
+        started = time.monotonic()
+        result = subprocess.run(
+            [
+                sys.executable,
+                "-m",
+                "biped9.cli.main",
+                "sweep",
+                "--out",
+                str(out),
+                *SMALL,
+                "--scheduler",
+                address,
+                "--connect-timeout",
+                "2",
+            ],
+            capture_output=True,
+            text=True,
+            timeout=120,
+            check=False,
+        )
+        elapsed = time.monotonic() - started
+    assert result.returncode == 2, result.stderr
+    assert result.stderr.count("\n") == 1 and result.stderr.startswith("biped9: error: ")
+    assert message in result.stderr
+    assert elapsed < 2 + 15, elapsed  # the timeout, Python's start and its imports
+    assert not out.exists()
+
+
+def test_a_refused_sweep_says_only_why(
+    tmp_path: Path, cli_on_threads, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """Another process writes into DIR: the one line says so, no "N of M cases to run" first."""
+    out = tmp_path / "busy"
+    args = sweep_command.add_parser(argparse.ArgumentParser().add_subparsers()).parse_args(
+        ["--out", str(out), *SMALL]
+    )
+    spec = sweep_command.spec_from_args(args)
+    with open_store(out, spec.cases(), spec.to_dict()):
+        assert main(["sweep", "--out", str(out), *SMALL]) == 2
+    err = capsys.readouterr().err
+    assert err.splitlines() == [f"biped9: error: another process is writing a sweep into {out}"]
+    assert cli_on_threads.calls == 0
+
+
+def test_exit_1_when_a_case_raised(
+    tmp_path: Path, cli_on_threads, capsys: pytest.CaptureFixture[str]
+) -> None:
+    def one_bug(config) -> BaseException | None:  # type: ignore[no-untyped-def]
+        return ZeroDivisionError("a bug") if cli_on_threads.calls == 3 else None
+
+    cli_on_threads.fail = one_bug
+    out = tmp_path / "sweep"
+    assert main(["sweep", "--out", str(out), *SMALL, "--no-progress", "--no-plots"]) == 1
+    rows = load_rows(out)
+    assert list(rows["status"]).count("error") == 1
+    # run again: the stored error stays an error (a finding of this sweep), still exit 1
+    assert main(["sweep", "--out", str(out), *SMALL, "--no-progress", "--no-plots"]) == 1
+    cli_on_threads.fail = lambda config: None
+    clean = tmp_path / "clean"
+    assert main(["sweep", "--out", str(clean), *SMALL, "--no-progress", "--no-plots"]) == 0
+
+
+def test_too_many_workers_for_the_memory_are_capped(
+    monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]
+) -> None:
+    monkeypatch.setattr(sweep_command, "available_memory", lambda: int(1e9))
+    parser = argparse.ArgumentParser().add_subparsers()
+    args = sweep_command.add_parser(parser).parse_args(["--out", "x", "--workers", "1000"])
+    assert sweep_command.executor_choice(args) == ("local", 3)
+    warning = capsys.readouterr().err
+    assert warning.startswith("biped9: warning: --workers 1000 would need ~315 GB")
+    assert "1.0 GB is available: starting 3" in warning

@@ -3,8 +3,13 @@ and on a Dask LocalCluster of two worker processes (only wall time and worker di
 
 from __future__ import annotations
 
+import contextlib
 import os
+import re
 import socket
+import threading
+import time
+from collections.abc import Iterator
 from pathlib import Path
 
 import pandas as pd
@@ -20,6 +25,13 @@ from biped9.sweep import (
     local_pool,
     run_sweep,
 )
+from biped9.sweep.executors import (
+    WORKER_MEMORY_B,
+    available_memory,
+    probe_scheduler,
+    workers_that_fit,
+)
+from biped9.sweep.row import execute_case
 
 #: One step, three controllers, the paper's box and the log-uniform draw at 200 %.
 SPEC = SweepSpec(
@@ -73,3 +85,80 @@ def test_an_unreachable_scheduler_fails_fast() -> None:
         dask_client(f"tcp://127.0.0.1:{port}", timeout_s=1.0),
     ):
         pass
+
+
+# --- servers that are not a Dask scheduler (real local sockets) --------------------------------
+@contextlib.contextmanager
+def server(kind: str) -> Iterator[str]:
+    """A TCP server on 127.0.0.1 that accepts and never answers ("silent"), or answers as a web
+    server would ("http"); yields its address."""
+    listener = socket.create_server(("127.0.0.1", 0))
+    held: list[socket.socket] = []
+
+    def serve() -> None:
+        with contextlib.suppress(OSError):
+            while True:
+                connection, _ = listener.accept()
+                held.append(connection)
+                if kind == "http":
+                    connection.sendall(b"HTTP/1.1 400 Bad Request\r\nContent-Length: 0\r\n\r\n")
+
+    threading.Thread(target=serve, daemon=True).start()
+    try:
+        yield f"tcp://127.0.0.1:{listener.getsockname()[1]}"
+    finally:
+        listener.close()
+        for connection in held:
+            connection.close()
+
+
+@pytest.mark.dask
+@pytest.mark.parametrize(
+    ("kind", "message"),
+    [
+        ("silent", "within 1 s (no answer)"),
+        ("http", "does not answer as a Dask scheduler (MemoryError)"),
+    ],
+)
+def test_a_server_that_is_not_a_scheduler_fails_in_time(kind: str, message: str) -> None:
+    with server(kind) as address:
+        started = time.monotonic()
+        with pytest.raises(SweepError, match=re.escape(message)), dask_client(address, 1.0):
+            pass
+        assert time.monotonic() - started < 1.0 + 3.0
+
+
+@pytest.mark.dask
+def test_a_worker_is_not_a_scheduler() -> None:
+    with dask_local(1) as client:
+        worker = next(iter(client.scheduler_info()["workers"]))
+        with pytest.raises(SweepError, match=r"is not a Dask scheduler .*'Worker'"):
+            probe_scheduler(worker, 2.0)
+        probe_scheduler(client.scheduler.address, 2.0)  # the scheduler itself answers
+
+
+def test_workers_are_capped_by_the_memory_at_hand() -> None:
+    gigabytes = 1e9
+    assert workers_that_fit(1000, available=int(24 * gigabytes)) == int(24e9 // WORKER_MEMORY_B)
+    assert workers_that_fit(4, available=int(24 * gigabytes)) == 4
+    assert workers_that_fit(4, available=0) == 1  # one always runs
+    assert (available_memory() or 1) > 0
+
+
+@pytest.mark.slow
+def test_a_worker_fits_in_its_memory_budget() -> None:
+    """A local worker's peak resident memory after a 5-step case is within WORKER_MEMORY_B."""
+    case = SweepSpec(levels=(0.0,), controllers=("smc",), samples=1, steps=5).cases()[0]
+    with local_pool(1) as pool:
+        assert pool.submit(execute_case, case).result().row["status"] == "ok"
+        peak = pool.submit(_peak_memory).result()
+    assert 0.5 * WORKER_MEMORY_B < peak < 1.1 * WORKER_MEMORY_B
+
+
+def _peak_memory() -> int:
+    """This process's peak resident memory [B] (VmHWM)."""
+    with open("/proc/self/status") as status:
+        for line in status:
+            if line.startswith("VmHWM:"):
+                return int(line.split()[1]) * 1024
+    raise AssertionError("no VmHWM")

@@ -7,8 +7,10 @@ from pathlib import Path
 import pytest
 
 from biped9.sweep import ForeignSweepError, SweepBusyError, SweepError, SweepSpec, read_manifest
+from biped9.sweep.manifest import fingerprint
 from biped9.sweep.row import run_case
-from biped9.sweep.store import check_dir, fingerprint, load_rows, open_store, stored_ids
+from biped9.sweep.store import check_dir, open_store, stored_ids
+from biped9.sweep.verify import load_rows
 
 
 def test_a_new_directory_gets_a_manifest(tmp_path: Path, small_spec: SweepSpec) -> None:
@@ -36,7 +38,7 @@ def test_rows_are_written_whole_and_keyed_by_case_id(
 
 
 def test_check_dir_writes_nothing(tmp_path: Path, small_spec: SweepSpec) -> None:
-    assert len(check_dir(tmp_path / "new", small_spec.cases())) == 8
+    assert len(check_dir(tmp_path / "new", small_spec.cases()).pending) == 8
     assert not (tmp_path / "new").exists()
 
 
