@@ -13,7 +13,6 @@ from __future__ import annotations
 
 import argparse
 import webbrowser
-import zipfile
 from pathlib import Path
 
 from biped9.cli import exit_codes
@@ -87,16 +86,14 @@ def load_run(path: Path) -> Trajectory:
     """The trajectory of ``RUN_FILE``: the file itself, or ``DIR/trajectory.npz``.
 
     Raises:
-        TrajectoryFileError: for a missing file or one that is not a biped9 trajectory.
+        TrajectoryFileError: for a missing file or one that is not a whole biped9 trajectory
+            (the message says what RUN_FILE should be).
     """
     path = path / TRAJECTORY_FILE if path.is_dir() else path
-    if path.is_file() and not zipfile.is_zipfile(path):
-        # numpy would try to unpickle it and say so; say what the file should be instead
-        raise TrajectoryFileError(
-            f"{path}: not a biped9 trajectory (not an npz archive; expected the "
-            f"{TRAJECTORY_FILE} of 'biped9 walk --out DIR')"
-        )
-    return load_trajectory(path)
+    try:
+        return load_trajectory(path)
+    except TrajectoryFileError as error:
+        raise TrajectoryFileError(f"{error}{_SAVED_RUN}") from None
 
 
 def _browser() -> webbrowser.BaseBrowser:

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import zipfile
+import zlib
 from dataclasses import dataclass, fields
 from pathlib import Path
 
@@ -71,27 +73,55 @@ class Trajectory:
         return path if path.suffix == ".npz" else path.with_name(path.name + ".npz")
 
 
+#: The first bytes of a zip archive (an npz file is one).
+_ZIP_MAGIC = b"PK\x03\x04"
+
+
+def _not_an_archive(path: Path) -> TrajectoryFileError | None:
+    """The error for a file that is not a whole npz archive (None: it is one, or is missing)."""
+    try:
+        with path.open("rb") as handle:
+            head = handle.read(len(_ZIP_MAGIC))
+    except OSError:
+        return None  # np.load says why
+    if zipfile.is_zipfile(path):
+        return None
+    if head == _ZIP_MAGIC:
+        return TrajectoryFileError(
+            f"{path}: a biped9 trajectory cut short or corrupt (an npz archive without its end: "
+            "a write that did not finish?); write it again"
+        )
+    return TrajectoryFileError(f"{path}: not a biped9 trajectory (not an npz archive)")
+
+
 def load_trajectory(path: str | Path) -> Trajectory:
     """Read a trajectory written by `Trajectory.save`.
 
     Raises:
-        TrajectoryFileError: if the file is missing, unreadable or not a biped9 trajectory.
+        TrajectoryFileError: if the file is missing, unreadable, cut short, corrupt or not a
+            biped9 trajectory.
     """
     path = Path(path)
+    error = _not_an_archive(path)
+    if error is not None:
+        raise error
     try:
-        loaded = np.load(path, allow_pickle=False)
-        if not isinstance(loaded, np.lib.npyio.NpzFile):  # a single .npy array
-            raise TrajectoryFileError(f"{path}: not a biped9 trajectory (not an npz archive)")
-        with loaded as data:
+        with np.load(path, allow_pickle=False) as data:
             if "format" not in data or str(data["format"]) != FORMAT:
                 raise TrajectoryFileError(f"{path}: not a biped9 trajectory (no '{FORMAT}' marker)")
             missing = [f.name for f in fields(Trajectory) if f.name not in data]
             if missing:
                 raise TrajectoryFileError(
-                    f"{path}: not a biped9 trajectory (missing {', '.join(missing)})"
+                    f"{path}: an incomplete biped9 trajectory, cut short while it was written? "
+                    f"(it lacks {', '.join(missing)}); write it again"
                 )
             return Trajectory(**{f.name: data[f.name] for f in fields(Trajectory)})
+    except TrajectoryFileError:
+        raise
+    except (zipfile.BadZipFile, zlib.error, EOFError) as error:
+        raise TrajectoryFileError(
+            f"{path}: a corrupt biped9 trajectory ({type(error).__name__}: {error}); "
+            "write it again"
+        ) from None
     except (OSError, ValueError) as error:
-        if isinstance(error, TrajectoryFileError):
-            raise
         raise TrajectoryFileError(f"{path}: cannot read a biped9 trajectory ({error})") from None

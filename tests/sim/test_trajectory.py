@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import zipfile
 from dataclasses import fields
 from pathlib import Path
 
@@ -70,7 +71,7 @@ def test_a_trajectory_missing_arrays_is_refused(tmp_path: Path) -> None:
     path = tmp_path / "partial.npz"
     np.savez(path, format=np.array(FORMAT), t=np.zeros(3))
     with pytest.raises(
-        TrajectoryFileError, match=r"not a biped9 trajectory \(missing step, support"
+        TrajectoryFileError, match=r"an incomplete biped9 trajectory, .*lacks step, support"
     ):
         load_trajectory(path)
 
@@ -78,7 +79,7 @@ def test_a_trajectory_missing_arrays_is_refused(tmp_path: Path) -> None:
 def test_other_files_are_refused(tmp_path: Path) -> None:
     text = tmp_path / "notes.txt"
     text.write_text("not a trajectory\n")
-    with pytest.raises(TrajectoryFileError, match=r"notes\.txt: cannot read a biped9 trajectory"):
+    with pytest.raises(TrajectoryFileError, match=r"notes\.txt: not a biped9 trajectory \(not an"):
         load_trajectory(text)
     npy = tmp_path / "array.npy"  # numpy's own format, but one array, not an archive
     np.save(npy, np.zeros(3))
@@ -93,3 +94,61 @@ def test_trajectory_file_error_is_a_value_error() -> None:
 
     assert issubclass(TrajectoryFileError, Biped9Error)
     assert issubclass(TrajectoryFileError, ValueError)
+
+
+@pytest.fixture
+def saved(tmp_path: Path) -> Path:
+    path = tmp_path / "trajectory.npz"
+    n = 400
+    rng = np.random.default_rng(0)
+    Trajectory(
+        t=np.arange(n) * 0.002,
+        step=np.zeros(n, dtype=int),
+        support=np.array(["left"] * n),
+        phase=np.array(["kick"] * n),
+        joints=rng.normal(size=(n, 8)),
+        rates=rng.normal(size=(n, 8)),
+        joints_ref=rng.normal(size=(n, 8)),
+        rates_ref=rng.normal(size=(n, 8)),
+        torque=rng.normal(size=(n, 8)),
+        tracked=np.ones((n, 8), dtype=bool),
+        wrench=rng.normal(size=(n, 3)),
+        cop=rng.normal(size=n),
+        cop_margin=rng.normal(size=n),
+        friction_ratio=rng.normal(size=n),
+        q_world=rng.normal(size=(n, 11)),
+        sliding_violations=np.zeros(n, dtype=int),
+    ).save(path)
+    return path
+
+
+def test_a_file_cut_short_is_reported_as_such(saved: Path) -> None:
+    data = saved.read_bytes()
+    saved.write_bytes(data[: len(data) // 2])  # a write that stopped half-way
+    with pytest.raises(
+        TrajectoryFileError, match=r"trajectory\.npz: a biped9 trajectory cut short"
+    ):
+        load_trajectory(saved)
+
+
+def test_an_archive_closed_early_is_incomplete(saved: Path) -> None:
+    """A full disk: the writer closes the archive over the arrays it could write."""
+    with zipfile.ZipFile(saved) as whole:
+        kept = [name for name in whole.namelist() if name in ("format.npy", "t.npy", "step.npy")]
+        entries = {name: whole.read(name) for name in kept}
+    with zipfile.ZipFile(saved, "w") as partial:
+        for name, content in entries.items():
+            partial.writestr(name, content)
+    with pytest.raises(
+        TrajectoryFileError, match=r"an incomplete biped9 trajectory, cut short .*lacks support"
+    ):
+        load_trajectory(saved)
+
+
+def test_a_corrupt_archive_is_reported_as_such(saved: Path) -> None:
+    data = bytearray(saved.read_bytes())
+    middle = len(data) // 2
+    data[middle : middle + 64] = bytes(64)  # a disk error inside an entry
+    saved.write_bytes(bytes(data))
+    with pytest.raises(TrajectoryFileError, match=r"a corrupt biped9 trajectory \("):
+        load_trajectory(saved)
