@@ -61,7 +61,9 @@ class WalkConfig:
         if self.controller not in CONTROLLER_NAMES:
             raise UnknownNameError("controller", self.controller, CONTROLLER_NAMES)
         if not self.dt_control > 0.0 or self.dt_control > 0.05:
-            raise ParameterError(f"dt_control must be in (0, 0.05] s, got {self.dt_control!r}")
+            raise ParameterError(
+                f"the control period must be in (0, 0.05] s, got {self.dt_control!r}"
+            )
         for name, value, valid in (
             ("impact mode", self.impact, IMPACT_MODES),
             ("contact mode", self.contact, CONTACT_MODES),

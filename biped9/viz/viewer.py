@@ -29,8 +29,9 @@ REQUEST_TIMEOUT_S = 60.0
 
 
 def _check_port(name: str, port: int | None) -> None:
+    """Refuse a port that is not an integer in 1..65535 (None: the first free one)."""
     if port is not None and not (isinstance(port, int) and 0 < port < 65536):
-        raise ViewerError(f"{name} must be an integer in 1..65535 or None, got {port!r}")
+        raise ViewerError(f"the {name} must be an integer in 1..65535, got {port!r}")
 
 
 class Viewer:
@@ -61,8 +62,8 @@ class Viewer:
         zmq_port: int | None = None,
         start_timeout_s: float = 30.0,
     ) -> None:
-        _check_port("port", port)
-        _check_port("zmq_port", zmq_port)
+        _check_port("web port", port)
+        _check_port("ZMQ port", zmq_port)
         self._meshcat = require("meshcat", "viz")
         self._zmq = require("zmq", "viz")
         self._proc: subprocess.Popen[bytes] | None = None

@@ -299,7 +299,8 @@ def test_a_port_that_cannot_be_bound(
 
 def test_a_port_out_of_range(run_file: Path, capsys: pytest.CaptureFixture[str]) -> None:
     assert main(["animate", str(run_file), "--no-browser", "--port", "70000"]) == 2
-    one_error_line(capsys.readouterr().err, "port must be an integer in 1..65535")
+    line = one_error_line(capsys.readouterr().err, "web port must be an integer in 1..65535")
+    assert "or None" not in line  # a user cannot pass None
 
 
 def test_the_run_s_own_true_parameters_are_drawn(tmp_path) -> None:  # type: ignore[no-untyped-def]

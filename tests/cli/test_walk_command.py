@@ -212,3 +212,21 @@ def test_the_walk_reports_its_simulated_time_every_tick() -> None:
     assert len(times) == metrics.control_ticks
     np.testing.assert_allclose(np.diff(times), 0.002, atol=1e-9)
     assert times[-1] == pytest.approx(metrics.sim_time_s - 0.002)
+
+
+@pytest.mark.parametrize(
+    ("args", "message"),
+    [
+        (["--lambda", "-1"], "lambda must be finite and > 0, got -1.0"),
+        (["--phi", "wide"], "phi must be a number > 0 or 'balanced', got 'wide'"),
+        (["--eta", "-0.5"], "eta must be finite and >= 0, got -0.5"),
+        (["--dt-control", "0"], "the control period must be in (0, 0.05] s, got 0.0"),
+    ],
+)
+def test_bad_options_are_told_in_the_user_s_words(
+    stand_in_walk: StandInWalk, capsys: pytest.CaptureFixture[str], args: list[str], message: str
+) -> None:
+    assert run_walk(*args) == 2
+    line = one_error_line(capsys.readouterr().err, message)
+    assert "lambda_" not in line and "dt_control" not in line
+    assert stand_in_walk.calls == 0
