@@ -5,6 +5,9 @@ interface (tornado's ``listen(port)`` with no address) and offers no option to c
 (``server_args`` is passed as a single argument). This entry point runs the same
 ``ZMQWebSocketBridge`` with a tornado application whose ``listen`` always binds to 127.0.0.1.
 
+Both its handlers (the viewer's page and its websocket) refuse a request whose Host header does
+not name this machine (`host_is_local`), so a web page cannot reach them by DNS rebinding.
+
 It prints ``zmq_url=...`` and ``web_url=...`` once it listens (the ports it really got: meshcat
 moves to the next free port when one is taken), or ``error=...`` and exits with status 2 when it
 cannot bind. With ``--parent-pid`` it exits when that process is gone, so a parent that dies
@@ -24,6 +27,21 @@ LOOPBACK = "127.0.0.1"
 _PARENT_POLL_MS = 500
 
 
+#: The names a request may give in its Host header: this machine's, never a web site's.
+LOCAL_HOSTS = ("127.0.0.1", "localhost", "[::1]")
+
+
+def host_is_local(host: str) -> bool:
+    """Whether an HTTP Host header ("127.0.0.1:7000", "localhost", ...) names this machine.
+
+    A page of another site can reach a server on 127.0.0.1 through a name of its own that it
+    makes resolve to 127.0.0.1 (DNS rebinding); its requests then carry that name, which this
+    refuses. The port is not compared: the name is what such a page cannot fake.
+    """
+    name = host.split("]")[0] + "]" if host.startswith("[") else host.rsplit(":", 1)[0]
+    return name.lower() in LOCAL_HOSTS
+
+
 def _loopback_bridge(port: int | None, zmq_port: int | None) -> Any:
     import tornado.web
     from meshcat.servers import zmqserver
@@ -33,16 +51,26 @@ def _loopback_bridge(port: int | None, zmq_port: int | None) -> Any:
             # the point of this module: never the wildcard address
             return super().listen(port, address=LOOPBACK, **kwargs)
 
+    class LocalStatic(zmqserver.StaticFileHandlerNoCache):
+        def prepare(self) -> None:
+            if not host_is_local(self.request.host):
+                raise tornado.web.HTTPError(403, "Host %s is not this machine", self.request.host)
+
+    class LocalWebSocket(zmqserver.WebSocketHandler):
+        def prepare(self) -> None:  # before the upgrade: a refused page gets no websocket
+            if not host_is_local(self.request.host):
+                raise tornado.web.HTTPError(403, "Host %s is not this machine", self.request.host)
+
     class LoopbackBridge(zmqserver.ZMQWebSocketBridge):
         def make_app(self) -> tornado.web.Application:
             return LoopbackApplication(
                 [
                     (
                         r"/static/(.*)",
-                        zmqserver.StaticFileHandlerNoCache,
+                        LocalStatic,
                         {"path": zmqserver.VIEWER_ROOT, "default_filename": zmqserver.VIEWER_HTML},
                     ),
-                    (r"/", zmqserver.WebSocketHandler, {"bridge": self}),
+                    (r"/", LocalWebSocket, {"bridge": self}),
                 ]
             )
 

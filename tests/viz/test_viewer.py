@@ -59,6 +59,33 @@ def test_web_server_answers_on_loopback(viewer: Viewer) -> None:
     assert reply.startswith(b"HTTP/1.1 200")
 
 
+def _upgrade(port: int, host: str) -> bytes:
+    """The status line of a websocket upgrade to the viewer, sent with Host ``host``."""
+    request = (
+        f"GET / HTTP/1.1\r\nHost: {host}\r\nUpgrade: websocket\r\nConnection: Upgrade\r\n"
+        "Sec-WebSocket-Key: dGhlIHNhbXBsZSBub25jZQ==\r\nSec-WebSocket-Version: 13\r\n\r\n"
+    )
+    with socket.create_connection(("127.0.0.1", port), timeout=5) as conn:
+        conn.sendall(request.encode())
+        return conn.recv(200).split(b"\r\n")[0]
+
+
+def test_the_websocket_refuses_a_host_that_is_not_this_machine(viewer: Viewer) -> None:
+    """DNS rebinding: a page of evil.example that made its name resolve to 127.0.0.1."""
+    assert _upgrade(viewer.port, f"evil.example:{viewer.port}") == b"HTTP/1.1 403 Forbidden"
+    assert _upgrade(viewer.port, f"127.0.0.1.evil.example:{viewer.port}").startswith(
+        b"HTTP/1.1 403"
+    )
+    for host in (f"127.0.0.1:{viewer.port}", f"localhost:{viewer.port}"):
+        assert _upgrade(viewer.port, host) == b"HTTP/1.1 101 Switching Protocols", host
+
+
+def test_the_page_refuses_a_host_that_is_not_this_machine(viewer: Viewer) -> None:
+    with socket.create_connection(("127.0.0.1", viewer.port), timeout=5) as conn:
+        conn.sendall(b"GET /static/ HTTP/1.0\r\nHost: evil.example\r\n\r\n")
+        assert conn.recv(200).startswith(b"HTTP/1.1 403")
+
+
 def test_web_server_refuses_other_addresses(viewer: Viewer) -> None:
     address = non_loopback_ipv4()
     if address is None:
