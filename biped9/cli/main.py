@@ -107,6 +107,8 @@ def main(argv: Sequence[str] | None = None) -> int:
     """
     args = build_parser().parse_args(argv)
     debug = bool(os.environ.get(exit_codes.DEBUG_VARIABLE))
+    # the command line saves figures and shows none: no GUI backend (a user's own choice stays)
+    os.environ.setdefault("MPLBACKEND", "Agg")
     try:
         code = int(args.run(args))
         sys.stdout.flush()  # a closed pipe shows here, not in the interpreter's last flush

@@ -28,21 +28,9 @@ PAPER_JOINT_NAMES = (
 )
 
 
-def _pyplot() -> Any:
-    import matplotlib
-
-    if matplotlib.get_backend().lower() not in ("agg", "module://matplotlib_inline.backend_inline"):
-        try:
-            import IPython  # noqa: F401  (in a notebook keep the inline backend)
-        except ImportError:
-            matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    return plt
-
-
 def _joint_grid(title: str) -> tuple[Any, np.ndarray]:
-    plt = _pyplot()
+    import matplotlib.pyplot as plt  # the backend is the caller's: inline, a window, or Agg
+
     fig, axes = plt.subplots(4, 2, figsize=(11, 9), sharex=True)
     fig.suptitle(title)
     return fig, axes.T.ravel()  # q1..q4 down the left column, q5..q8 down the right
@@ -127,7 +115,8 @@ def plot_stick(
     title: str = "Stick diagram (cf. Fig. 9)",
 ) -> Any:
     """The robot drawn every ``every_s`` seconds in the sagittal plane, the paper's Fig. 9."""
-    plt = _pyplot()
+    import matplotlib.pyplot as plt
+
     air = robot.model("left", "air")
     frames = {
         f"{side}_{p}": air.frame_id(f"{side}_{p}")
@@ -165,7 +154,8 @@ def plot_ground_reaction(
     trajectory: Trajectory, title: str = "Ground reaction at the support foot"
 ) -> Any:
     """Normal force, friction ratio and the CoP's margin inside the support vs time."""
-    plt = _pyplot()
+    import matplotlib.pyplot as plt
+
     fig, axes = plt.subplots(3, 1, figsize=(10, 6), sharex=True)
     fig.suptitle(title)
     axes[0].plot(trajectory.t, trajectory.wrench[:, 1])
