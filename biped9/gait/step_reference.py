@@ -22,16 +22,6 @@ TASK_TO_JOINTS[3, :3] = -1.0
 for _i in range(4, 8):
     TASK_TO_JOINTS[_i, _i - 1] = -1.0
 JOINTS_TO_TASK = np.linalg.inv(TASK_TO_JOINTS)
-TASK_NAMES = (
-    "support metatarsal",
-    "support ankle",
-    "support knee",
-    "trunk pitch",
-    "swing thigh pitch",
-    "swing shin pitch",
-    "swing heel pitch",
-    "swing toe pitch",
-)
 
 
 def joints_from_task(task: np.ndarray) -> np.ndarray:

@@ -14,6 +14,7 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
+from biped9.errors import ParameterError
 from biped9.gait.pattern import GaitPattern
 from biped9.gait.step_reference import StepReference
 from biped9.gait.synthesis import synthesize_step
@@ -59,7 +60,7 @@ class WalkingReference:
         alternates from the first step's.
         """
         if index < 0:
-            raise ValueError(f"step index must be >= 0, got {index}")
+            raise ParameterError(f"step index must be >= 0, got {index}")
         step = self.steps[min(index, len(self.steps) - 1)]
         support = self.first.support if index % 2 == 0 else other_side(self.first.support)
         return step if step.support == support else replace(step, support=support)
@@ -99,6 +100,8 @@ def build_walking_reference(
         tolerance: touchdown-rate change [rad/s] below which the steps have converged.
         max_steps: steps synthesized at most while converging.
     """
+    if max_steps < 1:
+        raise ParameterError(f"max_steps must be >= 1, got {max_steps}")
     pattern = pattern if pattern is not None else GaitPattern()
     touchdown = solve_touchdown(robot, pattern, first_support)
     first = synthesize_step(

@@ -16,7 +16,6 @@ from typing import Any
 from biped9.errors import ParameterError
 
 SIDES = ("left", "right")
-LEG_SEGMENTS = ("toe", "heel", "shin", "thigh")
 #: The nine links, from the left toe through the trunk to the right toe (the paper's 1..9).
 LINK_NAMES = (
     "left_toe",

@@ -120,8 +120,7 @@ def load_trajectory(path: str | Path) -> Trajectory:
         raise
     except (zipfile.BadZipFile, zlib.error, EOFError) as error:
         raise TrajectoryFileError(
-            f"{path}: a corrupt biped9 trajectory ({type(error).__name__}: {error}); "
-            "write it again"
+            f"{path}: a corrupt biped9 trajectory ({type(error).__name__}: {error}); write it again"
         ) from None
     except (OSError, ValueError) as error:
         raise TrajectoryFileError(f"{path}: cannot read a biped9 trajectory ({error})") from None

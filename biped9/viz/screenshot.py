@@ -21,6 +21,7 @@ from pathlib import Path
 
 import numpy as np
 
+from biped9.errors import ParameterError
 from biped9.viz._deps import require
 from biped9.viz.errors import BrowserNotFoundError, ViewerError
 
@@ -152,10 +153,10 @@ def save_screenshots(
     """`screenshot_animation` written to ``out_paths`` (one PNG per time).
 
     Raises:
-        ValueError: when there are not as many paths as times.
+        ParameterError: when there are not as many paths as times.
     """
     if len(out_paths) != len(times_s):
-        raise ValueError(f"{len(times_s)} times but {len(out_paths)} output paths")
+        raise ParameterError(f"{len(times_s)} times but {len(out_paths)} output paths")
     shots = screenshot_animation(
         html_path, times_s, size=size, chromium=chromium, timeout_s=timeout_s
     )

@@ -23,8 +23,8 @@ from biped9.model import Robot, other_side
 DT_SYNTHESIS = 2e-3
 FRICTION = 0.8
 #: Measured synthesized durations [s] (the paper plans 1.3 s and 2.0 s; the synthesis lands
-#: when the swing sole reaches the ground: the first step takes 1.832 s, ~0.53 s longer, the
-#: later ones 1.81-1.91 s, ~0.1 s shorter).
+#: when the swing sole reaches the ground: the first step takes 2.056 s, ~0.76 s longer, the
+#: later ones 1.91-1.95 s, ~0.07 s shorter).
 FIRST_STEP_S = 2.056
 LATER_STEPS_S = (1.90, 1.96)
 

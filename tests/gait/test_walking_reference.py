@@ -8,9 +8,11 @@ import itertools
 import numpy as np
 import pytest
 
+from biped9.errors import ParameterError
 from biped9.gait.pattern import GaitPattern
 from biped9.gait.walking_reference import (
     WalkingReference,
+    build_walking_reference,
     cached_walking_reference,
     post_impact_start,
 )
@@ -42,7 +44,7 @@ def test_supports_alternate(walking: WalkingReference) -> None:
 
 
 def test_negative_step_index_raises(walking: WalkingReference) -> None:
-    with pytest.raises(ValueError, match=r"step index must be >= 0, got -1"):
+    with pytest.raises(ParameterError, match=r"step index must be >= 0, got -1"):
         walking.step(-1)
 
 
@@ -114,3 +116,8 @@ def test_cached_reference_is_built_once(
 ) -> None:
     assert cached_walking_reference(nominal, GaitPattern()) is walking
     assert cached_walking_reference(nominal, GaitPattern(), "left", "paper") is walking
+
+
+def test_at_least_one_step_after_the_first(robot: Robot) -> None:
+    with pytest.raises(ParameterError, match="max_steps must be >= 1, got 0"):
+        build_walking_reference(robot, max_steps=0)

@@ -55,7 +55,8 @@ def test_nothing_found() -> None:
 
 
 def test_save_screenshots_checks_lengths(tmp_path: object) -> None:
+    from biped9.errors import ParameterError
     from biped9.viz import save_screenshots
 
-    with pytest.raises(ValueError, match="2 times but 1 output paths"):
+    with pytest.raises(ParameterError, match="2 times but 1 output paths"):
         save_screenshots("x.html", [0.0, 1.0], ["a.png"])
