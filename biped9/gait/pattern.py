@@ -37,7 +37,7 @@ class GaitPattern:
         com_lead: where the flat-foot phase brings the c.o.g. to rest, ahead of M [m], so the
             heel can rise (the support ankle is "free" until the kick, condition 3).
         capture_gain: gain of the capture-point law that places the CoP in foot flat.
-        ankle_return_time: the support ankle is back at 90 deg this long after the kick starts.
+        ankle_return_time: the support ankle is back at 90 deg this long after the kick starts [s].
         kick_cop: where the kick's CoP sits, as a fraction of the toe from M to B: the heel
             rises as a forward fall braked by the toe (0: unpowered toe joint).
         cop_margin: the references keep the CoP this fraction of the support length inside it.
@@ -65,7 +65,13 @@ class GaitPattern:
     cop_margin: float = 0.15
 
     def __post_init__(self) -> None:
-        for name in ("first_step_duration", "step_duration", "swing_mid_knee"):
+        for name in (
+            "first_step_duration",
+            "step_duration",
+            "swing_mid_knee",
+            "ankle_return_time",
+            "capture_gain",
+        ):
             if not getattr(self, name) > 0.0:
                 raise ParameterError(
                     f"gait pattern, field {name!r}: must be > 0, got {getattr(self, name)!r}"
@@ -83,6 +89,12 @@ class GaitPattern:
             if not 0.0 < getattr(self, name) < 1.0:
                 raise ParameterError(
                     f"gait pattern, field {name!r}: must be a fraction of the step in (0, 1), "
+                    f"got {getattr(self, name)!r}"
+                )
+        for name, high in (("kick_cop", 1.0), ("cop_margin", 0.5)):
+            if not 0.0 <= getattr(self, name) < high:
+                raise ParameterError(
+                    f"gait pattern, field {name!r}: must be in [0, {high:g}), "
                     f"got {getattr(self, name)!r}"
                 )
         if not self.swing_lift_time < self.swing_mid_time < self.swing_hold_time:
