@@ -9,6 +9,10 @@ from biped9.model import Robot, RobotParameters, nominal_parameters
 
 matplotlib.use("Agg")  # tests never open a window
 
+#: Fixtures that synthesize the nominal walking references (~17 s of CPU, once a run): a test
+#: that needs one is slow.
+REFERENCE_FIXTURES = {"walking", "touchdowns"}
+
 #: (support, phase) of every phase model.
 PHASE_MODELS = [(s, p) for s in ("left", "right") for p in ("foot_flat", "kick", "air")]
 
@@ -23,3 +27,10 @@ def robot() -> Robot:
 def nominal() -> RobotParameters:
     """The paper's Table I parameters."""
     return nominal_parameters()
+
+
+def pytest_collection_modifyitems(items: list[pytest.Item]) -> None:
+    """Mark slow every test that needs the synthesized walking references."""
+    for item in items:
+        if REFERENCE_FIXTURES & set(getattr(item, "fixturenames", ())):
+            item.add_marker(pytest.mark.slow)

@@ -14,6 +14,7 @@ def load(name: str) -> dict:
     return runpy.run_path(str(SCRIPTS / name), run_name="not_main")
 
 
+@pytest.mark.slow
 def test_make_model_figures(tmp_path: Path) -> None:
     assert load("make_model_figures.py")["main"](["--out", str(tmp_path)]) == 0
     assert (tmp_path / "foot_geometry.png").stat().st_size > 10_000

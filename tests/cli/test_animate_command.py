@@ -26,6 +26,8 @@ from biped9.sim.simulator import walk
 from biped9.sim.trajectory import Trajectory, load_trajectory
 from biped9.viz import Viewer
 
+pytestmark = pytest.mark.slow
+
 #: meshcat's static page inlines each scene command as a data URL.
 COMMAND_MARK = 'fetch("data:application/octet-binary;base64,'
 

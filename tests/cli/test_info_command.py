@@ -40,6 +40,7 @@ def test_info_with_a_parameter_file(tmp_path: Path, capsys: pytest.CaptureFixtur
     assert f"total mass: {true.total_mass:.2f} kg" in out
 
 
+@pytest.mark.slow
 def test_info_in_a_subprocess() -> None:
     result = subprocess.run(
         [sys.executable, "-m", "biped9.cli.main", "info"],

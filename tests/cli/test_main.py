@@ -32,6 +32,7 @@ def test_every_command_module_registers_itself() -> None:
     assert {"info", "urdf"} <= names
 
 
+@pytest.mark.slow
 def test_library_error_is_one_line_on_stderr(tmp_path: Path) -> None:
     result = run_cli("info", "--params", str(tmp_path / "missing.toml"))
     assert result.returncode == 2
@@ -88,6 +89,7 @@ def test_keyboard_interrupt(monkeypatch: pytest.MonkeyPatch, capsys) -> None:
     assert "interrupted" in capsys.readouterr().err
 
 
+@pytest.mark.slow
 def test_console_script_is_installed() -> None:
     script = Path(sys.executable).with_name("biped9")
     if not script.exists():

@@ -43,6 +43,7 @@ def test_an_out_in_the_way_is_refused_before_the_walks(
     assert stand_in_walk.calls == 0
 
 
+@pytest.mark.slow
 def test_the_table_on_stdout_the_progress_on_stderr(
     tmp_path: Path, stand_in_walk: StandInWalk, capsys: pytest.CaptureFixture[str]
 ) -> None:
@@ -57,6 +58,7 @@ def test_the_table_on_stdout_the_progress_on_stderr(
     assert "reproduce:" not in capsys.readouterr().err
 
 
+@pytest.mark.slow
 def test_exit_1_when_the_nominal_robot_does_not_walk(
     tmp_path: Path, stand_in_walk: StandInWalk, capsys: pytest.CaptureFixture[str]
 ) -> None:

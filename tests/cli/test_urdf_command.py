@@ -33,6 +33,7 @@ def test_writes_both_urdfs_and_prints_the_paths(
     assert Path(printed[1]).read_text() == robot.urdf("right")
 
 
+@pytest.mark.slow
 def test_default_out_dir_is_urdf(tmp_path: Path) -> None:
     result = subprocess.run(
         [sys.executable, "-m", "biped9.cli.main", "urdf"],

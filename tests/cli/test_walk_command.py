@@ -41,6 +41,7 @@ def run_walk(*args: str, progress: bool = False) -> int:
     return main(["walk", "--steps", "2", *([] if progress else ["--no-progress"]), *args])
 
 
+@pytest.mark.slow
 def test_out_writes_every_file_whole(
     tmp_path: Path, stand_in_walk: StandInWalk, capsys: pytest.CaptureFixture[str]
 ) -> None:

@@ -53,6 +53,7 @@ def test_diagnostics_default_to_nothing_to_report(kick: RigidBodyDynamics) -> No
     assert NO_DIAGNOSTICS.sliding_violations == 0
 
 
+@pytest.mark.slow
 def test_the_walk_counts_what_the_diagnostics_report(monkeypatch: pytest.MonkeyPatch) -> None:
     """The walk asks the contract, not the controller's class: a computed-torque controller
     that reports one violation per tick gets every tick counted."""

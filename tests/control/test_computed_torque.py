@@ -25,6 +25,7 @@ def test_exact_model_gives_the_linear_error_dynamics(kick: RigidBodyDynamics) ->
     np.testing.assert_allclose(a_err + 2 * lam * v_err + lam**2 * q_err, 0.0, atol=1e-8)
 
 
+@pytest.mark.slow
 def test_wrong_model_degrades_tracking(
     double_pendulum: RigidBodyDynamics,
     perturb: Callable[..., RigidBodyDynamics],

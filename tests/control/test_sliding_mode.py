@@ -103,6 +103,7 @@ def test_k_bar_is_clamped_at_zero(double_pendulum: RigidBodyDynamics) -> None:
 
 
 # --- the sliding condition (eqs. 19, 20) holds for any plant in the box --------------------------
+@pytest.mark.slow
 @pytest.mark.parametrize("name", ["double_pendulum", "kick"])
 @settings(max_examples=40, deadline=None)
 @given(data=st.data())
@@ -181,6 +182,7 @@ def test_reference_velocity_and_acceleration_by_finite_differences(
 
 
 # --- closed loop on the double pendulum --------------------------------------------------------
+@pytest.mark.slow
 def test_exact_model_tracks_to_the_sampling_error(
     double_pendulum: RigidBodyDynamics,
     closed_loop: Callable[..., Any],
@@ -202,6 +204,7 @@ def test_exact_model_tracks_to_the_sampling_error(
     assert errors[1] < 0.7 * errors[0]
 
 
+@pytest.mark.slow
 def test_robust_to_a_plant_in_the_box_where_computed_torque_is_not(
     double_pendulum: RigidBodyDynamics,
     perturb: Callable[..., RigidBodyDynamics],

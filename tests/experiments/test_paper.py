@@ -87,6 +87,7 @@ def test_the_table_puts_our_errors_beside_the_paper_s(stand_in_walk: StandInWalk
     assert len(table) == 2 + len(rows)
 
 
+@pytest.mark.slow
 def test_reproduce_writes_every_file_and_reports_each_walk(
     tmp_path: Path, stand_in_walk: StandInWalk
 ) -> None:

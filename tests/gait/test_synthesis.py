@@ -153,6 +153,7 @@ def test_kick_start_time(walking: WalkingReference) -> None:
         assert step.kick_start == pytest.approx(pattern.kick_start_time * pattern.step_duration)
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("com_lead", [0.0, -0.05])
 def test_kick_refused_when_the_cog_is_not_ahead_of_M(robot: Robot, com_lead: float) -> None:
     pattern = GaitPattern(com_lead=com_lead)

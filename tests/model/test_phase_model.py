@@ -93,6 +93,7 @@ def _rk4_energy_drift(model: PhaseModel, q: np.ndarray, v: np.ndarray, dt: float
 ENERGY_TOLERANCE_J = 0.1
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("seed", [1, 2])
 def test_kick_model_conserves_energy_without_torque(robot: Robot, seed: int) -> None:
     kick = robot.model("left", "kick")

@@ -102,6 +102,8 @@ def kernel_specs(tmp_path_factory: pytest.TempPathFactory) -> KernelSpecManager:
     return KernelSpecManager(kernel_dirs=[str(spec_dir.parent)], ensure_native_kernel=False)
 
 
+@pytest.mark.notebook
+@pytest.mark.slow
 @pytest.mark.parametrize("path", NOTEBOOKS, ids=_id)
 def test_notebook_executes(path: Path, kernel_specs: KernelSpecManager, tmp_path: Path) -> None:
     nb = nbformat.read(path, as_version=4)

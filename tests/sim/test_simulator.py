@@ -10,6 +10,8 @@ from biped9.model.perturb import ParameterErrors, draw_parameters, scale_paramet
 from biped9.sim.config import WalkConfig
 from biped9.sim.simulator import walk
 
+pytestmark = pytest.mark.slow
+
 
 @pytest.fixture(scope="module")
 def nominal_walk():  # type: ignore[no-untyped-def]

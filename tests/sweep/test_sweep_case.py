@@ -79,7 +79,7 @@ def test_to_dict_is_json() -> None:
         ({"controller": "lqr"}, UnknownNameError, "unknown controller 'lqr'; controllers are"),
         ({"seed": -1}, SweepError, "seed must be an integer >= 0"),
         ({"steps": 0}, ParameterError, "steps must be a positive integer"),
-        ({"dt_control": 1.0}, ParameterError, "dt_control"),
+        ({"dt_control": 1.0}, ParameterError, "control period"),
         ({"vary": ("mass", "colour")}, UnknownNameError, "parameter groups are: mass"),
         ({"vary": ()}, SweepError, "at least one"),
         ({"draw": "normal"}, UnknownNameError, "draws are"),

@@ -59,6 +59,7 @@ def kill_when_rows_appear(process: subprocess.Popen[str], out: Path, timeout_s: 
     return len(row_files(out))
 
 
+@pytest.mark.slow
 def test_killed_mid_way_then_resumed_gives_exactly_one_row_per_case(
     tmp_path: Path, capsys: pytest.CaptureFixture[str]
 ) -> None:
@@ -133,9 +134,10 @@ def free_port() -> int:
         (["--workers", "0"], "--workers must be at least 1 worker, got 0"),
         (["--workers", "2", "--dask-local", "2"], "give one of --workers, --scheduler"),
         (["--steps", "0"], "steps must be a positive integer, got 0"),
-        (
+        pytest.param(
             ["--scheduler", "tcp://127.0.0.1:{port}", "--connect-timeout", "1"],
             "cannot reach the Dask scheduler at 'tcp://127.0.0.1:{port}' within 1 s",
+            marks=pytest.mark.dask,
         ),
     ],
 )
@@ -153,6 +155,7 @@ def test_bad_arguments_give_one_error_line_and_leave_nothing(
     assert not out.exists()
 
 
+@pytest.mark.slow
 def test_the_command_is_registered() -> None:
     result = subprocess.run(
         [sys.executable, "-m", "biped9.cli.main", "sweep", "--help"],

@@ -43,6 +43,8 @@ def deterministic(rows: pd.DataFrame) -> pd.DataFrame:
     return rows.drop(columns=list(NONDETERMINISTIC_COLUMNS))
 
 
+@pytest.mark.dask
+@pytest.mark.slow
 def test_rows_are_identical_across_executors_and_worker_counts(tmp_path: Path) -> None:
     with local_pool(1) as pool:
         by_pool = run_sweep(SPEC, pool, tmp_path / "pool", progress=False)
@@ -61,12 +63,14 @@ def test_rows_are_identical_across_executors_and_worker_counts(tmp_path: Path) -
     assert set(by_dask["worker"]).isdisjoint(by_pool["worker"])
 
 
+@pytest.mark.slow
 def test_local_workers_run_in_fresh_processes(tmp_path: Path) -> None:
     with local_pool(1) as pool:
         pid = pool.submit(os.getpid).result()
     assert pid != os.getpid()
 
 
+@pytest.mark.dask
 def test_bad_worker_counts() -> None:
     with pytest.raises(SweepError, match="workers must be an integer >= 1, got 0"), local_pool(0):
         pass
@@ -74,6 +78,7 @@ def test_bad_worker_counts() -> None:
         pass
 
 
+@pytest.mark.dask
 def test_an_unreachable_scheduler_fails_fast() -> None:
     with socket.socket() as s:  # a port nobody listens on
         s.bind(("127.0.0.1", 0))

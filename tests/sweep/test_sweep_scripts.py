@@ -17,6 +17,7 @@ def load(name: str) -> dict:
     return runpy.run_path(str(SCRIPTS / name), run_name="not_main")
 
 
+@pytest.mark.slow
 def test_sweep_robustness_writes_the_table(
     tmp_path: Path, cli_on_threads, capsys: pytest.CaptureFixture[str]
 ) -> None:

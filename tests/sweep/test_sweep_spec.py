@@ -76,7 +76,7 @@ def test_to_dict_is_json_and_complete() -> None:
         ({"draw": "uniform", "levels": (2.0,)}, SweepError, "log-uniform"),
         ({"draw": "gauss"}, UnknownNameError, "draws are: auto"),
         ({"steps": 0}, ParameterError, "steps"),
-        ({"dt_control": -1.0}, ParameterError, "dt_control"),
+        ({"dt_control": -1.0}, ParameterError, "control period"),
     ],
 )
 def test_invalid_specs_are_refused(fields: dict, error: type, match: str) -> None:

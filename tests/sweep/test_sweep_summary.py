@@ -97,6 +97,7 @@ def test_plots_draw(rows: pd.DataFrame) -> None:
     matplotlib.pyplot.close("all")
 
 
+@pytest.mark.slow
 def test_write_summary_with_the_worst_case_figure(
     tmp_path: Path, fake_walk, threads, small_spec: SweepSpec
 ) -> None:

@@ -160,6 +160,7 @@ def test_fps(robot: Robot, demo: Trajectory) -> None:
     assert len(clips[f"{ROBOT}/trunk"]["tracks"][0]["keys"]) == 21
 
 
+@pytest.mark.slow
 def test_animate_in_a_live_viewer(
     robot: Robot, demo: Trajectory, viewer: Viewer, follow_commands: list[dict]
 ) -> None:
@@ -175,6 +176,7 @@ def test_animate_in_a_live_viewer(
     assert _animation(live) == _animation(follow_commands)
 
 
+@pytest.mark.slow
 def test_animate_starts_a_viewer_when_given_none(robot: Robot, demo: Trajectory) -> None:
     with animate(robot, *demo) as viewer:
         assert viewer.is_running()

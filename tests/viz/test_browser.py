@@ -15,6 +15,8 @@ from viz_helpers import Trajectory
 from biped9.model import Robot
 from biped9.viz import RobotScene, export_html, robot_pixels, screenshot_animation
 
+pytestmark = [pytest.mark.browser, pytest.mark.slow]
+
 #: Animation times of the screenshots [s]: left support, swing leg behind; right support, ahead.
 TIMES_S = (0.5, 1.5)
 

@@ -7,12 +7,14 @@ import re
 import meshcat.animation
 import meshcat.geometry as g
 import numpy as np
+import pytest
 from viz_helpers import html_commands
 
 from biped9.viz import Viewer
 from biped9.viz.offline import offline_visualizer
 
 
+@pytest.mark.slow
 def test_offline_html_is_the_servers_static_html() -> None:
     # objects built once and sent to both, so that their uuids agree
     box = g.Mesh(g.Box([0.1, 0.2, 0.3]), g.MeshPhongMaterial(color=0xFF0000))

@@ -54,6 +54,7 @@ def test_support_is_held_and_switches_at_a_repeated_time() -> None:
     steps=st.lists(st.floats(0.0, 0.3), min_size=1, max_size=30).filter(lambda s: sum(s) > 1e-3),
     fps=st.floats(5.0, 120.0),
 )
+@pytest.mark.slow
 def test_resample_property(steps: list[float], fps: float) -> None:
     t = np.concatenate([[0.0], np.cumsum(steps)])
     q = np.column_stack([np.sin(t + j) for j in range(NQ)])

@@ -18,6 +18,8 @@ from viz_helpers import child_pids, listening_sockets, non_loopback_ipv4, proces
 
 from biped9.viz import Viewer, ViewerError
 
+pytestmark = pytest.mark.slow
+
 
 @pytest.fixture(scope="module")
 def viewer() -> Iterator[Viewer]:
