@@ -41,5 +41,6 @@ def epilog(ok: str = "done", did_not_walk: str | None = None) -> str:
         f"  {INTERNAL_ERROR}    internal error (a bug): one line on stderr; "
         f"{DEBUG_VARIABLE}=1 shows the traceback",
         f"  {INTERRUPTED}  interrupted (Ctrl-C)",
+        f"  {BROKEN_PIPE}  the reader of stdout went away (biped9 info | head), quietly",
     ]
     return "\n".join(lines)
