@@ -17,9 +17,6 @@ from biped9.control.registry import CONTROLLER_NAMES
 from biped9.sim.metrics import STATUSES
 from biped9.sweep.errors import SweepError
 
-#: The paper's mean tracking errors under 45 % uncertainty: step 1 and step 2 [rad].
-PAPER_STEP_ERRORS_RAD = (0.017, 0.062)
-
 
 def wilson_interval(successes: int, n: int, z: float = 1.96) -> tuple[float, float]:
     """The Wilson score interval of a success rate (95 % for z = 1.96); (nan, nan) for n = 0."""
