@@ -16,6 +16,7 @@ import os
 import tempfile
 from collections.abc import Callable, Mapping
 from pathlib import Path
+from typing import Any
 
 from biped9.errors import OutputError
 
@@ -24,6 +25,24 @@ TMP_PREFIX = ".tmp-"
 
 #: Writes a file at the path it is given.
 Writer = Callable[[Path], object]
+
+
+def png_writer(make_figure: Callable[[], Any], dpi: int = 110) -> Writer:
+    """A writer that draws ``make_figure()`` (a matplotlib figure), saves it as PNG, closes it.
+
+    The figure is made only when the file is written, so a set of figures is not all in memory.
+    """
+
+    def write(path: Path) -> None:
+        import matplotlib.pyplot as plt
+
+        figure = make_figure()
+        try:
+            figure.savefig(path, dpi=dpi, format="png")
+        finally:
+            plt.close(figure)
+
+    return write
 
 
 def _reason(error: OSError) -> str:

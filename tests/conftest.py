@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import matplotlib
 import pytest
+from walk_fakes import StandInWalk
 
 from biped9.model import Robot, RobotParameters, nominal_parameters
 
@@ -34,3 +35,14 @@ def pytest_collection_modifyitems(items: list[pytest.Item]) -> None:
     for item in items:
         if REFERENCE_FIXTURES & set(getattr(item, "fixturenames", ())):
             item.add_marker(pytest.mark.slow)
+
+
+@pytest.fixture
+def stand_in_experiments(monkeypatch: pytest.MonkeyPatch) -> StandInWalk:
+    """The paper's experiments walk a `StandInWalk`, on threads (their default process pool)."""
+    from concurrent.futures import ThreadPoolExecutor
+
+    fake = StandInWalk(ticks=50)
+    monkeypatch.setattr("biped9.experiments.paper.walk", fake)
+    monkeypatch.setattr("biped9.experiments.paper.ProcessPoolExecutor", ThreadPoolExecutor)
+    return fake

@@ -28,7 +28,7 @@ from biped9.cli.walk_options import (
     true_parameters,
 )
 from biped9.model.parameters import RobotParameters, parameters_toml
-from biped9.outputs import Writer, check_output_dir, write_files
+from biped9.outputs import Writer, check_output_dir, png_writer, write_files
 from biped9.sim.config import CONTACT_MODES, KICK_TRIGGERS, WalkConfig
 from biped9.sim.simulator import WalkResult, walk
 from biped9.sim.table import format_table
@@ -110,21 +110,6 @@ def config_from_args(args: argparse.Namespace, record: bool) -> WalkConfig:
     )
 
 
-def _figure(plot: Callable[[], Any]) -> Writer:
-    """A writer that draws ``plot()`` and saves it as PNG (the figure is closed after)."""
-
-    def write(path: Path) -> None:
-        import matplotlib.pyplot as plt
-
-        figure = plot()
-        try:
-            figure.savefig(path, dpi=110, format="png")
-        finally:
-            plt.close(figure)
-
-    return write
-
-
 def output_writers(result: WalkResult, robot_params: RobotParameters) -> dict[str, Writer]:
     """What ``--out`` writes: metrics.json, and with a trajectory the figures and true_params."""
     from biped9.model.robot import Robot
@@ -154,7 +139,7 @@ def output_writers(result: WalkResult, robot_params: RobotParameters) -> dict[st
         **writers,
         "trajectory.npz": trajectory.save,
         "true_params.toml": lambda path: path.write_text(toml),
-        **{name: _figure(plot) for name, plot in plots.items()},
+        **{name: png_writer(plot) for name, plot in plots.items()},
     }
 
 

@@ -22,7 +22,7 @@ from typing import Any
 from biped9.errors import ParameterError
 from biped9.model.parameters import RobotParameters, nominal_parameters
 from biped9.model.perturb import ParameterErrors, draw_parameters
-from biped9.outputs import Writer, check_output_dir, write_files
+from biped9.outputs import Writer, check_output_dir, png_writer, write_files
 from biped9.sim.config import WalkConfig
 from biped9.sim.metrics import StepMetrics
 from biped9.sim.simulator import WalkResult, walk
@@ -238,19 +238,6 @@ def _csv(rows: list[dict[str, str]]) -> str:
     return text.getvalue()
 
 
-def _png(figure: Callable[[], Any]) -> Writer:
-    def write(path: Path) -> None:
-        import matplotlib.pyplot as plt
-
-        made = figure()
-        try:
-            made.savefig(path, dpi=110, format="png")
-        finally:
-            plt.close(made)
-
-    return write
-
-
 def result_writers(
     rows: list[dict[str, str]],
     results: dict[str, WalkResult],
@@ -300,7 +287,7 @@ def result_writers(
     writers: dict[str, Writer] = {
         "table.md": lambda path: path.write_text(table),
         "table.csv": lambda path: path.write_text(table_csv),
-        **{name: _png(figure) for name, figure in figures.items()},
+        **{name: png_writer(figure) for name, figure in figures.items()},
     }
     if animation:
         from biped9.viz import animation_html

@@ -13,6 +13,17 @@ from dataclasses import dataclass
 
 from biped9.errors import ParameterError
 
+#: The fields of `GaitPattern` that are times inside a step, as fractions of the step.
+STEP_FRACTIONS = (
+    "swing_foot_flat_time",
+    "swing_lift_time",
+    "first_swing_lift_time",
+    "swing_mid_time",
+    "swing_hold_time",
+    "kick_start_time",
+    "knee_straight_time",
+)
+
 
 @dataclass(frozen=True)
 class GaitPattern:
@@ -76,16 +87,7 @@ class GaitPattern:
                 raise ParameterError(
                     f"gait pattern, field {name!r}: must be > 0, got {getattr(self, name)!r}"
                 )
-        fractions = (
-            "swing_foot_flat_time",
-            "swing_lift_time",
-            "first_swing_lift_time",
-            "swing_mid_time",
-            "swing_hold_time",
-            "kick_start_time",
-            "knee_straight_time",
-        )
-        for name in fractions:
+        for name in STEP_FRACTIONS:
             if not 0.0 < getattr(self, name) < 1.0:
                 raise ParameterError(
                     f"gait pattern, field {name!r}: must be a fraction of the step in (0, 1), "

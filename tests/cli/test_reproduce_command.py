@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 
 import pytest
@@ -13,39 +12,31 @@ from biped9.cli.main import main
 from biped9.model import nominal_parameters
 
 
-@pytest.fixture
-def stand_in_walk(monkeypatch: pytest.MonkeyPatch) -> StandInWalk:
-    fake = StandInWalk(ticks=50)
-    monkeypatch.setattr("biped9.experiments.paper.walk", fake)
-    monkeypatch.setattr("biped9.experiments.paper.ProcessPoolExecutor", ThreadPoolExecutor)
-    return fake
-
-
 def reproduce(out: Path, *args: str) -> int:
     return main(["reproduce", "--out", str(out), "--steps", "2", "--long-steps", "1", *args])
 
 
 def test_a_negative_seed_is_one_line_and_leaves_nothing(
-    tmp_path: Path, stand_in_walk: StandInWalk, capsys: pytest.CaptureFixture[str]
+    tmp_path: Path, stand_in_experiments: StandInWalk, capsys: pytest.CaptureFixture[str]
 ) -> None:
     assert reproduce(tmp_path / "out", "--seed", "-1") == 2
     one_error_line(capsys.readouterr().err, "seed must be an integer >= 0, got -1")
-    assert stand_in_walk.calls == 0
+    assert stand_in_experiments.calls == 0
     assert not (tmp_path / "out").exists()
 
 
 def test_an_out_in_the_way_is_refused_before_the_walks(
-    tmp_path: Path, stand_in_walk: StandInWalk, capsys: pytest.CaptureFixture[str]
+    tmp_path: Path, stand_in_experiments: StandInWalk, capsys: pytest.CaptureFixture[str]
 ) -> None:
     (tmp_path / "out").write_text("")
     assert reproduce(tmp_path / "out") == 2
     one_error_line(capsys.readouterr().err, "is a file, not a directory")
-    assert stand_in_walk.calls == 0
+    assert stand_in_experiments.calls == 0
 
 
 @pytest.mark.slow
 def test_the_table_on_stdout_the_progress_on_stderr(
-    tmp_path: Path, stand_in_walk: StandInWalk, capsys: pytest.CaptureFixture[str]
+    tmp_path: Path, stand_in_experiments: StandInWalk, capsys: pytest.CaptureFixture[str]
 ) -> None:
     assert reproduce(tmp_path / "out", "--no-animation") == 0
     captured = capsys.readouterr()
@@ -60,13 +51,16 @@ def test_the_table_on_stdout_the_progress_on_stderr(
 
 @pytest.mark.slow
 def test_exit_1_when_the_nominal_robot_does_not_walk(
-    tmp_path: Path, stand_in_walk: StandInWalk, capsys: pytest.CaptureFixture[str]
+    tmp_path: Path, stand_in_experiments: StandInWalk, capsys: pytest.CaptureFixture[str]
 ) -> None:
     nominal = nominal_parameters()
-    stand_in_walk.status = lambda config: "fell" if config.true_params == nominal else "ok"
+    fake = stand_in_experiments
+    fake.status = lambda config: "fell" if config.true_params == nominal else "ok"
     assert reproduce(tmp_path / "out", "--no-animation", "--no-progress") == 1
     assert (tmp_path / "out" / "table.md").exists()  # written all the same
     # the perturbed robots' falls are findings: exit 0
-    stand_in_walk.status = lambda config: "ok" if config.true_params == nominal else "scuffed"
+    stand_in_experiments.status = lambda config: (
+        "ok" if config.true_params == nominal else "scuffed"
+    )
     assert reproduce(tmp_path / "out", "--no-animation", "--no-progress") == 0
     assert "| scuffed |" in capsys.readouterr().out

@@ -68,8 +68,8 @@ def test_bad_settings_are_refused(kwargs: dict[str, int], message: str) -> None:
         experiments(**kwargs)
 
 
-def test_the_table_puts_our_errors_beside_the_paper_s(stand_in_walk: StandInWalk) -> None:
-    stand_in_walk.status = lambda config: "ok" if config.steps == 2 else "scuffed"
+def test_the_table_puts_our_errors_beside_the_paper_s(stand_in_experiments: StandInWalk) -> None:
+    stand_in_experiments.status = lambda config: "ok" if config.steps == 2 else "scuffed"
     chosen = experiments(steps=2, long_steps=1)
     with ThreadPoolExecutor(2) as pool:
         results = run_experiments(chosen, pool)
@@ -89,7 +89,7 @@ def test_the_table_puts_our_errors_beside_the_paper_s(stand_in_walk: StandInWalk
 
 @pytest.mark.slow
 def test_reproduce_writes_every_file_and_reports_each_walk(
-    tmp_path: Path, stand_in_walk: StandInWalk
+    tmp_path: Path, stand_in_experiments: StandInWalk
 ) -> None:
     done: list[str] = []
     rows, results = reproduce(tmp_path / "out", steps=2, long_steps=1, progress=done.append)
@@ -102,16 +102,16 @@ def test_reproduce_writes_every_file_and_reports_each_walk(
 
 
 def test_a_bad_output_directory_is_refused_before_the_walks(
-    tmp_path: Path, stand_in_walk: StandInWalk
+    tmp_path: Path, stand_in_experiments: StandInWalk
 ) -> None:
     (tmp_path / "taken").write_text("")
     with pytest.raises(OutputError, match="is a file, not a directory"):
         reproduce(tmp_path / "taken", steps=2, long_steps=1)
-    assert stand_in_walk.calls == 0
+    assert stand_in_experiments.calls == 0
 
 
 def test_a_failed_write_leaves_nothing(
-    tmp_path: Path, stand_in_walk: StandInWalk, monkeypatch: pytest.MonkeyPatch
+    tmp_path: Path, stand_in_experiments: StandInWalk, monkeypatch: pytest.MonkeyPatch
 ) -> None:
     import matplotlib.figure
 

@@ -13,4 +13,3 @@ from biped9.model import RobotParameters
 def walking(nominal: RobotParameters) -> WalkingReference:
     """The nominal references of a walk (Table I robot, default pattern, left support first)."""
     return cached_walking_reference(nominal, GaitPattern())
-

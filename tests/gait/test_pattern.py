@@ -7,17 +7,7 @@ from dataclasses import fields, replace
 import pytest
 
 from biped9.errors import ParameterError
-from biped9.gait.pattern import GaitPattern
-
-FRACTIONS = (
-    "swing_foot_flat_time",
-    "swing_lift_time",
-    "first_swing_lift_time",
-    "swing_mid_time",
-    "swing_hold_time",
-    "kick_start_time",
-    "knee_straight_time",
-)
+from biped9.gait.pattern import STEP_FRACTIONS, GaitPattern
 
 
 def test_the_paper_s_numbers() -> None:
@@ -38,7 +28,7 @@ def test_durations_and_the_mid_swing_knee_must_be_positive(name: str, value: flo
         GaitPattern(**{name: value})
 
 
-@pytest.mark.parametrize("name", FRACTIONS)
+@pytest.mark.parametrize("name", STEP_FRACTIONS)
 @pytest.mark.parametrize("value", [0.0, 1.0, 1.5, -0.1, float("nan")])
 def test_times_in_a_step_are_fractions_of_it(name: str, value: float) -> None:
     with pytest.raises(
@@ -65,8 +55,8 @@ def test_the_swing_times_are_in_order() -> None:
 
 
 def test_every_fraction_is_checked() -> None:
-    """The list above is every fraction of a step named ``*_time`` (a new one must be checked
-    too); ankle_return_time is in seconds."""
+    """STEP_FRACTIONS is every fraction of a step named ``*_time`` (a new one is checked too);
+    ankle_return_time is in seconds."""
     times = {f.name for f in fields(GaitPattern) if f.name.endswith("_time")}
     times.discard("ankle_return_time")
-    assert times == set(FRACTIONS)
+    assert times == set(STEP_FRACTIONS)

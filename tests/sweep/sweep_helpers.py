@@ -5,8 +5,10 @@ ThreadPoolExecutor), where monkeypatching reaches it; the tests that must use th
 
 from __future__ import annotations
 
+import contextlib
+import socket
 import threading
-from collections.abc import Callable
+from collections.abc import Callable, Iterator
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -45,3 +47,27 @@ def row_files(out_dir: Path) -> dict[str, int]:
     """Stored row file name -> modification time [ns] (not the temp files of rows being written)."""
     rows = (out_dir / "rows").glob("*.parquet")
     return {p.name: p.stat().st_mtime_ns for p in rows if not p.name.startswith(".tmp-")}
+
+
+@contextlib.contextmanager
+def server(kind: str) -> Iterator[str]:
+    """A TCP server on 127.0.0.1 that accepts and never answers ("silent"), or answers as a web
+    server ("http"); yields its address."""
+    listener = socket.create_server(("127.0.0.1", 0))
+    held: list[socket.socket] = []
+
+    def serve() -> None:
+        with contextlib.suppress(OSError):
+            while True:
+                connection, _ = listener.accept()
+                held.append(connection)
+                if kind == "http":
+                    connection.sendall(b"HTTP/1.1 400 Bad Request\r\nContent-Length: 0\r\n\r\n")
+
+    threading.Thread(target=serve, daemon=True).start()
+    try:
+        yield f"tcp://127.0.0.1:{listener.getsockname()[1]}"
+    finally:
+        listener.close()
+        for connection in held:
+            connection.close()

@@ -9,14 +9,12 @@ import signal
 import socket
 import subprocess
 import sys
-import threading
 import time
-from collections.abc import Iterator
 from pathlib import Path
 
 import pandas as pd
 import pytest
-from sweep_helpers import row_files
+from sweep_helpers import row_files, server
 
 from biped9.cli import sweep_command
 from biped9.cli.main import main
@@ -170,30 +168,6 @@ def test_the_command_is_registered() -> None:
 
 
 SMALL = ["--levels", "0.45,2", "--controllers", "smc,pd", "--samples", "2", "--steps", "2"]
-
-
-@contextlib.contextmanager
-def server(kind: str) -> Iterator[str]:
-    """A TCP server on 127.0.0.1 that accepts and never answers ("silent"), or answers as a web
-    server ("http"); yields its address."""
-    listener = socket.create_server(("127.0.0.1", 0))
-    held: list[socket.socket] = []
-
-    def serve() -> None:
-        with contextlib.suppress(OSError):
-            while True:
-                connection, _ = listener.accept()
-                held.append(connection)
-                if kind == "http":
-                    connection.sendall(b"HTTP/1.1 400 Bad Request\r\nContent-Length: 0\r\n\r\n")
-
-    threading.Thread(target=serve, daemon=True).start()
-    try:
-        yield f"tcp://127.0.0.1:{listener.getsockname()[1]}"
-    finally:
-        listener.close()
-        for connection in held:
-            connection.close()
 
 
 @pytest.mark.dask

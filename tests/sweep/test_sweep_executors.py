@@ -3,17 +3,15 @@ and on a Dask LocalCluster of two worker processes (only wall time and worker di
 
 from __future__ import annotations
 
-import contextlib
 import os
 import re
 import socket
-import threading
 import time
-from collections.abc import Iterator
 from pathlib import Path
 
 import pandas as pd
 import pytest
+from sweep_helpers import server
 
 from biped9.sim.metrics import STATUSES
 from biped9.sweep import (
@@ -93,30 +91,6 @@ def test_an_unreachable_scheduler_fails_fast() -> None:
 
 
 # --- servers that are not a Dask scheduler (real local sockets) --------------------------------
-@contextlib.contextmanager
-def server(kind: str) -> Iterator[str]:
-    """A TCP server on 127.0.0.1 that accepts and never answers ("silent"), or answers as a web
-    server would ("http"); yields its address."""
-    listener = socket.create_server(("127.0.0.1", 0))
-    held: list[socket.socket] = []
-
-    def serve() -> None:
-        with contextlib.suppress(OSError):
-            while True:
-                connection, _ = listener.accept()
-                held.append(connection)
-                if kind == "http":
-                    connection.sendall(b"HTTP/1.1 400 Bad Request\r\nContent-Length: 0\r\n\r\n")
-
-    threading.Thread(target=serve, daemon=True).start()
-    try:
-        yield f"tcp://127.0.0.1:{listener.getsockname()[1]}"
-    finally:
-        listener.close()
-        for connection in held:
-            connection.close()
-
-
 @pytest.mark.dask
 @pytest.mark.parametrize(
     ("kind", "message"),
