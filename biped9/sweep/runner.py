@@ -11,7 +11,7 @@ from __future__ import annotations
 
 import sys
 from collections import Counter
-from collections.abc import Iterable, Mapping
+from collections.abc import Iterable, Mapping, Sequence
 from concurrent.futures import (
     FIRST_COMPLETED,
     BrokenExecutor,
@@ -156,7 +156,7 @@ def damaged_message(damaged: DamagedRow) -> str:
 
 def run_cases(
     store: SweepStore,
-    cases: list[SweepCase],
+    cases: Sequence[SweepCase],
     executor: Any,
     progress: bool = True,
     *,

@@ -167,9 +167,16 @@ class SweepSpec:
             SweepError: for data that is not a sweep definition.
         """
         try:
-            fields = {name: tuple(data[name]) for name in ("levels", "controllers", "vary")}
-            settings = ControllerSettings.from_dict(data["settings"])
-            rest = {k: v for k, v in data.items() if k not in (*fields, "settings")}
-            return cls(**fields, **rest, settings=settings)
+            return cls(
+                levels=tuple(data["levels"]),
+                controllers=tuple(data["controllers"]),
+                samples=data["samples"],
+                seed=data["seed"],
+                steps=data["steps"],
+                settings=ControllerSettings.from_dict(data["settings"]),
+                draw=data["draw"],
+                vary=tuple(data["vary"]),
+                dt_control=data["dt_control"],
+            )
         except (KeyError, TypeError, ParameterError) as error:
             raise SweepError(f"not a sweep definition: {error}") from None

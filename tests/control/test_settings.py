@@ -34,3 +34,16 @@ def test_settings_are_hashable_values() -> None:
     b = ControllerSettings(lambda_=[1.0, 2.0])
     assert a == b and hash(a) == hash(b)
     assert a.lambda_ == (1.0, 2.0)
+
+
+def test_settings_from_their_dict() -> None:
+    import json
+
+    from biped9.control import UncertaintyBounds
+
+    settings = ControllerSettings(
+        lambda_=(1.0, 2.0), phi=0.3, eta=0.0, bounds=UncertaintyBounds(2.0)
+    )
+    assert ControllerSettings.from_dict(json.loads(json.dumps(settings.to_dict()))) == settings
+    with pytest.raises(ParameterError, match="not controller settings"):
+        ControllerSettings.from_dict({"lambda_": 1.0})

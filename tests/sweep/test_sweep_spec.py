@@ -82,3 +82,20 @@ def test_to_dict_is_json_and_complete() -> None:
 def test_invalid_specs_are_refused(fields: dict, error: type, match: str) -> None:
     with pytest.raises(error, match=match):
         SweepSpec(**fields)
+
+
+def test_the_manifest_s_definition_gives_the_spec_back() -> None:
+    from biped9.control import ControllerSettings
+
+    spec = SweepSpec(
+        levels=(0.45, 2.0),
+        controllers=("smc", "pd"),
+        samples=3,
+        seed=7,
+        settings=ControllerSettings(lambda_=(10.0, 20.0), phi=0.1),
+        vary=("mass", "inertia"),
+    )
+    back = SweepSpec.from_dict(json.loads(json.dumps(spec.to_dict())))
+    assert back == spec and back.cases() == spec.cases()
+    with pytest.raises(SweepError, match="not a sweep definition"):
+        SweepSpec.from_dict({"levels": [0.45]})
