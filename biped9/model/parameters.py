@@ -2,6 +2,9 @@
 
 The nominal robot is ``biped9/data/table1.toml``; a user's own file has the same layout. Every
 number is validated on load, and an error names the link and the field.
+
+(Longer than most modules, ~390 lines, on purpose: the dataclasses, their validation and the file
+format that writes and reads them back identically are one concept, and change together.)
 """
 
 from __future__ import annotations
