@@ -71,6 +71,30 @@ def _scalar_fields(cls: type, skip: tuple[str, ...]) -> dict[str, pa.DataType]:
     }
 
 
+#: The columns that describe the case itself (`case_columns`), with their Arrow types.
+_CASE_TYPES: dict[str, pa.DataType] = {
+    "case_id": pa.string(),
+    "level": pa.float64(),
+    "controller": pa.string(),
+    "sample": pa.int64(),
+    "seed": pa.int64(),
+    "draw": pa.string(),
+    "vary": pa.string(),
+    "steps": pa.int64(),
+    "dt_control": pa.float64(),
+    "lambda_": pa.float64(),
+    "phi": pa.float64(),
+    "eta": pa.float64(),
+    "assumed_mass_error": pa.float64(),
+    "assumed_inertia_error": pa.float64(),
+    "assumed_length_error": pa.float64(),
+    "assumed_com_error": pa.float64(),
+    "settings": pa.string(),
+}
+#: Their names.
+CASE_COLUMNS = tuple(_CASE_TYPES)
+
+
 def parameter_columns() -> list[str]:
     """The true-parameter columns: ``<link>.<field>`` for the nine links, and the heel's d'."""
     return [f"{link}.{f}" for link in LINK_NAMES for f in LINK_FIELDS] + [
@@ -80,25 +104,7 @@ def parameter_columns() -> list[str]:
 
 def row_schema(steps: int) -> pa.Schema:
     """The Arrow schema of the rows of cases with ``steps`` steps (one row per case)."""
-    columns: list[tuple[str, pa.DataType]] = [
-        ("case_id", pa.string()),
-        ("level", pa.float64()),
-        ("controller", pa.string()),
-        ("sample", pa.int64()),
-        ("seed", pa.int64()),
-        ("draw", pa.string()),
-        ("vary", pa.string()),
-        ("steps", pa.int64()),
-        ("dt_control", pa.float64()),
-        ("lambda_", pa.float64()),
-        ("phi", pa.float64()),
-        ("eta", pa.float64()),
-        ("assumed_mass_error", pa.float64()),
-        ("assumed_inertia_error", pa.float64()),
-        ("assumed_length_error", pa.float64()),
-        ("assumed_com_error", pa.float64()),
-        ("settings", pa.string()),
-    ]
+    columns: list[tuple[str, pa.DataType]] = list(_CASE_TYPES.items())
     run = _scalar_fields(RunMetrics, _RUN_SKIP)
     columns += [("status", run.pop("status")), ("reason", run.pop("reason"))]
     columns += list(run.items())

@@ -1,7 +1,7 @@
 """A sweep's stored rows read back verified: each row file whole, and the row of its own case.
 
-A row file is verified when it is read: it must parse as Parquet, hold one row with the columns
-of `row_schema`, be named after its ``case_id``, and describe the very case of this sweep with
+A row file is verified when it is read: it must parse as Parquet, hold one row with the case's
+columns and a status, be named after its ``case_id``, and describe the very case of this sweep with
 that id (level, controller, sample, seed, draw, vary, steps, dt_control, settings). A file that
 fails the first checks is damaged (`DamagedRow`: a sweep re-runs its case); a whole row of
 another case, e.g. of another sweep whose manifest was swapped in, is refused
@@ -33,7 +33,7 @@ from biped9.outputs import TMP_PREFIX, write_atomic
 from biped9.sweep.case import SweepCase
 from biped9.sweep.errors import ForeignSweepError, SweepError
 from biped9.sweep.manifest import read_manifest
-from biped9.sweep.row import case_columns, row_schema
+from biped9.sweep.row import CASE_COLUMNS, case_columns
 from biped9.sweep.spec import SweepSpec
 
 ROWS = "rows"
@@ -42,6 +42,8 @@ RESULTS = "results.parquet"
 #: Where results.parquet records what it was built from.
 _DIGESTS = b"biped9.row_digests"
 _FINGERPRINT = b"biped9.fingerprint"
+#: What every row holds whatever the version that wrote it: its case and its status.
+_REQUIRED = (*CASE_COLUMNS, "status")
 
 
 @dataclass(frozen=True)
@@ -113,9 +115,11 @@ def read_row(path: Path, case: SweepCase | None = None) -> pa.Table:
     row = table.to_pylist()[0]
     if row["case_id"] != path.stem:
         raise damaged(f"it holds the row of case {row['case_id']!r}")
-    steps = case.steps if case is not None else row.get("steps")
-    if not isinstance(steps, int) or not table.schema.equals(row_schema(steps)):
-        raise damaged("its columns are not those of a sweep row")
+    # the columns that say which case it is and what came of it; the others may differ between
+    # versions of biped9 (a new figure) and are stacked as nulls
+    missing = [name for name in _REQUIRED if name not in row]
+    if missing:
+        raise damaged(f"not a sweep row: no {', '.join(missing)}")
     if case is not None:
         expected = case_columns(case)
         differ = [k for k, value in expected.items() if not _same(row[k], value)]
@@ -218,8 +222,11 @@ def load_rows(
         return old.to_pandas()
     parts = []
     if old is not None:
-        keep = pa.array([case_id in reuse for case_id in old.column("case_id").to_pylist()])
-        parts.append(old.filter(keep))
+        keep = [case_id in reuse for case_id in old.column("case_id").to_pylist()]
+        if sum(keep) == len(reuse):  # else the copy does not hold what it records: read all
+            parts.append(old.filter(pa.array(keep)))
+        else:
+            reuse = set()
     else:
         reuse = set()
     parts += [read_row(files[i], by_id.get(i)) for i in sorted(set(files) - reuse)]

@@ -135,3 +135,20 @@ def test_a_verified_row_is_not_parsed_again(
     damage(tmp_path / "rows" / sorted(row_files(tmp_path))[0])
     assert len(check_dir(tmp_path, small_spec.cases()).damaged) == 1
     assert len(parsed) == 1
+
+
+def test_a_row_of_another_version_is_kept_and_one_without_a_status_is_damaged(
+    tmp_path: Path, small_spec: SweepSpec, fake_walk, threads
+) -> None:
+    """A version of biped9 with one figure fewer wrote this row: it is that case's row."""
+    run_sweep(small_spec, threads, tmp_path, progress=False)
+    (tmp_path / "results.parquet").unlink()
+    older, broken = (tmp_path / "rows" / f"{c.case_id}.parquet" for c in small_spec.cases()[:2])
+    pq.write_table(pq.read_table(older).drop_columns(["chattering_nm_per_s"]), older)
+    pq.write_table(pq.read_table(broken).drop_columns(["status"]), broken)
+    state = check_dir(tmp_path, small_spec.cases())
+    assert [d.path for d in state.damaged] == [broken]
+    assert "not a sweep row: no status" in state.damaged[0].why
+    (tmp_path / "rows" / broken.name).unlink()
+    rows = load_rows(tmp_path).set_index("case_id")
+    assert pd.isna(rows.loc[older.stem, "chattering_nm_per_s"])  # stacked as a null
