@@ -15,7 +15,8 @@ code   meaning
 from __future__ import annotations
 
 OK = 0
-DID_NOT_WALK = 1
+#: It ran, but the outcome is not ok: the robot did not walk, or (sweep) a case raised.
+NOT_OK = 1
 BAD_INPUT = 2
 INTERNAL_ERROR = 3
 INTERRUPTED = 130
@@ -25,16 +26,16 @@ BROKEN_PIPE = 141
 DEBUG_VARIABLE = "BIPED9_DEBUG"
 
 
-def epilog(ok: str = "done", did_not_walk: str | None = None) -> str:
+def epilog(ok: str = "done", not_ok: str | None = None) -> str:
     """The exit-code table of a command's --help.
 
     Args:
         ok: what exit code 0 means for the command.
-        did_not_walk: what exit code 1 means for it (None: the command never exits with 1).
+        not_ok: what exit code 1 means for it (None: the command never exits with 1).
     """
     lines = ["exit codes:", f"  {OK}    {ok}"]
-    if did_not_walk is not None:
-        lines.append(f"  {DID_NOT_WALK}    {did_not_walk}")
+    if not_ok is not None:
+        lines.append(f"  {NOT_OK}    {not_ok}")
     lines += [
         f"  {BAD_INPUT}    bad input (an option, a file, the output path, a full disk): one line "
         "on stderr",

@@ -86,4 +86,4 @@ def run(args: argparse.Namespace) -> int:
         file=sys.stderr,
     )
     nominal = results["nominal"].metrics
-    return exit_codes.OK if nominal.status == "ok" else exit_codes.DID_NOT_WALK
+    return exit_codes.OK if nominal.status == "ok" else exit_codes.NOT_OK

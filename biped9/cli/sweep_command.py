@@ -234,7 +234,7 @@ def start_executor(kind: str, value: Any) -> Iterator[tuple[Any, str]]:
 
 def _exit_code(rows: pd.DataFrame) -> int:
     """0 when every case ran to an answer, 1 when some raised (status "error")."""
-    return exit_codes.DID_NOT_WALK if (rows["status"] == "error").any() else exit_codes.OK
+    return exit_codes.NOT_OK if (rows["status"] == "error").any() else exit_codes.OK
 
 
 def run(args: argparse.Namespace) -> int:

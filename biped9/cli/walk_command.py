@@ -225,4 +225,4 @@ def run(args: argparse.Namespace) -> int:
         from biped9.cli.animate_command import show as show_walk
 
         show_walk(result.trajectory, config.true_params)
-    return exit_codes.OK if result.metrics.status == "ok" else exit_codes.DID_NOT_WALK
+    return exit_codes.OK if result.metrics.status == "ok" else exit_codes.NOT_OK
