@@ -19,6 +19,7 @@ import pandas as pd
 
 from biped9.cli import exit_codes
 from biped9.cli.walk_options import add_controller_options, controller_settings
+from biped9.outputs import check_output_dir
 from biped9.sweep.case import VARY_GROUPS
 from biped9.sweep.errors import SweepError
 from biped9.sweep.executors import (
@@ -245,6 +246,7 @@ def run(args: argparse.Namespace) -> int:
     definition = spec.to_dict()
     progress = not args.no_progress
     # refuse a foreign DIR, find damaged rows and a finished sweep, before starting anything
+    check_output_dir(args.out)
     state = check_dir(args.out, cases, definition)
     for damaged in state.damaged:
         print(f"biped9: warning: {damaged_message(damaged)}", file=sys.stderr)

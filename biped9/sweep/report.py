@@ -16,6 +16,7 @@ from typing import Any
 
 import pandas as pd
 
+from biped9.outputs import write_atomic
 from biped9.sweep.case import SweepCase
 from biped9.sweep.row import record_case
 from biped9.sweep.runner import as_executor
@@ -27,8 +28,7 @@ PLOTS = "plots"
 
 
 def _save(fig: Any, path: Path) -> Path:
-    fig.savefig(path, dpi=120)
-    return path
+    return write_atomic(path, lambda tmp: fig.savefig(tmp, dpi=120, format="png"))
 
 
 def _new_axes() -> tuple[Any, Any]:
@@ -56,13 +56,16 @@ def write_summary(
 
     Returns:
         the files written, by name ("summary.csv", "summary.md", "success_rate", ...).
+
+    Raises:
+        OutputError: for a file that cannot be written (each is written whole or not at all).
     """
     out_dir = Path(out_dir)
     summary = summarize(rows)
     written: dict[str, Path] = {}
-    path = out_dir / SUMMARY_CSV
-    summary.to_csv(path, index=False)
-    written[SUMMARY_CSV] = path
+    written[SUMMARY_CSV] = write_atomic(
+        out_dir / SUMMARY_CSV, lambda tmp: summary.to_csv(tmp, index=False)
+    )
 
     worst_id = worst_case(rows)
     worst = next((c for c in cases if c.case_id == worst_id), None)
@@ -93,9 +96,8 @@ def write_summary(
         if figure is not None:
             written["worst_case_errors"] = figure
             text += [f"![worst case tracking errors]({PLOTS}/{figure.name})", ""]
-    path = out_dir / SUMMARY_MD
-    path.write_text("\n".join(text))
-    written[SUMMARY_MD] = path
+    markdown = "\n".join(text)
+    written[SUMMARY_MD] = write_atomic(out_dir / SUMMARY_MD, lambda tmp: tmp.write_text(markdown))
     return written
 
 
@@ -121,5 +123,6 @@ def _worst_case_figure(folder: Path, case: SweepCase, executor: Any) -> Path | N
     import matplotlib.pyplot as plt
 
     plt.close(fig)
-    (folder / "worst_case.json").write_text(json.dumps(case.to_dict(), indent=2) + "\n")
+    text = json.dumps(case.to_dict(), indent=2) + "\n"
+    write_atomic(folder / "worst_case.json", lambda tmp: tmp.write_text(text))
     return path

@@ -132,6 +132,7 @@ def free_port() -> int:
         (["--workers", "0"], "--workers must be at least 1 worker, got 0"),
         (["--workers", "2", "--dask-local", "2"], "give one of --workers, --scheduler"),
         (["--steps", "0"], "steps must be a positive integer, got 0"),
+        (["--out", "{file}"], "it is a file, not a directory"),
         pytest.param(
             ["--scheduler", "tcp://127.0.0.1:{port}", "--connect-timeout", "1"],
             "cannot reach the Dask scheduler at 'tcp://127.0.0.1:{port}' within 1 s",
@@ -143,7 +144,8 @@ def test_bad_arguments_give_one_error_line_and_leave_nothing(
     tmp_path: Path, capsys: pytest.CaptureFixture[str], args: list[str], message: str
 ) -> None:
     port = str(free_port())
-    args = [a.replace("{port}", port) for a in args]
+    (tmp_path / "a-file").write_text("")
+    args = [a.replace("{port}", port).replace("{file}", str(tmp_path / "a-file")) for a in args]
     out = tmp_path / "never"
     assert main(["sweep", "--out", str(out), "--no-progress", *args]) == 2
     err = capsys.readouterr().err
