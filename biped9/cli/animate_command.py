@@ -13,14 +13,15 @@ from __future__ import annotations
 
 import argparse
 import webbrowser
-import zipfile
 from pathlib import Path
 
+from biped9.cli import exit_codes
 from biped9.cli.options import add_params_option, robot_from_args
 from biped9.errors import Biped9Error
 from biped9.model.parameters import RobotParameters
 from biped9.model.robot import Robot
 from biped9.sim.trajectory import Trajectory, TrajectoryFileError, load_trajectory
+from biped9.viz._deps import require
 from biped9.viz.animation import CAMERAS, animate, export_html
 from biped9.viz.errors import BrowserNotFoundError
 from biped9.viz.playback import check_trajectory
@@ -75,8 +76,8 @@ def add_parser(subparsers: argparse._SubParsersAction) -> argparse.ArgumentParse
     parser.epilog = (
         "--params gives the robot the walk was run with (default: the true_params.toml that "
         "biped9 walk --out wrote beside the trajectory, else Table I); a walk of a perturbed "
-        "robot is drawn with its own link lengths."
-    )
+        "robot is drawn with its own link lengths.\n\n"
+    ) + exit_codes.epilog("done (the HTML written, or the show ended with Ctrl-C)")
     parser.set_defaults(run=run)
     return parser
 
@@ -85,16 +86,14 @@ def load_run(path: Path) -> Trajectory:
     """The trajectory of ``RUN_FILE``: the file itself, or ``DIR/trajectory.npz``.
 
     Raises:
-        TrajectoryFileError: for a missing file or one that is not a biped9 trajectory.
+        TrajectoryFileError: for a missing file or one that is not a whole biped9 trajectory
+            (the message says what RUN_FILE should be).
     """
     path = path / TRAJECTORY_FILE if path.is_dir() else path
-    if path.is_file() and not zipfile.is_zipfile(path):
-        # numpy would try to unpickle it and say so; say what the file should be instead
-        raise TrajectoryFileError(
-            f"{path}: not a biped9 trajectory (not an npz archive; expected the "
-            f"{TRAJECTORY_FILE} of 'biped9 walk --out DIR')"
-        )
-    return load_trajectory(path)
+    try:
+        return load_trajectory(path)
+    except TrajectoryFileError as error:
+        raise TrajectoryFileError(f"{error}{_SAVED_RUN}") from None
 
 
 def _browser() -> webbrowser.BaseBrowser:
@@ -107,6 +106,20 @@ def _browser() -> webbrowser.BaseBrowser:
             "'biped9 animate RUN_FILE' with --no-browser (and open the URL it prints) or with "
             f"--html FILE{_SAVED_RUN}"
         ) from None
+
+
+def check_can_show(open_browser: bool = True) -> webbrowser.BaseBrowser | None:
+    """Check that a live show can start: meshcat installed and, if asked for, a browser.
+
+    Returns:
+        the browser to open (None without ``open_browser``).
+
+    Raises:
+        MissingDependencyError: without meshcat (pip install biped9[viz]).
+        BrowserNotFoundError: with ``open_browser`` and no browser to open.
+    """
+    require("meshcat", "viz")
+    return _browser() if open_browser else None
 
 
 def show(
@@ -141,7 +154,7 @@ def show(
     check_trajectory(
         trajectory.t, trajectory.q_world, trajectory.support, robot.model("left", "air").nq
     )
-    browser = _browser() if open_browser else None
+    browser = check_can_show(open_browser)
     with Viewer(port=port) as viewer:
         try:
             animate(

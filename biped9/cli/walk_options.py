@@ -13,7 +13,8 @@ import dataclasses
 from pathlib import Path
 from typing import Any
 
-from biped9.control.base import CONTROLLER_NAMES, ControllerSettings
+from biped9.control.registry import CONTROLLER_NAMES
+from biped9.control.settings import ControllerSettings
 from biped9.errors import ParameterError
 from biped9.model.parameters import RobotParameters, load_parameters
 from biped9.model.perturb import draw_factors, scale_parameters
@@ -126,12 +127,18 @@ def _phi(text: str) -> float | str:
         return text
 
 
+#: The options that draw the true robot, which --true-params replaces.
+_DRAW_OPTIONS = ("errors", "draw", "independent_links", "mismatch", "seed")
+
+
 def add_plant_options(parser: argparse.ArgumentParser) -> None:
-    """The true robot: --errors, --draw, --independent-links, --mismatch, --seed, --true-params."""
-    group = parser.add_argument_group("true robot (the plant)")
+    """The true robot's options: a draw (--errors, --draw, ..., --seed) or --true-params."""
+    group = parser.add_argument_group(
+        "true robot (the plant)", "drawn from the errors, or read with --true-params (not both)"
+    )
     group.add_argument(
         "--errors",
-        default="0,0,0,0",
+        default=None,
         metavar=ERRORS_METAVAR,
         help="relative mass, inertia, length and c.o.g. errors of the true robot, fractions, "
         f"e.g. {errors_text(PAPER_ERRORS)} or 'paper' (default 0,0,0,0: the nominal robot)",
@@ -139,23 +146,25 @@ def add_plant_options(parser: argparse.ArgumentParser) -> None:
     group.add_argument(
         "--draw",
         choices=DRAWS,
-        default="uniform",
+        default=None,
         help="how the true parameters are drawn from the errors (default: uniform in [1-e, 1+e])",
     )
     group.add_argument(
         "--independent-links",
-        action="store_true",
+        action="store_const",
+        const=True,
+        default=None,
         help="draw each of the nine links on its own, so the legs differ (default: the left "
         "and right links share one draw, a robot built symmetric)",
     )
     group.add_argument(
         "--mismatch",
-        default="0",
+        default=None,
         metavar="E",
         help="largest relative difference |left - right| / their mean between a left link and "
         "its right counterpart, drawn around the symmetric robot (fraction, default 0)",
     )
-    group.add_argument("--seed", type=int, default=0, help="seed of the draw (default 0)")
+    group.add_argument("--seed", type=int, default=None, help="seed of the draw (default 0)")
     group.add_argument(
         "--true-params",
         type=Path,
@@ -165,6 +174,17 @@ def add_plant_options(parser: argparse.ArgumentParser) -> None:
     )
 
 
+def check_seed(seed: int) -> int:
+    """A seed of a draw, which numpy wants >= 0.
+
+    Raises:
+        ParameterError: for a negative seed.
+    """
+    if seed < 0:
+        raise ParameterError(f"--seed must be an integer >= 0, got {seed}")
+    return seed
+
+
 def uncertainty_model(args: argparse.Namespace) -> UncertaintyModel:
     """The `UncertaintyModel` of --errors, --draw, --independent-links and --mismatch.
 
@@ -172,10 +192,10 @@ def uncertainty_model(args: argparse.Namespace) -> UncertaintyModel:
         ParameterError: one line naming the bad option or value.
     """
     return UncertaintyModel(
-        errors=parse_errors("--errors", args.errors),
-        draw=args.draw,
+        errors=parse_errors("--errors", args.errors or "0,0,0,0"),
+        draw=args.draw or "uniform",
         symmetric=not args.independent_links,
-        mismatch=parse_fraction("--mismatch", args.mismatch),
+        mismatch=parse_fraction("--mismatch", args.mismatch or "0"),
     )
 
 
@@ -190,13 +210,23 @@ def true_robot(
         the drawn ``factors`` per link and field.
 
     Raises:
-        ParameterError: for a bad option, or a file that cannot be read.
+        ParameterError: for --true-params together with an option of the draw, a negative
+            seed, a bad option, or a file that cannot be read.
     """
+    given = [
+        f"--{name.replace('_', '-')}" for name in _DRAW_OPTIONS if getattr(args, name) is not None
+    ]
     if args.true_params is not None:
+        if given:
+            raise ParameterError(
+                f"--true-params gives the true robot, so {', '.join(given)} would be ignored; "
+                "give either the file or the errors of a draw"
+            )
         return load_parameters(args.true_params), {"true_params": str(args.true_params)}
+    seed = check_seed(0 if args.seed is None else args.seed)
     model = uncertainty_model(args)
-    factors = draw_factors(model, args.seed)
-    record = {**model.to_dict(), "seed": args.seed, "factors": factors}
+    factors = draw_factors(model, seed)
+    record = {**model.to_dict(), "seed": seed, "factors": factors}
     return scale_parameters(nominal, factors), record
 
 

@@ -221,10 +221,14 @@ def synthesize_step(
         ):
             # locate the touchdown inside the step, so the step's end (and the next step's
             # start) does not jump with the sampling grid
-            def advance(s: float, t0: float = t, q0: np.ndarray = q, v0: np.ndarray = v):
+            def advance(
+                s: float, t0: float = t, q0: np.ndarray = q, v0: np.ndarray = v
+            ) -> tuple[float, np.ndarray, np.ndarray]:
                 return (t0 + s, *rk4_step(acceleration, t0, q0, v0, s))
 
-            def height(state: tuple, ak: QuinticSpline = ankle_kick) -> float:
+            def height(
+                state: tuple[float, np.ndarray, np.ndarray], ak: QuinticSpline = ankle_kick
+            ) -> float:
                 return dynamics.swing_height(state[0], state[1], ak)
 
             _, (t, q, v) = locate_event(advance, height, dt)

@@ -2,6 +2,9 @@
 
 The nominal robot is ``biped9/data/table1.toml``; a user's own file has the same layout. Every
 number is validated on load, and an error names the link and the field.
+
+(Longer than most modules, ~390 lines, on purpose: the dataclasses, their validation and the file
+format that writes and reads them back identically are one concept, and change together.)
 """
 
 from __future__ import annotations
@@ -16,6 +19,7 @@ from typing import Any
 from biped9.errors import ParameterError
 
 SIDES = ("left", "right")
+#: The links of each leg, foot to hip (a symmetric draw shares each one's factors, left to right).
 LEG_SEGMENTS = ("toe", "heel", "shin", "thigh")
 #: The nine links, from the left toe through the trunk to the right toe (the paper's 1..9).
 LINK_NAMES = (

@@ -5,7 +5,8 @@ from __future__ import annotations
 import numbers
 from dataclasses import dataclass, field
 
-from biped9.control.base import CONTROLLER_NAMES, ControllerSettings
+from biped9.control.registry import CONTROLLER_NAMES
+from biped9.control.settings import ControllerSettings
 from biped9.errors import ParameterError, UnknownNameError
 from biped9.gait.pattern import GaitPattern
 from biped9.hybrid.impact import IMPACT_MODES
@@ -63,7 +64,9 @@ class WalkConfig:
         if self.controller not in CONTROLLER_NAMES:
             raise UnknownNameError("controller", self.controller, CONTROLLER_NAMES)
         if not self.dt_control > 0.0 or self.dt_control > 0.05:
-            raise ParameterError(f"dt_control must be in (0, 0.05] s, got {self.dt_control!r}")
+            raise ParameterError(
+                f"the control period must be in (0, 0.05] s, got {self.dt_control!r}"
+            )
         for name, value, valid in (
             ("impact mode", self.impact, IMPACT_MODES),
             ("contact mode", self.contact, CONTACT_MODES),

@@ -15,7 +15,6 @@ import numpy as np
 from biped9.control.base import Controller
 from biped9.control.flat_foot import FlatFootSharing
 from biped9.control.reference import Reference
-from biped9.control.sliding_mode import SlidingModeController, model_error
 from biped9.gait.step_reference import StepReference
 from biped9.model.robot import Robot
 from biped9.model.urdf import other_side
@@ -144,11 +143,9 @@ class ControlTick:
         return tau, violations, ref_j, ref_jd
 
     def premise_violations(self, support: str, phase: str, q: np.ndarray, v: np.ndarray) -> int:
-        """Joints where the true model's error broke the sliding condition's premise (eq. 18)."""
-        controller = self.controller
-        if not isinstance(controller, SlidingModeController) or controller.state is None:
-            return 0
-        state = controller.state
-        plant = self.true.model(support, phase)
-        nom = self.nominal.model(support, phase)
-        return state.premise_violations(model_error(plant, nom, q, v, state.qd_r, state.qdd_r))
+        """Joints where the true model's error broke the sliding condition's premise (eq. 18).
+
+        The controller's own diagnostics of its last tick (`Controller.diagnostics`), against
+        the true robot's model of the same phase (the simulator knows it; the controller not).
+        """
+        return self.controller.diagnostics(self.true.model(support, phase), q, v).sliding_violations

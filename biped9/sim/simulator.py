@@ -17,11 +17,12 @@ and, with contact="strict", stops it (`WalkLog`).
 from __future__ import annotations
 
 import time
+from collections.abc import Callable
 from dataclasses import dataclass, field
 
 import numpy as np
 
-from biped9.control.base import make_controller
+from biped9.control.registry import make_controller
 from biped9.gait.step_reference import StepReference
 from biped9.gait.walking_reference import WalkingReference, cached_walking_reference
 from biped9.hybrid.contacts import ContactSet, point_side, sole_height
@@ -71,11 +72,15 @@ class WalkResult:
     events: tuple[tuple[float, str, tuple[str, ...]], ...] = field(default=())
 
 
-def walk(config: WalkConfig | None = None) -> WalkResult:
+def walk(
+    config: WalkConfig | None = None, progress: Callable[[float], None] | None = None
+) -> WalkResult:
     """Walk the robot under closed-loop control (a pure function of ``config``).
 
     Args:
         config: the walk (default: `WalkConfig()`, 5 steps of the nominal robot under SMC).
+        progress: called once per control tick with the simulated time so far [s] (a progress
+            bar); it does not change the walk.
 
     Returns:
         the `WalkResult`; its ``metrics.status`` is "ok" only if the robot walked every step
@@ -88,16 +93,22 @@ def walk(config: WalkConfig | None = None) -> WalkResult:
     )
     true = Robot(config.true_params if config.true_params is not None else nominal.params)
     reference = cached_walking_reference(nominal.params, config.pattern, "left", config.impact)
-    return _Walk(config, nominal, true, reference).run(started)
+    return _Walk(config, nominal, true, reference, progress).run(started)
 
 
 class _Walk:
     """The mutable state of one walk (kept off the models, per STYLE)."""
 
     def __init__(
-        self, config: WalkConfig, nominal: Robot, true: Robot, reference: WalkingReference
+        self,
+        config: WalkConfig,
+        nominal: Robot,
+        true: Robot,
+        reference: WalkingReference,
+        progress: Callable[[float], None] | None = None,
     ) -> None:
         self.config, self.true, self.reference = config, true, reference
+        self.progress = progress
         self.dt = config.dt_control
         self.h = config.dt_control / config.substeps
         self.plant = Plant(true)
@@ -164,6 +175,8 @@ class _Walk:
         t, k = t0, 0  # the tick's time; the next regular tick is t0 + (k + 1) dt
         last_fall_check = -np.inf
         while log.ok:
+            if self.progress is not None:
+                self.progress(t)
             if t - t0 >= step_ref.duration + LANDING_GRACE_S:
                 log.fail("fell", f"step {index + 1}: no touchdown by t={t:.3f} s")
                 break
@@ -213,7 +226,7 @@ class _Walk:
                 )
                 state, t = new, t + done
                 self.watch(index, state, g, t)
-                if event is None:
+                if event is None or not log.ok:
                     continue
                 log.events.append((t, event.kind, event.points))
                 g = None  # the state changes below

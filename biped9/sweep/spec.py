@@ -31,8 +31,9 @@ from typing import Any
 
 import numpy as np
 
-from biped9.control.base import CONTROLLER_NAMES, ControllerSettings
-from biped9.errors import UnknownNameError
+from biped9.control.registry import CONTROLLER_NAMES
+from biped9.control.settings import ControllerSettings
+from biped9.errors import ParameterError, UnknownNameError
 from biped9.model.uncertainty import ParameterErrors, UncertaintyModel
 from biped9.sweep.case import (
     EVERY_GROUP,
@@ -182,3 +183,27 @@ class SweepSpec:
         for name in ("levels", "controllers"):
             data[name] = list(data[name])
         return data
+
+    @classmethod
+    def from_dict(cls, data: dict[str, Any]) -> SweepSpec:
+        """The spec of `to_dict`'s data (a sweep's manifest).
+
+        Raises:
+            SweepError: for data that is not a sweep definition.
+        """
+        try:
+            return cls(
+                levels=tuple(data["levels"]),
+                controllers=tuple(data["controllers"]),
+                samples=data["samples"],
+                seed=data["seed"],
+                steps=data["steps"],
+                settings=ControllerSettings.from_dict(data["settings"]),
+                draw=data["draw"],
+                box=ParameterErrors(**data["box"]),
+                symmetric=data["symmetric"],
+                mismatch=data["mismatch"],
+                dt_control=data["dt_control"],
+            )
+        except (KeyError, TypeError, ParameterError) as error:
+            raise SweepError(f"not a sweep definition: {error}") from None

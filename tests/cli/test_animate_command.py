@@ -17,6 +17,7 @@ from typing import ClassVar
 
 import numpy as np
 import pytest
+from cli_helpers import one_error_line
 
 from biped9.cli import animate_command
 from biped9.cli.main import main
@@ -24,6 +25,8 @@ from biped9.sim.config import WalkConfig
 from biped9.sim.simulator import walk
 from biped9.sim.trajectory import Trajectory, load_trajectory
 from biped9.viz import Viewer
+
+pytestmark = pytest.mark.slow
 
 #: meshcat's static page inlines each scene command as a data URL.
 COMMAND_MARK = 'fetch("data:application/octet-binary;base64,'
@@ -51,14 +54,6 @@ def served(url: str) -> bool:
             return bool(response.status == 200)
     except (urllib.error.URLError, ConnectionError, TimeoutError):
         return False
-
-
-def one_error_line(err: str, *fragments: str) -> None:
-    lines = err.splitlines()
-    assert len(lines) == 1, err
-    assert lines[0].startswith("biped9: error: ")
-    for fragment in fragments:
-        assert fragment in lines[0]
 
 
 # --- --html ----------------------------------------------------------------------------------
@@ -306,7 +301,8 @@ def test_a_port_that_cannot_be_bound(
 
 def test_a_port_out_of_range(run_file: Path, capsys: pytest.CaptureFixture[str]) -> None:
     assert main(["animate", str(run_file), "--no-browser", "--port", "70000"]) == 2
-    one_error_line(capsys.readouterr().err, "port must be an integer in 1..65535")
+    line = one_error_line(capsys.readouterr().err, "web port must be an integer in 1..65535")
+    assert "or None" not in line  # a user cannot pass None
 
 
 def test_the_run_s_own_true_parameters_are_drawn(tmp_path) -> None:  # type: ignore[no-untyped-def]

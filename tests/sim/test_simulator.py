@@ -16,6 +16,8 @@ from biped9.model.uncertainty import PAPER_ERRORS, UncertaintyModel
 from biped9.sim.config import WalkConfig
 from biped9.sim.simulator import walk
 
+pytestmark = pytest.mark.slow
+
 
 @pytest.fixture(scope="module")
 def nominal_walk():  # type: ignore[no-untyped-def]
@@ -24,22 +26,22 @@ def nominal_walk():  # type: ignore[no-untyped-def]
 
 def test_smc_walks_the_nominal_robot_with_near_zero_error(nominal_walk) -> None:  # type: ignore[no-untyped-def]
     """Exact model: the references are the nominal hybrid dynamics' own, so the errors are
-    near zero. Measured: mean 2.2e-5 / 1.05e-4 rad, max 5.2e-4 / 1.2e-2 rad (the landing's
-    microsecond impacts), CoP margins 18 / 30 mm, F_z >= 456 N, friction ratio <= 0.25."""
+    near zero. Measured: mean 2.16e-5 / 1.05e-4 rad, max 5.23e-4 / 1.23e-2 rad (the landing's
+    microsecond impacts), pinned to 25 %; CoP margins 18 / 30 mm, F_z >= 456 N, friction
+    ratio <= 0.25."""
     m = nominal_walk.metrics
     assert m.status == "ok", m.reason
     assert m.steps_completed == 2
-    first, second = m.steps
-    assert first.mean_abs_error_rad < 4e-5 and second.mean_abs_error_rad < 2e-4
-    assert first.max_abs_error_rad < 1e-3 and second.max_abs_error_rad < 2.5e-2
-    for step in m.steps:
+    measured = ((2.16e-5, 5.23e-4), (1.05e-4, 1.23e-2))  # (mean, max) |error| [rad] per step
+    for step, (mean, peak) in zip(m.steps, measured, strict=True):
+        assert step.mean_abs_error_rad == pytest.approx(mean, rel=0.25)
+        assert step.max_abs_error_rad == pytest.approx(peak, rel=0.25)
         assert step.min_normal_force_n > 400.0
         assert step.min_cop_margin_m > 0.015
         assert step.max_friction_ratio < 0.3
         assert step.sliding_violation_ticks == 0  # the true model is the nominal one
         assert step.touchdown
-    assert first.duration == pytest.approx(2.0559, abs=1e-3)
-    assert second.duration == pytest.approx(1.9097, abs=1e-3)
+    assert [s.duration for s in m.steps] == pytest.approx([2.0559, 1.9097], abs=1e-3)
     # one step advances the support by the solved step length, 0.528 m
     assert m.distance_m == pytest.approx(2 * 0.528, abs=0.02)
 

@@ -107,7 +107,7 @@ def test_to_dict_is_json() -> None:
         ({"controller": "lqr"}, UnknownNameError, "unknown controller 'lqr'; controllers are"),
         ({"seed": -1}, SweepError, "seed must be an integer >= 0"),
         ({"steps": 0}, ParameterError, "steps must be a positive integer"),
-        ({"dt_control": 1.0}, ParameterError, "dt_control"),
+        ({"dt_control": 1.0}, ParameterError, "control period"),
         ({"box": 0.45}, SweepError, "box must be ParameterErrors, got 0.45"),
         ({"draw": "normal"}, UnknownNameError, "draws are"),
         ({"level": 1.0, "draw": "uniform"}, SweepError, "level 1: .* use draw 'log-uniform'"),

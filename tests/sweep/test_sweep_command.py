@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import argparse
+import contextlib
 import os
 import signal
 import socket
@@ -12,12 +14,13 @@ from pathlib import Path
 
 import pandas as pd
 import pytest
-from sweep_helpers import row_files
+from sweep_helpers import row_files, server
 
 from biped9.cli import sweep_command
 from biped9.cli.main import build_parser, main
 from biped9.model import PAPER_ERRORS, ParameterErrors
 from biped9.sweep import EVERY_GROUP, SweepSpec, load_rows
+from biped9.sweep.store import open_store
 
 #: 60 one-step cases: enough that the first rows land well before the last.
 GRID = ["--levels", "0.45", "--samples", "20", "--steps", "1"]
@@ -55,6 +58,7 @@ def kill_when_rows_appear(process: subprocess.Popen[str], out: Path, timeout_s: 
     return len(row_files(out))
 
 
+@pytest.mark.slow
 def test_killed_mid_way_then_resumed_gives_exactly_one_row_per_case(
     tmp_path: Path, capsys: pytest.CaptureFixture[str]
 ) -> None:
@@ -138,9 +142,11 @@ def free_port() -> int:
         (["--workers", "0"], "--workers must be at least 1 worker, got 0"),
         (["--workers", "2", "--dask-local", "2"], "give one of --workers, --scheduler"),
         (["--steps", "0"], "steps must be a positive integer, got 0"),
-        (
+        (["--out", "{file}"], "it is a file, not a directory"),
+        pytest.param(
             ["--scheduler", "tcp://127.0.0.1:{port}", "--connect-timeout", "1"],
             "cannot reach the Dask scheduler at 'tcp://127.0.0.1:{port}' within 1 s",
+            marks=pytest.mark.dask,
         ),
     ],
 )
@@ -148,7 +154,8 @@ def test_bad_arguments_give_one_error_line_and_leave_nothing(
     tmp_path: Path, capsys: pytest.CaptureFixture[str], args: list[str], message: str
 ) -> None:
     port = str(free_port())
-    args = [a.replace("{port}", port) for a in args]
+    (tmp_path / "a-file").write_text("")
+    args = [a.replace("{port}", port).replace("{file}", str(tmp_path / "a-file")) for a in args]
     out = tmp_path / "never"
     assert main(["sweep", "--out", str(out), "--no-progress", *args]) == 2
     err = capsys.readouterr().err
@@ -158,6 +165,7 @@ def test_bad_arguments_give_one_error_line_and_leave_nothing(
     assert not out.exists()
 
 
+@pytest.mark.slow
 def test_the_command_is_registered() -> None:
     result = subprocess.run(
         [sys.executable, "-m", "biped9.cli.main", "sweep", "--help"],
@@ -187,3 +195,99 @@ def test_the_uncertainty_options_reach_the_spec() -> None:
     independent = spec("--independent-links", "--assumed-errors", "1,1,0.1,0.2")
     assert not independent.symmetric
     assert independent.settings.bounds == ParameterErrors(1.0, 1.0, 0.1, 0.2)
+
+
+SMALL = ["--levels", "0.45,2", "--controllers", "smc,pd", "--samples", "2", "--steps", "2"]
+
+
+@pytest.mark.dask
+@pytest.mark.slow
+@pytest.mark.parametrize(
+    ("kind", "message"),
+    [
+        ("silent", "within 2 s (no answer)"),
+        ("http", "does not answer as a Dask scheduler"),
+        ("garbage", "cannot reach the Dask scheduler at 'garbage' within 2 s"),
+    ],
+)
+def test_a_scheduler_that_is_not_one_is_one_line_within_the_timeout(
+    tmp_path: Path, kind: str, message: str
+) -> None:
+    """A port that accepts and never answers, a web server, an address that is not one: one
+    line, exit 2, in the timeout plus the start of Python and its imports (no hang, and no
+    traceback of a half-made Client at exit)."""
+    with contextlib.ExitStack() as stack:
+        address = "garbage" if kind == "garbage" else stack.enter_context(server(kind))
+        out = tmp_path / "never"
+        started = time.monotonic()
+        result = subprocess.run(
+            [
+                sys.executable,
+                "-m",
+                "biped9.cli.main",
+                "sweep",
+                "--out",
+                str(out),
+                *SMALL,
+                "--scheduler",
+                address,
+                "--connect-timeout",
+                "2",
+            ],
+            capture_output=True,
+            text=True,
+            timeout=120,
+            check=False,
+        )
+        elapsed = time.monotonic() - started
+    assert result.returncode == 2, result.stderr
+    assert result.stderr.count("\n") == 1 and result.stderr.startswith("biped9: error: ")
+    assert message in result.stderr
+    assert elapsed < 2 + 15, elapsed  # the timeout, Python's start and its imports
+    assert not out.exists()
+
+
+def test_a_refused_sweep_says_only_why(
+    tmp_path: Path, cli_on_threads, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """Another process writes into DIR: the one line says so, no "N of M cases to run" first."""
+    out = tmp_path / "busy"
+    args = sweep_command.add_parser(argparse.ArgumentParser().add_subparsers()).parse_args(
+        ["--out", str(out), *SMALL]
+    )
+    spec = sweep_command.spec_from_args(args)
+    with open_store(out, spec.cases(), spec.to_dict()):
+        assert main(["sweep", "--out", str(out), *SMALL]) == 2
+    err = capsys.readouterr().err
+    assert err.splitlines() == [f"biped9: error: another process is writing a sweep into {out}"]
+    assert cli_on_threads.calls == 0
+
+
+def test_exit_1_when_a_case_raised(
+    tmp_path: Path, cli_on_threads, capsys: pytest.CaptureFixture[str]
+) -> None:
+    def one_bug(config) -> BaseException | None:  # type: ignore[no-untyped-def]
+        return ZeroDivisionError("a bug") if cli_on_threads.calls == 3 else None
+
+    cli_on_threads.fail = one_bug
+    out = tmp_path / "sweep"
+    assert main(["sweep", "--out", str(out), *SMALL, "--no-progress", "--no-plots"]) == 1
+    rows = load_rows(out)
+    assert list(rows["status"]).count("error") == 1
+    # run again: the stored error stays an error (a finding of this sweep), still exit 1
+    assert main(["sweep", "--out", str(out), *SMALL, "--no-progress", "--no-plots"]) == 1
+    cli_on_threads.fail = lambda config: None
+    clean = tmp_path / "clean"
+    assert main(["sweep", "--out", str(clean), *SMALL, "--no-progress", "--no-plots"]) == 0
+
+
+def test_too_many_workers_for_the_memory_are_capped(
+    monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]
+) -> None:
+    monkeypatch.setattr(sweep_command, "available_memory", lambda: int(1e9))
+    parser = argparse.ArgumentParser().add_subparsers()
+    args = sweep_command.add_parser(parser).parse_args(["--out", "x", "--workers", "1000"])
+    assert sweep_command.executor_choice(args) == ("local", 3)
+    warning = capsys.readouterr().err
+    assert warning.startswith("biped9: warning: --workers 1000 would need ~315 GB")
+    assert "1.0 GB is available: starting 3" in warning

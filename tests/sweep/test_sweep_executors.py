@@ -4,11 +4,14 @@ and on a Dask LocalCluster of two worker processes (only wall time and worker di
 from __future__ import annotations
 
 import os
+import re
 import socket
+import time
 from pathlib import Path
 
 import pandas as pd
 import pytest
+from sweep_helpers import server
 
 from biped9.sim.metrics import STATUSES
 from biped9.sweep import (
@@ -20,6 +23,13 @@ from biped9.sweep import (
     local_pool,
     run_sweep,
 )
+from biped9.sweep.executors import (
+    WORKER_MEMORY_B,
+    available_memory,
+    probe_scheduler,
+    workers_that_fit,
+)
+from biped9.sweep.row import execute_case
 
 #: One step, three controllers, the paper's box and the log-uniform draw at 200 %.
 SPEC = SweepSpec(
@@ -31,6 +41,8 @@ def deterministic(rows: pd.DataFrame) -> pd.DataFrame:
     return rows.drop(columns=list(NONDETERMINISTIC_COLUMNS))
 
 
+@pytest.mark.dask
+@pytest.mark.slow
 def test_rows_are_identical_across_executors_and_worker_counts(tmp_path: Path) -> None:
     with local_pool(1) as pool:
         by_pool = run_sweep(SPEC, pool, tmp_path / "pool", progress=False)
@@ -41,16 +53,22 @@ def test_rows_are_identical_across_executors_and_worker_counts(tmp_path: Path) -
     assert by_pool["step0_mean_abs_error_rad"].notna().any()  # the walk ran and was measured
     assert set(by_pool.loc[by_pool["level"] == 2.0, "draw"]) == {"log-uniform"}
     pd.testing.assert_frame_equal(deterministic(by_pool), deterministic(by_dask))
-    assert by_dask["worker"].nunique() >= 1
+    # every case ran in a worker process ("host:pid"), none in this one; the pool has one
+    here = str(os.getpid())
+    for rows in (by_pool, by_dask):
+        assert all(worker.rpartition(":")[2] not in ("", here) for worker in rows["worker"])
     assert by_pool["worker"].nunique() == 1
+    assert set(by_dask["worker"]).isdisjoint(by_pool["worker"])
 
 
+@pytest.mark.slow
 def test_local_workers_run_in_fresh_processes(tmp_path: Path) -> None:
     with local_pool(1) as pool:
         pid = pool.submit(os.getpid).result()
     assert pid != os.getpid()
 
 
+@pytest.mark.dask
 def test_bad_worker_counts() -> None:
     with pytest.raises(SweepError, match="workers must be an integer >= 1, got 0"), local_pool(0):
         pass
@@ -58,6 +76,7 @@ def test_bad_worker_counts() -> None:
         pass
 
 
+@pytest.mark.dask
 def test_an_unreachable_scheduler_fails_fast() -> None:
     with socket.socket() as s:  # a port nobody listens on
         s.bind(("127.0.0.1", 0))
@@ -69,3 +88,56 @@ def test_an_unreachable_scheduler_fails_fast() -> None:
         dask_client(f"tcp://127.0.0.1:{port}", timeout_s=1.0),
     ):
         pass
+
+
+# --- servers that are not a Dask scheduler (real local sockets) --------------------------------
+@pytest.mark.dask
+@pytest.mark.parametrize(
+    ("kind", "message"),
+    [
+        ("silent", "within 1 s (no answer)"),
+        ("http", "does not answer as a Dask scheduler (MemoryError)"),
+    ],
+)
+def test_a_server_that_is_not_a_scheduler_fails_in_time(kind: str, message: str) -> None:
+    with server(kind) as address:
+        started = time.monotonic()
+        with pytest.raises(SweepError, match=re.escape(message)), dask_client(address, 1.0):
+            pass
+        assert time.monotonic() - started < 1.0 + 3.0
+
+
+@pytest.mark.dask
+def test_a_worker_is_not_a_scheduler() -> None:
+    with dask_local(1) as client:
+        worker = next(iter(client.scheduler_info()["workers"]))
+        with pytest.raises(SweepError, match=r"is not a Dask scheduler .*'Worker'"):
+            probe_scheduler(worker, 2.0)
+        probe_scheduler(client.scheduler.address, 2.0)  # the scheduler itself answers
+
+
+def test_workers_are_capped_by_the_memory_at_hand() -> None:
+    gigabytes = 1e9
+    assert workers_that_fit(1000, available=int(24 * gigabytes)) == int(24e9 // WORKER_MEMORY_B)
+    assert workers_that_fit(4, available=int(24 * gigabytes)) == 4
+    assert workers_that_fit(4, available=0) == 1  # one always runs
+    assert (available_memory() or 1) > 0
+
+
+@pytest.mark.slow
+def test_a_worker_fits_in_its_memory_budget() -> None:
+    """A local worker's peak resident memory after a 5-step case is within WORKER_MEMORY_B."""
+    case = SweepSpec(levels=(0.0,), controllers=("smc",), samples=1, steps=5).cases()[0]
+    with local_pool(1) as pool:
+        assert pool.submit(execute_case, case).result().row["status"] == "ok"
+        peak = pool.submit(_peak_memory).result()
+    assert 0.5 * WORKER_MEMORY_B < peak < 1.1 * WORKER_MEMORY_B
+
+
+def _peak_memory() -> int:
+    """This process's peak resident memory [B] (VmHWM)."""
+    with open("/proc/self/status") as status:
+        for line in status:
+            if line.startswith("VmHWM:"):
+                return int(line.split()[1]) * 1024
+    raise AssertionError("no VmHWM")
