@@ -5,7 +5,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from hybrid_helpers import drawn_robot
+from drawn_robots import drawn_robot
 from hypothesis import given, settings
 from hypothesis import strategies as st
 

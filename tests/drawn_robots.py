@@ -1,4 +1,4 @@
-"""Helpers of the hybrid system's tests: robots drawn across the paper's box."""
+"""Robots drawn across the paper's box, for the property tests of every package."""
 
 from __future__ import annotations
 
