@@ -37,6 +37,7 @@ def fake_trajectory(n: int = 3) -> Trajectory:
         contact=np.zeros((n, 6), dtype=bool),
         contact_force=np.zeros((n, 6, 2)),
         sliding_violations=np.zeros(n, dtype=int),
+        filter_change=np.zeros(n),
         regular=np.ones(n, dtype=bool),
     )
 

@@ -105,6 +105,13 @@ def add_controller_options(parser: argparse.ArgumentParser) -> None:
     group.add_argument(
         "--dt-control", type=float, default=0.002, help="control period [s] (default 0.002)"
     )
+    group.add_argument(
+        "--no-contact-filter",
+        dest="contact_filter",
+        action="store_false",
+        help="the controller as the paper writes it: no move of its torques to a ground "
+        "reaction the support sole can give (default: filtered, biped9.control.contact_filter)",
+    )
 
 
 def controller_settings(args: argparse.Namespace) -> ControllerSettings:
@@ -114,7 +121,12 @@ def controller_settings(args: argparse.Namespace) -> ControllerSettings:
         ParameterError: for a bad gain or --assumed-errors.
     """
     bounds = parse_errors("--assumed-errors", args.assumed_errors)
-    fields: dict[str, Any] = {"lambda_": args.lambda_, "eta": args.eta, "bounds": bounds}
+    fields: dict[str, Any] = {
+        "lambda_": args.lambda_,
+        "eta": args.eta,
+        "bounds": bounds,
+        "contact_filter": args.contact_filter,
+    }
     if args.phi is not None:
         fields["phi"] = _phi(args.phi)
     return ControllerSettings(**fields)

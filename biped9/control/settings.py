@@ -27,6 +27,9 @@ class ControllerSettings:
         eta: sliding margin eta [N m] (eq. 18), scalar or one per joint; 0 allowed.
         bounds: the relative parameter bounds the sliding-mode gain K is computed from
             (default: the paper's box, `biped9.model.PAPER_ERRORS`).
+        contact_filter: move every controller's torques to a ground reaction the support sole
+            can give (`biped9.control.contact_filter`); False: the controller as the paper
+            writes it, which tracks as if the support foot were bolted down.
 
     Raises:
         ParameterError: for a negative, zero (lambda, phi) or non-finite gain.
@@ -36,6 +39,7 @@ class ControllerSettings:
     phi: Gain | str = BALANCED
     eta: Gain = 0.1
     bounds: ParameterErrors = PAPER_ERRORS
+    contact_filter: bool = True
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "lambda_", check_gain("lambda", self.lambda_))
@@ -43,6 +47,10 @@ class ControllerSettings:
         object.__setattr__(self, "eta", check_gain("eta", self.eta, strictly_positive=False))
         if not isinstance(self.bounds, ParameterErrors):
             raise ParameterError(f"bounds must be ParameterErrors, got {self.bounds!r}")
+        if not isinstance(self.contact_filter, bool):
+            raise ParameterError(
+                f"contact_filter must be True or False, got {self.contact_filter!r}"
+            )
 
     def to_dict(self) -> dict[str, Any]:
         """The settings as JSON-ready data (per-joint gains as lists, the bounds as a dict)."""

@@ -13,13 +13,19 @@ import math
 import numpy as np
 
 from biped9.control.base import Controller
+from biped9.control.contact_filter import ContactFilter
 from biped9.control.flat_foot import FlatFootSharing
+from biped9.control.flat_view import FlatView
 from biped9.control.reference import Reference
+from biped9.control.sole_leveling import SoleLeveling
 from biped9.gait.step_reference import StepReference
 from biped9.model.robot import Robot
 from biped9.model.urdf import other_side
 from biped9.sim.config import WalkConfig
 from biped9.sim.step_start import Recovery
+
+#: How long before the reference's kick time a heel that has risen by itself starts the kick [s].
+EARLY_KICK_S = 0.1
 
 
 def phase_slice(phase: str) -> slice:
@@ -41,8 +47,7 @@ class ControlTick:
     Args:
         config: the walk's configuration (controller period, kick trigger).
         nominal: the controller's robot.
-        true: the plant's robot (for `premise_violations` and the swing-ahead kick trigger's
-            geometry only).
+        true: the plant's robot (for `premise_violations` only: what the simulator reports).
         controller: the feedback controller.
         span: how far past a step's planned touchdown its references are sampled [s].
     """
@@ -57,6 +62,11 @@ class ControlTick:
     ) -> None:
         self.config, self.nominal, self.true, self.controller = config, nominal, true, controller
         self.sharing = FlatFootSharing(nominal)
+        self.leveling = SoleLeveling(nominal)
+        self.flat_view = FlatView(nominal)
+        self.contact_filter = ContactFilter(nominal) if config.settings.contact_filter else None
+        #: the largest torque change of the last tick's contact filter [N m] (0: none)
+        self.filter_change = 0.0
         self.span = span
         self._grids: dict[int, _StepGrid] = {}
 
@@ -73,23 +83,55 @@ class ControlTick:
             return grid.j[k], grid.jd[k], grid.jdd[k]
         return step.evaluate(step.t_start + local)
 
+    def view(
+        self,
+        support: str,
+        held: bool,
+        j: np.ndarray,
+        jd: np.ndarray,
+        trunk: tuple[float, float],
+    ) -> tuple[np.ndarray, np.ndarray]:
+        """The joint angles and rates the controller tracks (8,) each, from the measured ones.
+
+        The measured ones while the ground holds the support foot as the phase's model has it
+        (``held``); otherwise (the foot turns down after a landing, or rolls) the robot with
+        its support foot turned flat (`biped9.control.flat_view`), from the trunk's measured
+        (pitch [rad], pitch rate [rad/s]) over the ground.
+        """
+        if held:
+            return j, jd
+        return self.flat_view.as_if_flat(support, j, jd, *trunk)
+
     def rebase(
         self, step: StepReference, local: float, t: float, j: np.ndarray, jd: np.ndarray
     ) -> Recovery:
-        """The recovery blend from the measured (j, j') at time t (a step's start, an impact)."""
+        """The recovery blend from the measured (j, j') at time t (a step's start, an impact).
+
+        The contact filter's last prediction is forgotten: the state has jumped.
+        """
+        if self.contact_filter is not None:
+            self.contact_filter.reset()
         ref_j, ref_jd, _ = self.nominal_reference(step, local)
         return Recovery(j - ref_j, jd - ref_jd, t)
 
-    def kick_now(self, step: StepReference, local: float, support: str, j: np.ndarray) -> bool:
+    def kick_now(
+        self, step: StepReference, local: float, support: str, j: np.ndarray, heel_up: bool
+    ) -> bool:
         """Whether the controller starts the kick ``local`` s into the step.
 
-        The heel may rise by itself earlier: the plant's heel leaves the ground when its load
-        reaches zero, and the walk then counts the kick as started.
+        The plant's heel leaves the ground when its load reaches zero (`biped9.hybrid`), which
+        on a robot that is not the nominal one can happen at any time of the step: just after
+        a landing the foot may roll onto its toe for a few ticks. The controller takes a raised
+        heel for the kick only from `EARLY_KICK_S` before the reference's kick time; earlier it
+        keeps the foot-flat model, whose ankle torque (held to the sole by the contact filter)
+        sets the heel down again.
         """
         kick_time = step.kick_start - step.t_start
+        if heel_up and local >= kick_time - EARLY_KICK_S:
+            return True
         if self.config.kick_trigger == "reference":
             return local >= kick_time - 1e-9
-        kick = self.true.model(support, "kick")
+        kick = self.nominal.model(support, "kick")
         swing = other_side(support)
         return bool(
             kick.frame_position(j, f"{swing}_K")[0] > kick.frame_position(j, f"{support}_K")[0]
@@ -106,7 +148,8 @@ class ControlTick:
         j: np.ndarray,
         jd: np.ndarray,
         sole: np.ndarray | None,
-        landing: bool,
+        held: bool,
+        swinging: bool,
     ) -> tuple[np.ndarray, int, np.ndarray, np.ndarray]:
         """The 8 torques (support chain), the premise violations and the reference (j, j').
 
@@ -118,12 +161,16 @@ class ControlTick:
             phase: "foot_flat" or "kick".
             j: (8,) measured joint angles in the support chain [rad].
             jd: (8,) measured joint rates [rad/s].
-            sole: the support sole's measured loads (f_A, f_M, f_B) under the last torques
-                while it lies flat (else None), for `FlatFootSharing`.
-            landing: the support foot has landed but does not lie flat yet: its ankle and
-                metatarsal are free (the controller's model has the foot fixed, and their
-                torque would spin the light foot instead of carrying the body), as the
-                paper's support ankle is outside the kick (Section 2, condition 3).
+            sole: (3, 2) the forces (f_x, f_z) [N] measured at the support A, M, B under the
+                last torques (0 off the ground), or None (nothing measured since the step
+                started or the last impact): for `FlatFootSharing` and `ContactFilter`.
+            held: the ground holds the support foot's segment that the phase's model fixes (the
+                whole sole in foot flat, the toe segment in the kick). When it does not (a foot
+                that has landed on one point and turns until it lies flat, or rolls for a few
+                ticks), the support ankle and metatarsal are free: the model has the foot
+                fixed, and their torques would spin the light foot instead of carrying the
+                body (the paper's support ankle is outside the kick, Section 2, condition 3).
+            swinging: the swing foot is off the ground (`SoleLeveling` integrates then).
         """
         support = step.support
         cut = phase_slice(phase)
@@ -131,14 +178,23 @@ class ControlTick:
         q, v = j[cut].copy(), jd[cut].copy()
         nominal, offset = self.nominal_reference(step, local), recovery.offset(t)
         ref_j, ref_jd, ref_jdd = (a + b for a, b in zip(nominal, offset, strict=True))
+        level_j, level_jd = self.leveling.offset(t, support, j, ref_j, swinging)
+        ref_j, ref_jd = ref_j + level_j, ref_jd + level_jd
         tau = np.zeros(8)
         tau[cut] = self.controller.torque(
             t, nom, q, v, Reference(ref_j[cut], ref_jd[cut], ref_jdd[cut])
         )
         violations = self.premise_violations(support, phase, q, v)
+        self.filter_change = 0.0
+        if self.contact_filter is not None:
+            if held:
+                filtered = self.contact_filter.filter(support, phase, j, jd, cut, tau[cut], sole)
+                tau[cut], self.filter_change = filtered.tau, filtered.change
+            else:
+                self.contact_filter.reset()
         if phase == "foot_flat":
-            tau[0] = self.sharing.torque(support, sole)
-        if landing:
+            tau[0] = self.sharing.torque(support, sole[:, 1] if sole is not None and held else None)
+        if not held:
             tau[:2] = 0.0
         return tau, violations, ref_j, ref_jd
 

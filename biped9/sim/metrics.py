@@ -29,6 +29,8 @@ class StepMetrics:
         max_friction_ratio: largest |F_x| / F_z.
         min_cop_margin_m: least signed distance of the CoP inside the support [m].
         sliding_violation_ticks: ticks where some joint's model error exceeded K - eta.
+        filter_active_ticks: ticks where the contact filter changed the controller's torques.
+        max_filter_change_nm: the largest change of a torque by the filter [N m].
         touchdown: whether the step ended with a touchdown.
         impact_energy_loss_j: kinetic energy the step's impacts took [J] (nan without one).
         old_support_lifts_off: whether the landing impact lifted the old support foot off the
@@ -54,6 +56,8 @@ class StepMetrics:
     min_cop_margin_m: float
     sliding_violation_ticks: int
     touchdown: bool
+    filter_active_ticks: int = 0
+    max_filter_change_nm: float = 0.0
     impact_energy_loss_j: float = float("nan")
     old_support_lifts_off: bool = True
     landing: str = ""
@@ -80,6 +84,8 @@ class RunMetrics:
         contact_violation: first contact the ground could not hold, "" if none.
         infeasible_contact_ticks: ticks with such a contact.
         sliding_violation_ticks: ticks where the sliding condition's premise failed.
+        filter_active_ticks: ticks where the contact filter changed the controller's torques
+            (the sliding condition, eq. 18, is given up there).
         control_ticks: control ticks of the run.
         max_energy_residual_rel: largest |energy residual| / step energy over the steps.
         max_penetration_m: deepest any contact point went below the ground [m].
@@ -102,6 +108,7 @@ class RunMetrics:
     infeasible_contact_ticks: int
     sliding_violation_ticks: int
     control_ticks: int
+    filter_active_ticks: int = 0
     max_energy_residual_rel: float = float("nan")
     max_penetration_m: float = float("nan")
     max_relabel_jump_m: float = float("nan")
@@ -139,6 +146,7 @@ def step_metrics(
     friction_ratio: np.ndarray,
     cop_margin: np.ndarray,
     sliding_violations: np.ndarray,
+    filter_change: np.ndarray,
     duration: float,
     touchdown: bool,
 ) -> StepMetrics:
@@ -165,4 +173,6 @@ def step_metrics(
         min_cop_margin_m=float(np.min(cop_margin)) if cop_margin.size else float("nan"),
         sliding_violation_ticks=int(np.count_nonzero(sliding_violations)),
         touchdown=touchdown,
+        filter_active_ticks=int(np.count_nonzero(filter_change)),
+        max_filter_change_nm=float(filter_change.max()) if filter_change.size else 0.0,
     )

@@ -25,6 +25,7 @@ FIELDS = (
     "contact",
     "contact_force",
     "sliding_violations",
+    "filter_change",
     "regular",
 )
 

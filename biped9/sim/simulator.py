@@ -166,12 +166,13 @@ class _Walk:
         swing = other_side(support)
         toe_tip = float(self.true.foot(support).B[0])
         step = StepLog(index, support, t0, len(log.recorder), EnergyAudit(self.energy(state)))
-        recovery = control.rebase(step_ref, 0.0, t0, *joints(self.plant, state, support))
         phase = "foot_flat"
+        recovery = control.rebase(step_ref, 0.0, t0, *self.seen(state, support, phase)[1:])
         flat_seen = state.mode.contacts.is_flat(support)
         lifted = False
         measured: Guards | None = None  # the contact forces under the last tick's torques
         control.sharing.reset()
+        control.leveling.reset(t0)
         t, k = t0, 0  # the tick's time; the next regular tick is t0 + (k + 1) dt
         last_fall_check = -np.inf
         while log.ok:
@@ -184,13 +185,24 @@ class _Walk:
             contacts = state.mode.contacts
             flat_seen = flat_seen or contacts.is_flat(support)
             heel_up = flat_seen and f"{support}_A" not in contacts
-            if phase == "foot_flat" and (heel_up or control.kick_now(step_ref, t - t0, support, j)):
+            if phase == "foot_flat" and control.kick_now(step_ref, t - t0, support, j, heel_up):
                 phase = "kick"
             sole = None
-            if measured is not None and contacts.is_flat(support):
-                sole = np.array([measured.forces[f"{support}_{p}"][1] for p in "AMB"])
+            if measured is not None:
+                zero = np.zeros(2)
+                sole = np.array([measured.forces.get(f"{support}_{p}", zero) for p in "AMB"])
+            held, j_seen, jd_seen = self.seen(state, support, phase)
             tau, violations, ref_j, ref_jd = control.torques(
-                t, step_ref, t - t0, recovery, phase, j, jd, sole, not flat_seen
+                t,
+                step_ref,
+                t - t0,
+                recovery,
+                phase,
+                j_seen,
+                jd_seen,
+                sole,
+                held,
+                not contacts.on(swing),
             )
             g: Guards | None = guards(self.plant, state, tau, support)
             assert g is not None
@@ -201,10 +213,11 @@ class _Walk:
                 g = guards(self.plant, state, tau, support)
             tracked = np.zeros(8, dtype=bool)
             tracked[phase_slice(phase)] = True
+            tracked[:2] &= held  # a support foot the ground does not hold is not tracked
             world = self.plant.to_air(state, "left")
             log.tick(
                 t, step, phase, state, world, (j, jd), (ref_j, ref_jd), tau, tracked, g,
-                violations, mechanical_energy(self.world_air, *world),
+                violations, control.filter_change, mechanical_energy(self.world_air, *world),
             )  # fmt: skip
             tick_state, tick_guards, tick_t = state, g, t
             if t - last_fall_check >= FALL_CHECK_S - 1e-12:
@@ -254,7 +267,9 @@ class _Walk:
                 state, impact = touch_down(self.plant, state, event.points, self.config.impact)
                 log.impact(step, impact, state)
                 state = settle(self.plant, state, tau, support)
-                recovery = control.rebase(step_ref, t - t0, t, *joints(self.plant, state, support))
+                recovery = control.rebase(
+                    step_ref, t - t0, t, *self.seen(state, support, phase)[1:]
+                )
                 impact_now = True
             if not log.ok:
                 break
@@ -269,6 +284,24 @@ class _Walk:
         step.t_end = t
         log.finish_step(step, self.energy(state))
         return None
+
+    def seen(
+        self, state: PlantState, support: str, phase: str
+    ) -> tuple[bool, np.ndarray, np.ndarray]:
+        """Whether the ground holds the support foot, and the angles and rates the controller sees.
+
+        The ground holds the segment the phase's model fixes: the whole sole in foot flat, the
+        toe segment in the kick. The angles and rates are `ControlTick.view`'s.
+        """
+        contacts = state.mode.contacts
+        held = contacts.is_flat(support) if phase == "foot_flat" else contacts.holds_toe(support)
+        j, jd = joints(self.plant, state, support)
+        q_world, v_world = self.plant.to_air(state, "left")
+        trunk = (
+            self.world_air.frame_pitch(q_world, "trunk"),
+            float(self.world_air.frame_velocity(q_world, v_world, "trunk")[2]),
+        )
+        return (held, *self.control.view(support, held, j, jd, trunk))
 
     # --- what the walk watches -------------------------------------------------------------------
     def swing_height(self, state: PlantState, swing: str) -> float:

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import tokenize
 import zipfile
 import zlib
 from dataclasses import dataclass, fields
@@ -48,6 +49,8 @@ class Trajectory:
         contact_force: (N, 6, 2) the ground's force (F_x, F_z) on each contact point [N]; a
             foot's x force sits on its first point on the ground.
         sliding_violations: (N,) joints whose model error exceeded K - eta (SMC only, else 0).
+        filter_change: (N,) the largest change of a torque by the contact filter [N m] (0: the
+            controller's torques were applied as they came).
         regular: (N,) True for the ticks that ran their control period; False for a tick an
             impact cut short (the controller ticks again at every impact, so ``t`` is uneven
             there, by microseconds at a landing).
@@ -72,6 +75,7 @@ class Trajectory:
     contact: np.ndarray
     contact_force: np.ndarray
     sliding_violations: np.ndarray
+    filter_change: np.ndarray
     regular: np.ndarray
 
     @property
@@ -132,7 +136,8 @@ def load_trajectory(path: str | Path) -> Trajectory:
             return Trajectory(**{f.name: data[f.name] for f in fields(Trajectory)})
     except TrajectoryFileError:
         raise
-    except (zipfile.BadZipFile, zlib.error, EOFError) as error:
+    # a damaged entry's header fails numpy's parse of it (TokenError, SyntaxError)
+    except (zipfile.BadZipFile, zlib.error, EOFError, tokenize.TokenError, SyntaxError) as error:
         raise TrajectoryFileError(
             f"{path}: a corrupt biped9 trajectory ({type(error).__name__}: {error}); write it again"
         ) from None

@@ -107,6 +107,7 @@ class WalkLog:
         tracked: np.ndarray,
         guards: Guards,
         violations: int,
+        filter_change: float,
         energy: float,
     ) -> None:
         """Record one control tick (its fields: `Trajectory`)."""
@@ -136,6 +137,7 @@ class WalkLog:
             contact=np.array([p in state.mode.contacts for p in CONTACT_POINTS]),
             contact_force=forces,
             sliding_violations=violations,
+            filter_change=filter_change,
             regular=True,
         )
         step.audit.see(energy)
@@ -218,6 +220,7 @@ class WalkLog:
             rows["friction_ratio"][regular],
             rows["cop_margin"][regular],
             rows["sliding_violations"],
+            rows["filter_change"],
             step.t_end - step.t_start,
             step.landing is not None,
         )
@@ -261,6 +264,7 @@ class WalkLog:
             contact_violation=self.contact_violation,
             infeasible_contact_ticks=self.infeasible_ticks,
             sliding_violation_ticks=int(np.count_nonzero(rows["sliding_violations"])) if n else 0,
+            filter_active_ticks=int(np.count_nonzero(rows["filter_change"])) if n else 0,
             control_ticks=n,
             max_energy_residual_rel=self.max_energy_residual,
             max_penetration_m=self.max_penetration,

@@ -36,6 +36,7 @@ def synthetic_step(**overrides: object) -> StepMetrics:
         "friction_ratio": np.array([0.1, 0.3, 0.2, 0.25]),
         "cop_margin": np.array([0.02, -0.01, 0.03, 0.0]),
         "sliding_violations": np.array([0, 2, 0, 1]),
+        "filter_change": np.array([0.0, 12.5, 0.0, 3.0]),
         "duration": 4 * DT,
         "touchdown": True,
     }
@@ -59,6 +60,7 @@ def test_step_metrics_of_synthetic_ticks() -> None:
     assert m.max_friction_ratio == 0.3
     assert m.min_cop_margin_m == -0.01
     assert m.sliding_violation_ticks == 2
+    assert (m.filter_active_ticks, m.max_filter_change_nm) == (2, 12.5)
     # the impact's figures are filled in later by the simulator
     assert math.isnan(m.impact_energy_loss_j) and math.isnan(m.energy_residual_j)
     assert m.landing == ""

@@ -36,6 +36,7 @@ def small_trajectory(n: int = 5) -> Trajectory:
         contact=rng.random(size=(n, 6)) < 0.5,
         contact_force=rng.normal(size=(n, 6, 2)),
         sliding_violations=np.array([0, 1, 0, 2, 0]),
+        filter_change=np.array([0.0, 0.0, 4.5, 0.0, 1.0]),
         regular=np.array([True, True, False, True, True]),
     )
 
@@ -125,6 +126,7 @@ def saved(tmp_path: Path) -> Path:
         contact=rng.random(size=(n, 6)) < 0.5,
         contact_force=rng.normal(size=(n, 6, 2)),
         sliding_violations=np.zeros(n, dtype=int),
+        filter_change=np.zeros(n),
         regular=np.ones(n, dtype=bool),
     ).save(path)
     return path

@@ -28,7 +28,19 @@ def test_a_step_whose_energy_does_not_close_is_inconsistent(robot: Robot) -> Non
     world = plant.to_air(state, "left")
     j = world[0][3:]
     log.tick(
-        0.0, step, "foot_flat", state, world, (j, j), (j, j), tau, np.ones(8, bool), g, 0, 700.0
+        0.0,
+        step,
+        "foot_flat",
+        state,
+        world,
+        (j, j),
+        (j, j),
+        tau,
+        np.ones(8, bool),
+        g,
+        0,
+        0.0,
+        700.0,
     )
     step.t_end = 0.002
     step.audit.add_work(np.array([1.0]), np.array([1.0]))  # 1 J of work, no energy change

@@ -1,0 +1,110 @@
+"""The swing foot kept parallel to the ground (the paper's Section 2, condition 4), measured.
+
+The references keep the swing sole level: its heel segment (A to M) and its toe segment (M to
+B) at zero pitch. Tracked in joint space, the light swing foot is where the sliding-mode
+controller's boundary layer leaves its largest steady error: inside the layer the feedback gain
+on joint i is about lambda^2 D^_ii, so a model error of a few tenths of a newton metre on the
+foot holds the swing ankle and metatarsal about 0.01 rad off their references, and the sole
+lands 2 to 3 mm lower at one end. A foot that lands on one point is stopped there while the leg
+keeps moving forward at 0.8 m/s, and the light heel segment spins about that point (30 rad/s
+in the exact plastic impact) until the rest of the sole slaps down: a cascade of impacts that
+the nominal robot, landing flat, never meets.
+
+The sole's pitch relative to the support toe (which lies on the ground, whether the support
+foot is flat or kicking) is the sum of the joint angles plus constants of the foot's shape: it
+does not depend on the link lengths, masses or inertias. So the nominal model measures it
+exactly from the measured joint angles on any robot, and `SoleLeveling` adds integral action on
+it: the swing ankle's and metatarsal's references move until the measured pitches equal the
+reference's,
+
+    o' = -k_i G^-1 (p(j) - p(j_ref)),   G = dp/d(j_ankle, j_mtp) of the swing foot,
+
+where p = (pitch of A->M, pitch of M->B). The offset o starts at zero each step, integrates
+only while the swing foot is off the ground, and is held when it lands; the controller tracks
+j_ref + o with rate j_ref' + o'. Nothing of the true robot is used.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from biped9.model.robot import Robot
+from biped9.model.urdf import other_side
+
+#: The integral gain k_i [1/s]: a 50 ms time constant, far below the tracking bandwidth
+#: (lambda = 100 rad/s), so the outer loop does not disturb the inner one.
+LEVELING_GAIN = 20.0
+#: The swing ankle's and metatarsal's indices in the 8-joint chain (support mtp ... swing mtp).
+SWING_FOOT_JOINTS = (6, 7)
+
+
+def sole_pitches(robot: Robot, support: str, j: np.ndarray) -> np.ndarray:
+    """Pitches [rad] of the swing sole's heel (A to M) and toe (M to B) segments, (2,).
+
+    Relative to the support toe segment (the kick model's root), at the joint angles j (8,);
+    positive raises the segment's front end.
+    """
+    kick = robot.model(support, "kick")
+    swing = other_side(support)
+    a, m, b = (kick.frame_position(j, f"{swing}_{p}") for p in "AMB")
+    return np.array([np.arctan2(m[1] - a[1], m[0] - a[0]), np.arctan2(b[1] - m[1], b[0] - m[0])])
+
+
+class SoleLeveling:
+    """Integral action on the swing sole's pitch (module doc); call `reset` when a step starts.
+
+    Args:
+        nominal: the controller's (nominal) robot, for its kinematics.
+        gain: the integral gain k_i [1/s] (0 turns the leveling off: the paper's references).
+    """
+
+    def __init__(self, nominal: Robot, gain: float = LEVELING_GAIN) -> None:
+        self.nominal, self.gain = nominal, gain
+        self._G_inv: dict[str, np.ndarray] = {}
+        self.reset(0.0)
+
+    def reset(self, t: float) -> None:
+        """Start a step at time t [s] with no offset."""
+        self._offset, self._rate, self._t = np.zeros(2), np.zeros(2), t
+
+    def _inverse_sensitivity(self, support: str, j: np.ndarray) -> np.ndarray:
+        """G^-1 (2, 2): a constant matrix of +-1 entries (pitches are sums of joint angles)."""
+        if support not in self._G_inv:
+            G = np.empty((2, 2))
+            for col, joint in enumerate(SWING_FOOT_JOINTS):
+                step = np.zeros(8)
+                step[joint] = 1e-6
+                G[:, col] = (
+                    sole_pitches(self.nominal, support, j + step)
+                    - sole_pitches(self.nominal, support, j - step)
+                ) / 2e-6
+            self._G_inv[support] = np.linalg.inv(np.round(G))
+        return self._G_inv[support]
+
+    def offset(
+        self, t: float, support: str, j: np.ndarray, ref_j: np.ndarray, swinging: bool
+    ) -> tuple[np.ndarray, np.ndarray]:
+        """The offsets (8,) of the reference's angles [rad] and rates [rad/s] at time t [s].
+
+        The offset integrates the rate set at the last call (the torque is held between ticks,
+        and so is the offset's rate); then the rate is set from the pitch error now.
+
+        Args:
+            t: the time [s] (non-decreasing from `reset`).
+            support: the support foot.
+            j: (8,) measured joint angles [rad].
+            ref_j: (8,) the reference's joint angles without this offset [rad].
+            swinging: whether the swing foot is off the ground (otherwise the offset is held).
+        """
+        self._offset = self._offset + self._rate * (t - self._t)
+        self._t = t
+        self._rate = np.zeros(2)
+        if swinging and self.gain > 0.0:
+            error = sole_pitches(self.nominal, support, j) - sole_pitches(
+                self.nominal, support, ref_j
+            )
+            self._rate = -self.gain * self._inverse_sensitivity(support, j) @ error
+        angles, rates = np.zeros(8), np.zeros(8)
+        angles[list(SWING_FOOT_JOINTS)] = self._offset
+        rates[list(SWING_FOOT_JOINTS)] = self._rate
+        return angles, rates

@@ -1,0 +1,118 @@
+"""The contact-aware filter: its wrench map is the model's inverse dynamics, and it moves the
+torques the least to a wrench the sole can give."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from drawn_robots import drawn_robot
+from hypothesis import given, settings
+from hypothesis import strategies as st
+from scipy.optimize import nnls
+
+from biped9.control.contact_filter import ContactFilter
+from biped9.hybrid.ground_reaction import GroundReactionModel
+from biped9.model import Robot
+from biped9.sim.control_tick import phase_slice
+
+seeds = st.integers(0, 2**31 - 1)
+phases = st.sampled_from(["foot_flat", "kick"])
+
+
+def random_state(seed: int, phase: str) -> tuple[np.ndarray, np.ndarray, slice]:
+    rng = np.random.default_rng(seed)
+    j, jd = rng.uniform(-0.3, 0.3, 8), rng.uniform(-1.0, 1.0, 8)
+    cut = phase_slice(phase)
+    if phase == "foot_flat":
+        jd[0] = 0.0  # the locked metatarsal does not move
+    return j, jd, cut
+
+
+@settings(max_examples=12, deadline=None)
+@given(seed=seeds, phase=phases, symmetric=st.booleans())
+def test_the_wrench_map_is_the_air_models_inverse_dynamics(
+    seed: int, phase: str, symmetric: bool
+) -> None:
+    """S tau + c is the root wrench of the air model at the phase model's accelerations under
+    tau, for robots drawn across the box (the filter's model may be any robot)."""
+    robot = drawn_robot(seed, symmetric)
+    j, jd, cut = random_state(seed, phase)
+    model = robot.model("left", phase)
+    tau = np.random.default_rng(seed + 1).uniform(-50.0, 50.0, model.nv)
+    S, c, _, _ = ContactFilter(robot).conditions("left", phase, j, jd, cut)
+    a = np.zeros(8)
+    a[cut] = model.forward_dynamics(j[cut], jd[cut], tau)
+    expected = GroundReactionModel(robot, "left").wrench(j, jd, a)
+    np.testing.assert_allclose(S @ tau + c, expected, atol=1e-8 * np.abs(expected).max())
+
+
+@settings(max_examples=12, deadline=None)
+@given(seed=seeds, phase=phases, spread=st.floats(0.0, 400.0))
+def test_the_filtered_wrench_is_feasible_and_a_feasible_one_passes(
+    robot: Robot, seed: int, phase: str, spread: float
+) -> None:
+    """Torques around the static ones: a feasible wrench is not touched; any other comes out on
+    the conditions' boundary (within the solver's tolerance)."""
+    j, jd, cut = random_state(seed, phase)
+    model = robot.model("left", phase)
+    static = model.nonlinear_effects(j[cut], jd[cut])
+    tau_c = static + np.random.default_rng(seed + 2).uniform(-spread, spread, model.nv)
+    contact = ContactFilter(robot)
+    S, c, G, h = contact.conditions("left", phase, j, jd, cut)
+    result = contact.filter("left", phase, j, jd, cut, tau_c, None)
+    slack = G @ (S @ result.tau + c) - h
+    if not result.active:
+        assert np.all(G @ (S @ tau_c + c) <= h)
+        np.testing.assert_array_equal(result.tau, tau_c)
+    else:
+        assert slack.max() <= 1e-6 * max(np.abs(tau_c).max(), 1.0)
+        assert slack.max() >= -1e-6 * max(np.abs(tau_c).max(), 1.0)  # on the boundary
+        assert result.change == pytest.approx(np.abs(result.tau - tau_c).max())
+
+
+@pytest.mark.parametrize("phase", ["foot_flat", "kick"])
+def test_the_filter_moves_the_torques_least_in_the_kinetic_metric(robot: Robot, phase: str) -> None:
+    """The result satisfies the QP's optimality (KKT) conditions: the cost's gradient
+    2 D^-1 (tau - tau_c) is minus a non-negative combination of the active conditions' normals,
+    a certificate of the global minimum of a convex QP."""
+    j, jd, cut = random_state(7, phase)
+    model = robot.model("left", phase)
+    tau_c = model.nonlinear_effects(j[cut], jd[cut])
+    tau_c[1 if phase == "foot_flat" else 2] += 300.0  # an ankle torque the foot cannot give
+    contact = ContactFilter(robot)
+    S, c, G, h = contact.conditions("left", phase, j, jd, cut)
+    assert np.any(G @ (S @ tau_c + c) > h)
+    result = contact.filter("left", phase, j, jd, cut, tau_c, None)
+    A = G @ S
+    active = G @ (S @ result.tau + c) - h > -1e-6 * np.abs(tau_c).max()
+    gradient = 2 * np.linalg.inv(model.mass_matrix(j[cut])) @ (result.tau - tau_c)
+    multipliers, residual = nnls(A[active].T, -gradient)
+    assert residual <= 1e-6 * np.linalg.norm(gradient)
+    assert multipliers.max() > 0.0
+
+
+def test_the_measured_sole_corrects_the_models_wrench(robot: Robot) -> None:
+    """A sole measured to push 200 N less and 30 N m more than the model predicted for the last
+    torques shifts the conditions by that bias: the same torques now need filtering, and the
+    result satisfies the shifted conditions. A reset forgets the prediction."""
+    j, jd, cut = random_state(11, "foot_flat")
+    model = robot.model("left", "foot_flat")
+    tau_c = model.nonlinear_effects(j[cut], jd[cut])
+    contact = ContactFilter(robot)
+    S, c, G, h = contact.conditions("left", "foot_flat", j, jd, cut)
+    first = contact.filter("left", "foot_flat", j, jd, cut, tau_c, None)
+    predicted = S @ first.tau + c
+    bias = np.array([0.0, -200.0, 30.0])
+    x_A, x_B = float(robot.foot("left").A[0]), float(robot.foot("left").B[0])
+    # forces at A, M, B whose wrench is predicted + bias: a third of F_z on M
+    F_x, F_z, M_y = predicted + bias
+    f_A, f_B = np.linalg.solve([[1.0, 1.0], [x_A, x_B]], [2 * F_z / 3, -M_y])
+    sole = np.array([[F_x, f_A], [0.0, F_z / 3], [0.0, f_B]])
+    np.testing.assert_allclose(contact.measured_wrench("left", sole), predicted + bias, atol=1e-9)
+    second = contact.filter("left", "foot_flat", j, jd, cut, first.tau, sole)
+    assert second.active
+    slack = G @ (S @ second.tau + c + bias) - h
+    assert slack.max() <= 1e-6 * np.abs(first.tau).max()
+    contact.reset()
+    again = contact.filter("left", "foot_flat", j, jd, cut, first.tau, sole)
+    np.testing.assert_allclose(again.tau, first.tau)  # no prediction: no bias
