@@ -10,6 +10,8 @@ system's discrete state.
 
 from __future__ import annotations
 
+import functools
+from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
@@ -26,6 +28,7 @@ SOLE_POINTS = ("A", "M", "B")
 CONTACT_POINTS = tuple(f"{side}_{p}" for side in SIDES for p in SOLE_POINTS)
 #: Rows of a frame's 6-D Jacobian: 0 is x (tangential), 2 is z (normal).
 X, Z = 0, 2
+_WORLD = pin.ReferenceFrame.LOCAL_WORLD_ALIGNED
 #: A constraint row: (contact point, `X` or `Z`).
 Row = tuple[str, int]
 
@@ -156,16 +159,36 @@ def constraint_rows(
     Returns:
         (rows, J) with J of shape (len(rows), nv).
     """
+    rows = _rows(tuple(points), tuple(sticking))
+    pin.computeJointJacobians(model.model, model.data, q)
+    J = np.empty((len(rows), model.nv))
+    for i, (p, axis) in enumerate(rows):
+        J[i] = pin.getFrameJacobian(model.model, model.data, model.frame_id(p), _WORLD)[axis]
+    return list(rows), J
+
+
+@functools.cache
+def _rows(points: tuple[str, ...], sticking: tuple[str, ...]) -> tuple[Row, ...]:
+    """The rows of `constraint_rows` (they depend on the names only: computed once)."""
     rows: list[Row] = [(p, Z) for p in points]
     for side in SIDES:
         if side in sticking:
             rows += [(p, X) for p in points if point_side(p) == side][:1]
-    pin.computeJointJacobians(model.model, model.data, q)
-    world = pin.ReferenceFrame.LOCAL_WORLD_ALIGNED
-    J = np.array(
-        [
-            pin.getFrameJacobian(model.model, model.data, model.frame_id(p), world)[axis]
-            for p, axis in rows
-        ]
-    ).reshape(len(rows), model.nv)
-    return rows, J
+    return tuple(rows)
+
+
+def heights_and_rates(
+    model: RigidBodyDynamics, q: np.ndarray, v: np.ndarray, points: Sequence[str]
+) -> tuple[dict[str, float], dict[str, float]]:
+    """({point: height [m]}, {point: vertical velocity [m/s]}) of ``points``, one kinematics pass.
+
+    ``model``'s base frame is the world's or a fixed-base tree's (as for `sole_heights`).
+    """
+    pm, data = model.model, model.data
+    pin.forwardKinematics(pm, data, q, v)
+    heights, rates = {}, {}
+    for p in points:
+        fid = model.frame_id(p)
+        heights[p] = float(pin.updateFramePlacement(pm, data, fid).translation[2])
+        rates[p] = float(pin.getFrameVelocity(pm, data, fid, _WORLD).linear[2])
+    return heights, rates

@@ -13,7 +13,7 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
-from biped9.hybrid.contacts import CONTACT_POINTS, ContactSet, held_both_ways
+from biped9.hybrid.contacts import CONTACT_POINTS, ContactSet, heights_and_rates, held_both_ways
 from biped9.hybrid.impact import ImpactResult, touchdown_impact
 from biped9.hybrid.integrator import locate_event, rk4_step
 from biped9.hybrid.plant import Plant, PlantState
@@ -74,8 +74,7 @@ def guards(plant: Plant, state: PlantState, tau: np.ndarray, side_of_tau: str) -
     tau_tree = plant.tree_torque(mode, tau, side_of_tau)
     a = plant.acceleration(mode, state.q, state.v, tau_tree)
     in_air = [p for p in CONTACT_POINTS if p not in mode.contacts]
-    heights = {p: float(model.frame_position(state.q, p)[1]) for p in in_air}
-    rates = {p: float(model.frame_velocity(state.q, state.v, p)[1]) for p in in_air}
+    heights, rates = heights_and_rates(model, state.q, state.v, in_air)
     forces = plant.contact_forces(state, a, tau, side_of_tau)
     # a metatarsal held both ways by its sole's stop has no lift-off of its own
     points = tuple(forces)

@@ -107,11 +107,16 @@ class Plant:
     def __init__(self, robot: Robot) -> None:
         self.robot = robot
         self._air = {side: robot.model(side, "air") for side in ("left", "right")}
+        self._trees: dict[tuple[str, str], PhaseModel] = {}
 
     # --- modes ---------------------------------------------------------------------------------
     def tree(self, mode: PlantMode) -> PhaseModel:
         """The Pinocchio model the mode integrates."""
-        return self.robot.model(mode.side, mode.phase)
+        key = (mode.side, mode.phase)
+        tree = self._trees.get(key)
+        if tree is None:
+            tree = self._trees[key] = self.robot.model(mode.side, mode.phase)
+        return tree
 
     def mode_for(
         self,
@@ -173,15 +178,13 @@ class Plant:
         """(q, v) of the air model rooted at ``side``'s toe: the whole robot in the world, (11,)."""
         mode = state.mode
         if mode.phase == "air":
-            q_air, v_air = state.q, state.v
+            q_air, v_air = state.q.copy(), state.v.copy()
         else:
-            j, jd = state.q, state.v
-            if mode.phase == "foot_flat":
-                j, jd = np.concatenate(([0.0], j)), np.concatenate(([0.0], jd))
-            q_air = np.concatenate(([state.x_base, 0.0, 0.0], j))
-            v_air = np.concatenate((np.zeros(3), jd))
+            # the root (x_base, 0, 0) and, for a flat foot, the locked metatarsal at 0
+            q_air, v_air = _padded(state.q), _padded(state.v)
+            q_air[0] = state.x_base
         if side == mode.side:
-            return q_air.copy(), v_air.copy()
+            return q_air, v_air
         return swap_support(self.robot, mode.side, q_air, v_air)
 
     def from_air(
@@ -280,16 +283,14 @@ class Plant:
         side = mode.side
         air = self._air[side]
         q_air, v_air = self.to_air(state, side)
-        if mode.phase == "air":
-            a_air = a
-        else:
-            aj = np.concatenate(([0.0], a)) if mode.phase == "foot_flat" else a
-            a_air = np.concatenate((np.zeros(3), aj))
+        a_air = a if mode.phase == "air" else _padded(a)
         tau_side = tau if side_of_tau == side else -tau[::-1]
         generalized = pin.rnea(air.model, air.data, q_air, v_air, a_air)
         generalized[3:] -= tau_side
         rows, J = constraint_rows(air, q_air, mode.contacts.points, mode.sticking)
-        lam = np.linalg.lstsq(J.T, generalized, rcond=None)[0]
+        # J^T lambda = RNEA - tau holds exactly (the motion keeps the rows): the normal
+        # equations give its unique solution, J has full row rank
+        lam = np.linalg.solve(J @ J.T, J @ generalized)
         forces = {p: np.zeros(2) for p in mode.contacts.points}
         for (frame, axis), value in zip(rows, lam, strict=True):
             forces[frame][0 if axis == X else 1] = value
@@ -383,3 +384,10 @@ class Plant:
         if not mode.rows:
             return 0.0
         return float(np.abs(self._row_positions(mode, state.q) - np.array(mode.anchors)).max())
+
+
+def _padded(x: np.ndarray) -> np.ndarray:
+    """A fixed-base tree's (7,) or (8,) joint vector as the air model's (11,): zeros in front."""
+    padded = np.zeros(11)
+    padded[11 - len(x) :] = x
+    return padded

@@ -107,9 +107,7 @@ def swap_support(
     check_shape("v_air", np.asarray(v_air), (11,))
     air = robot.model(support, "air")
     swing_toe = f"{other_side(support)}_toe"
-    xz = air.frame_position(q_air, swing_toe)
-    pitch = air.frame_pitch(q_air, swing_toe)
-    velocity = air.frame_velocity(q_air, v_air, swing_toe)
-    q_new = np.concatenate((xz, [pitch], -q_air[:2:-1]))
+    pose, velocity = air.frame_state(q_air, v_air, swing_toe)
+    q_new = np.concatenate((pose, -q_air[:2:-1]))
     v_new = np.concatenate((velocity, -v_air[:2:-1]))
     return q_new, v_new

@@ -160,6 +160,23 @@ class RigidBodyDynamics:
         twist = pin.getFrameVelocity(self.model, self.data, fid, _WORLD)
         return np.array([twist.linear[0], twist.linear[2], twist.angular[1]])
 
+    def frame_state(self, q: np.ndarray, v: np.ndarray, name: str) -> tuple[np.ndarray, np.ndarray]:
+        """((x, z, pitch), (x', z', pitch')) of frame ``name``, in one kinematics pass.
+
+        The same numbers as `frame_position`, `frame_pitch` and `frame_velocity`.
+        """
+        fid = self.frame_id(name)
+        try:
+            pin.forwardKinematics(self.model, self.data, q, v)
+        except (ValueError, TypeError) as error:
+            raise self._bad_input(error, q=q, v=v) from None
+        placement = pin.updateFramePlacement(self.model, self.data, fid)
+        x, _, z = placement.translation
+        R = placement.rotation
+        twist = pin.getFrameVelocity(self.model, self.data, fid, _WORLD)
+        pose = np.array([x, z, np.arctan2(R[0, 2], R[0, 0])])
+        return pose, np.array([twist.linear[0], twist.linear[2], twist.angular[1]])
+
     def contact_jacobian(self, q: np.ndarray, name: str) -> np.ndarray:
         """J: (2, nv) with (x', z') of the point ``name`` = J v (the paper's J_a of eq. 3-6)."""
         try:
