@@ -128,7 +128,8 @@ def advance(
         tau: (8,) joint torques of the ``side_of_tau`` chain [N m].
         side_of_tau: the chain ``tau`` is ordered in.
         h: the step [s].
-        start: the guards at ``state`` under ``tau``, if the caller has them.
+        start: the guards at ``state`` under ``tau``, if the caller has them (their
+            accelerations are RK4's first stage).
 
     Returns:
         (state, event or None, time integrated [s], guards there): the state at the end of the
@@ -140,11 +141,12 @@ def advance(
     def acceleration(_t: float, q: np.ndarray, v: np.ndarray) -> np.ndarray:
         return plant.acceleration(mode, q, v, tau_tree)
 
+    start_guards = start if start is not None else guards(plant, state, tau, side_of_tau)
+
     def step(s: float) -> PlantState:
-        q, v = rk4_step(acceleration, 0.0, state.q, state.v, s)
+        q, v = rk4_step(acceleration, 0.0, state.q, state.v, s, start_guards.a)
         return plant.project(replace(state, q=q, v=v))
 
-    start_guards = start if start is not None else guards(plant, state, tau, side_of_tau)
     before = start_guards.values()
     end_state = step(h)
     end_guards = guards(plant, end_state, tau, side_of_tau)

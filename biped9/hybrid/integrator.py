@@ -27,7 +27,12 @@ S = TypeVar("S")
 
 
 def rk4_step(
-    acceleration: Acceleration, t: float, q: np.ndarray, v: np.ndarray, h: float
+    acceleration: Acceleration,
+    t: float,
+    q: np.ndarray,
+    v: np.ndarray,
+    h: float,
+    a_start: np.ndarray | None = None,
 ) -> tuple[np.ndarray, np.ndarray]:
     """One classic RK4 step of q'' = acceleration(t, q, q') over h.
 
@@ -37,12 +42,13 @@ def rk4_step(
         q: (n,) positions.
         v: (n,) velocities.
         h: step [s].
+        a_start: acceleration(t, q, v), if the caller has it (the first stage is then free).
 
     Returns:
         (q, v) at t + h.
     """
     half = 0.5 * h
-    a1 = acceleration(t, q, v)
+    a1 = a_start if a_start is not None else acceleration(t, q, v)
     v2 = v + half * a1
     a2 = acceleration(t + half, q + half * v, v2)
     v3 = v + half * a2

@@ -19,6 +19,7 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 import pinocchio as pin
+from scipy.linalg.lapack import dposv
 
 from biped9.errors import Biped9Error
 from biped9.hybrid.contacts import (
@@ -176,16 +177,21 @@ class Plant:
 
     def to_air(self, state: PlantState, side: str) -> tuple[np.ndarray, np.ndarray]:
         """(q, v) of the air model rooted at ``side``'s toe: the whole robot in the world, (11,)."""
-        mode = state.mode
-        if mode.phase == "air":
-            q_air, v_air = state.q.copy(), state.v.copy()
-        else:
-            # the root (x_base, 0, 0) and, for a flat foot, the locked metatarsal at 0
-            q_air, v_air = _padded(state.q), _padded(state.v)
-            q_air[0] = state.x_base
-        if side == mode.side:
-            return q_air, v_air
-        return swap_support(self.robot, mode.side, q_air, v_air)
+        q_air, v_air = self._own_air(state)
+        if side != state.mode.side:
+            return swap_support(self.robot, state.mode.side, q_air, v_air)
+        if state.mode.phase == "air":
+            return q_air.copy(), v_air.copy()
+        return q_air, v_air
+
+    def _own_air(self, state: PlantState) -> tuple[np.ndarray, np.ndarray]:
+        """(q, v) of the air model rooted at the mode's side; the state's own arrays for air."""
+        if state.mode.phase == "air":
+            return state.q, state.v
+        # the root (x_base, 0, 0) and, for a flat foot, the locked metatarsal at 0
+        q_air = _padded(state.q)
+        q_air[0] = state.x_base
+        return q_air, _padded(state.v)
 
     def from_air(
         self, mode: PlantMode, q_air: np.ndarray, v_air: np.ndarray, side_of_q: str
@@ -280,17 +286,19 @@ class Plant:
             side_of_tau: the chain ``tau`` is ordered in.
         """
         mode = state.mode
-        side = mode.side
-        air = self._air[side]
-        q_air, v_air = self.to_air(state, side)
+        if not mode.contacts.points:
+            return {}
+        air = self._air[mode.side]
+        q_air, v_air = self._own_air(state)
         a_air = a if mode.phase == "air" else _padded(a)
-        tau_side = tau if side_of_tau == side else -tau[::-1]
         generalized = pin.rnea(air.model, air.data, q_air, v_air, a_air)
-        generalized[3:] -= tau_side
+        generalized[3:] -= tau if side_of_tau == mode.side else -tau[::-1]
         rows, J = constraint_rows(air, q_air, mode.contacts.points, mode.sticking)
-        # J^T lambda = RNEA - tau holds exactly (the motion keeps the rows): the normal
-        # equations give its unique solution, J has full row rank
-        lam = np.linalg.solve(J @ J.T, J @ generalized)
+        # J^T lambda = RNEA - tau holds exactly (the motion keeps the rows), and J has full row
+        # rank: the normal equations (J J^T positive definite) give its unique solution
+        _, lam, info = dposv(J @ J.T, J @ generalized)
+        if info != 0:
+            raise PlantStateError(f"the contact rows {rows} are not independent (LAPACK {info})")
         forces = {p: np.zeros(2) for p in mode.contacts.points}
         for (frame, axis), value in zip(rows, lam, strict=True):
             forces[frame][0 if axis == X else 1] = value
