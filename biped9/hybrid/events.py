@@ -9,7 +9,8 @@ state after it, in the mode of the new contacts.
 
 from __future__ import annotations
 
-from dataclasses import dataclass, replace
+import functools
+from dataclasses import dataclass
 
 import numpy as np
 
@@ -73,13 +74,21 @@ def guards(plant: Plant, state: PlantState, tau: np.ndarray, side_of_tau: str) -
     model = plant.tree(mode)
     tau_tree = plant.tree_torque(mode, tau, side_of_tau)
     a = plant.acceleration(mode, state.q, state.v, tau_tree)
-    in_air = [p for p in CONTACT_POINTS if p not in mode.contacts]
+    in_air, lifting = _guarded(mode.contacts)
     heights, rates = heights_and_rates(model, state.q, state.v, in_air)
     forces = plant.contact_forces(state, a, tau, side_of_tau)
-    # a metatarsal held both ways by its sole's stop has no lift-off of its own
-    points = tuple(forces)
-    loads = {p: float(f[1]) for p, f in forces.items() if not held_both_ways(p, points)}
+    loads = {p: float(forces[p][1]) for p in lifting}
     return Guards(heights, rates, loads, forces, a)
+
+
+@functools.cache
+def _guarded(contacts: ContactSet) -> tuple[tuple[str, ...], tuple[str, ...]]:
+    """(the points in the air, the contacts that may lift off) of a contact set.
+
+    A metatarsal held both ways by its sole's stop has no lift-off of its own.
+    """
+    in_air = tuple(p for p in CONTACT_POINTS if p not in contacts)
+    return in_air, tuple(p for p in contacts.points if not held_both_ways(p, contacts.points))
 
 
 def _dips_below(z0: float, w0: float, z1: float, w1: float, h: float) -> float | None:
@@ -145,7 +154,7 @@ def advance(
 
     def step(s: float) -> PlantState:
         q, v = rk4_step(acceleration, 0.0, state.q, state.v, s, start_guards.a)
-        return plant.project(replace(state, q=q, v=v))
+        return plant.project(PlantState(mode, q, v, state.x_base, state.snap))
 
     before = start_guards.values()
     end_state = step(h)

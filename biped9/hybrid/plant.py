@@ -109,6 +109,8 @@ class Plant:
         self.robot = robot
         self._air = {side: robot.model(side, "air") for side in ("left", "right")}
         self._trees: dict[tuple[str, str], PhaseModel] = {}
+        # the last state `to_air` converted, per side, and its (q, v) there
+        self._world: dict[str, tuple[PlantState, np.ndarray, np.ndarray]] = {}
 
     # --- modes ---------------------------------------------------------------------------------
     def tree(self, mode: PlantMode) -> PhaseModel:
@@ -177,12 +179,14 @@ class Plant:
 
     def to_air(self, state: PlantState, side: str) -> tuple[np.ndarray, np.ndarray]:
         """(q, v) of the air model rooted at ``side``'s toe: the whole robot in the world, (11,)."""
-        q_air, v_air = self._own_air(state)
-        if side != state.mode.side:
-            return swap_support(self.robot, state.mode.side, q_air, v_air)
-        if state.mode.phase == "air":
-            return q_air.copy(), v_air.copy()
-        return q_air, v_air
+        memo = self._world.get(side)
+        if memo is None or memo[0] is not state:
+            q_air, v_air = self._own_air(state)
+            if side != state.mode.side:
+                q_air, v_air = swap_support(self.robot, state.mode.side, q_air, v_air)
+            # the walk asks for the same state's coordinates several times per tick
+            memo = self._world[side] = (state, q_air.copy(), v_air.copy())
+        return memo[1].copy(), memo[2].copy()
 
     def _own_air(self, state: PlantState) -> tuple[np.ndarray, np.ndarray]:
         """(q, v) of the air model rooted at the mode's side; the state's own arrays for air."""
