@@ -206,9 +206,9 @@ class ModelErrorBound:
     # --- the state-dependent part ---------------------------------------------------------------
     def _all(self, q: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """(dD, dD', dG) at q."""
-        p = self._c * np.exp(1j * (self._phase @ q))
+        p = self._c * np.exp(1j * np.dot(self._phase, q))
         # p viewed as floats is (Re p_0, Im p_0, Re p_1, ...)
-        out = np.abs(p.view(float).reshape(-1, 2)).T @ self._weights
+        out = np.dot(np.abs(p.view(float).reshape(-1, 2)).T, self._weights)
         n = self._n
         nn = n * n
         return out[0, :nn].reshape(n, n), out[1, :nn].reshape(n, n), out[0, nn:]
@@ -284,7 +284,9 @@ class ModelErrorBound:
     ) -> np.ndarray:
         """`torque_error` from |v|, |q_r'|, |q_r''|, (nv,) each, unchecked (a controller's tick)."""
         dD, dDp, dG = self._all(q)
-        dDp_v = dDp @ abs_v
-        # sum_j dC_ij w_j = 0.5 (sum|v| (dD' w)_i + (dD' |v|)_i sum w + w . dD' |v|)
-        coriolis = dDp @ (abs_v.sum() * abs_w + abs_w.sum() * abs_v) + abs_w @ dDp_v
-        return dD @ abs_a + 0.5 * coriolis + dG
+        dDp_v = np.dot(dDp, abs_v)
+        # sum_j dC_ij w_j = 0.5 (sum|v| (dD' w)_i + (dD' |v|)_i sum w + w . dD' |v|); np.dot
+        # and np.add.reduce are what @ and .sum() call, without their dispatch (a tick's cost)
+        sum_v, sum_w = np.add.reduce(abs_v), np.add.reduce(abs_w)
+        coriolis = np.dot(dDp, sum_v * abs_w + sum_w * abs_v) + np.dot(abs_w, dDp_v)
+        return np.dot(dD, abs_a) + 0.5 * coriolis + dG

@@ -38,6 +38,9 @@ class SlidingModeState:
         qd_r: (nv,) reference velocity q_r' = q_d' - Lambda q~ (eq. 13) [rad/s].
         qdd_r: (nv,) reference acceleration q_r'' = q_d'' - Lambda q~' [rad/s^2].
         eta: (nv,) the margin eta in K [N m] (K - eta is the model-error bound).
+        q: (nv,) the joint angles of the call [rad].
+        v: (nv,) their rates [rad/s].
+        tau_hat: (nv,) the nominal part D^ q_r'' + C^ q_r' + G^ (eq. 17) [N m].
     """
 
     s: np.ndarray
@@ -45,6 +48,9 @@ class SlidingModeState:
     qd_r: np.ndarray
     qdd_r: np.ndarray
     eta: np.ndarray
+    q: np.ndarray
+    v: np.ndarray
+    tau_hat: np.ndarray
 
     def premise_violations(self, error: np.ndarray) -> int:
         """How many joints have |error_i| > K_i - eta_i (see `premise_violations`)."""
@@ -54,6 +60,7 @@ class SlidingModeState:
 class _ModelTerms(NamedTuple):
     bound: ModelErrorBound
     lambda_: np.ndarray
+    light_lambda: np.ndarray  # LIGHT_JOINT_LAYER_FACTOR x lambda
     phi: np.ndarray | None  # None: balanced
     eta: np.ndarray
 
@@ -141,9 +148,11 @@ class SlidingModeController(Controller):
 
     def _terms(self, model: RigidBodyDynamics) -> _ModelTerms:
         nv = model.nv
+        lambda_ = gain_vector("lambda", self.lambda_, nv)
         return _ModelTerms(
             ModelErrorBound(model.model, self.bounds),
-            gain_vector("lambda", self.lambda_, nv),
+            lambda_,
+            lambda_ * LIGHT_JOINT_LAYER_FACTOR,
             None if isinstance(self.phi, str) else gain_vector("phi", self.phi, nv),
             gain_vector("eta", self.eta, nv),
         )
@@ -166,18 +175,16 @@ class SlidingModeController(Controller):
             if terms.phi is None:  # balanced: Kbar / Phi = lambda m, with Kbar = K - Phi' ~ K
                 # m_i = 1 / (D^-1)_ii: the diagonal of Pinocchio's (upper-triangular) D^-1
                 inertia = 1.0 / np.diag(pin.computeMinverse(model.model, model.data, q))
-                bandwidth = lam * np.where(
-                    inertia < LIGHT_JOINT_INERTIA, LIGHT_JOINT_LAYER_FACTOR, 1.0
-                )
+                bandwidth = np.where(inertia < LIGHT_JOINT_INERTIA, terms.light_lambda, lam)
                 # K sat(s / Phi) with Phi = K / (bandwidth m) is clip(bandwidth m s, -K, K),
                 # which stays finite where K = 0 (eta = 0, no uncertainty: Phi = 0)
-                tau = tau_hat - np.clip(bandwidth * inertia * s, -K, K)
+                tau = tau_hat - np.minimum(np.maximum(bandwidth * inertia * s, -K), K)
             else:
                 K_bar = np.maximum(K - terms.phi, 0.0)
                 tau = tau_hat - K_bar * np.minimum(np.maximum(s / terms.phi, -1.0), 1.0)  # sat
         else:
             tau = tau_hat - K * np.sign(s)
-        self.state = SlidingModeState(s, K, qd_r, qdd_r, terms.eta)
+        self.state = SlidingModeState(s, K, qd_r, qdd_r, terms.eta, q.copy(), v.copy(), tau_hat)
         self._model = model
         return tau
 
@@ -192,7 +199,11 @@ class SlidingModeController(Controller):
         if self.state is None or self._model is None:
             return ControllerDiagnostics()
         state = self.state
-        error = model_error(plant, self._model, q, v, state.qd_r, state.qdd_r)
+        if np.array_equal(q, state.q) and np.array_equal(v, state.v):
+            # the nominal part is the call's own tau^ (the same model at the same state)
+            error = state.tau_hat - reference_torque(plant, q, v, state.qd_r, state.qdd_r)
+        else:
+            error = model_error(plant, self._model, q, v, state.qd_r, state.qdd_r)
         return ControllerDiagnostics(sliding_violations=state.premise_violations(error))
 
     def reset(self) -> None:
@@ -208,7 +219,7 @@ def reference_torque(
 
     D q_r'' + C q_r' + G = (D q_r'' + C q' + G) - C (q' - q_r'): one RNEA and one Coriolis matrix.
     """
-    return model.inverse_dynamics(q, v, qdd_r) - model.coriolis_matrix(q, v) @ (v - qd_r)
+    return model.inverse_dynamics(q, v, qdd_r) - np.dot(model.coriolis_matrix(q, v), v - qd_r)
 
 
 def model_error(
