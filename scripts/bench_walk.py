@@ -1,48 +1,101 @@
-"""Benchmark: wall time per simulated second of the 5-step closed loop vs the bare Pinocchio floor.
+"""Benchmark: biped9's closed loop per simulated second beside the MuJoCo-driven loop, same run.
 
-The floor is what the loop cannot avoid, per control tick (2 ms): 2 RK4 substeps x 4 ABA calls of
-the plant, CRBA + Coriolis + gravity of the nominal model for the controller, and forward
-kinematics of the swing sole after each substep (the guards). Both are measured in this run, and
-the ratio is printed beside the controller tick alone. Not a test: machines are noisy.
+Times, interleaved ``--repeat`` times in one run (the best of each is printed, and the ratios):
+- biped9's closed loop: the 5-step nominal walk under SMC (`biped9.sim.simulator.walk`, no
+  recording; the references are built once before), wall and CPU time per simulated second;
+- with ``--against DIR``: the same walk of the biped9 checkout in DIR (another version of the
+  code, e.g. the code before a change), in a subprocess of this interpreter with DIR first on
+  its path: the before/after ratio of a change;
+- the MuJoCo-driven loop of ``scripts/bench_mujoco_loop.py`` (issue 11's reference point; skipped
+  when MuJoCo is not installed);
+- the SMC controller tick and the CRBA + C + G floor of its nominal model.
+
+    python scripts/bench_walk.py
+    python scripts/bench_walk.py --against /work/wt-base --repeat 3
+
+Not a test: the machine is shared and noisy; read the ratios, measured in the same run.
 """
 
 from __future__ import annotations
 
-import time
+import argparse
+import json
+import os
+import subprocess
+import sys
 import timeit
+from collections.abc import Callable, Sequence
 
 import numpy as np
 import pinocchio as pin
 
-from biped9.control.reference import Reference
-from biped9.control.registry import make_controller
+#: What a subprocess runs to time a checkout's closed loop: prints {"wall": .., "cpu": ..} in
+#: ms per simulated second.
+_TIME_WALK = """
+import json, time
 from biped9.gait.pattern import GaitPattern
 from biped9.gait.walking_reference import cached_walking_reference
 from biped9.model.parameters import nominal_parameters
-from biped9.model.robot import Robot
 from biped9.sim.config import WalkConfig
 from biped9.sim.simulator import walk
+cached_walking_reference(nominal_parameters(), GaitPattern())
+wall, cpu = time.perf_counter(), time.process_time()
+result = walk(WalkConfig(steps={steps}, record=False))
+wall, cpu = time.perf_counter() - wall, time.process_time() - cpu
+sim, status = result.metrics.sim_time_s, result.metrics.status
+print(json.dumps({{"wall": wall / sim * 1e3, "cpu": cpu / sim * 1e3, "status": status}}))
+"""
 
 
-def best(stmt, number: int = 2000, repeat: int = 5) -> float:  # type: ignore[no-untyped-def]
+def best(stmt: Callable[[], object], number: int = 2000, repeat: int = 5) -> float:
     """Best time per call [s]."""
     return min(timeit.repeat(stmt, number=number, repeat=repeat)) / number
 
 
-def main() -> None:
-    """Print the loop's cost per simulated second, the floor, their ratio and the tick costs."""
-    cached_walking_reference(nominal_parameters(), GaitPattern())  # built once per process
-    started = time.perf_counter()
-    result = walk(WalkConfig(steps=5, record=False))
-    loop_s = time.perf_counter() - started
-    sim_s = result.metrics.sim_time_s
+def time_walk(checkout: str | None, steps: int) -> dict[str, float]:
+    """{"wall", "cpu"} [ms per simulated second] of a checkout's walk (None: this one's)."""
+    env = dict(os.environ)
+    if checkout is not None:
+        env["PYTHONPATH"] = os.pathsep.join([checkout, env.get("PYTHONPATH", "")])
+    out = subprocess.run(
+        [sys.executable, "-c", _TIME_WALK.format(steps=steps)],
+        env=env,
+        cwd=checkout,
+        check=True,
+        capture_output=True,
+        text=True,
+    ).stdout
+    timing = json.loads(out.strip().splitlines()[-1])
+    if timing["status"] != "ok":
+        raise SystemExit(f"the walk of {checkout or 'this checkout'} ended {timing['status']}")
+    return timing
 
-    robot = Robot()
-    kick = robot.model("left", "kick")
+
+def mujoco_loop(steps: int) -> Callable[[], float] | None:
+    """The MuJoCo-driven loop's timer (ms per simulated second), or None without MuJoCo."""
+    try:
+        from bench_mujoco_loop import mujoco_loop_ms_per_sim_s
+    except ImportError:
+        return None
+    from biped9.gait.walking_reference import build_walking_reference
+    from biped9.model.robot import Robot
+
+    reference = build_walking_reference(Robot())
+    return lambda: mujoco_loop_ms_per_sim_s(reference, steps)
+
+
+def controller_tick() -> tuple[float, float]:
+    """(SMC tick, CRBA + C + G of its model) [s], best of 5."""
+    from biped9.control.reference import Reference
+    from biped9.control.registry import make_controller
+    from biped9.model.robot import Robot
+
+    kick = Robot().model("left", "kick")
     model, data = kick.model, kick.data
-    q, v, tau = np.full(8, 0.1), np.full(8, 0.2), np.zeros(8)
-    fid = model.getFrameId("right_B")
-    aba = best(lambda: pin.aba(model, data, q, v, tau))
+    q, v = np.full(8, 0.1), np.full(8, 0.2)
+    smc = make_controller("smc")
+    ref = Reference(q, np.zeros(8), np.zeros(8))
+    tick = best(lambda: smc.torque(0.0, kick, q, v, ref))
     dyn = best(
         lambda: (
             pin.crba(model, data, q),
@@ -50,33 +103,54 @@ def main() -> None:
             pin.computeGeneralizedGravity(model, data, q),
         )
     )
-    fk = best(
-        lambda: (pin.forwardKinematics(model, data, q), pin.updateFramePlacement(model, data, fid))
-    )
-    substeps = WalkConfig().substeps
-    floor_tick = substeps * (4 * aba + fk) + dyn
-    ticks_per_s = 1.0 / 0.002
-    floor_per_sim_s = floor_tick * ticks_per_s
+    return tick, dyn
 
-    smc = make_controller("smc")
-    ref = Reference(q, np.zeros(8), np.zeros(8))
-    smc_tick = best(lambda: smc.torque(0.0, kick, q, v, ref))
 
-    per_sim_ms = loop_s / sim_s * 1000
+def main(argv: Sequence[str] | None = None) -> int:
+    """Print the loops' costs per simulated second, best of ``--repeat``, and their ratios."""
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--against", help="another biped9 checkout to time the same walk of")
+    parser.add_argument("--repeat", type=int, default=3, help="interleaved runs (default 3)")
+    parser.add_argument("--steps", type=int, default=5, help="steps walked (default 5)")
+    args = parser.parse_args(argv)
+    mujoco = mujoco_loop(args.steps)
+    runs: dict[str, list[dict[str, float]]] = {"biped9": [], "against": []}
+    mujoco_runs: list[float] = []
+    for _ in range(args.repeat):
+        runs["biped9"].append(time_walk(None, args.steps))
+        if args.against:
+            runs["against"].append(time_walk(args.against, args.steps))
+        if mujoco is not None:
+            mujoco_runs.append(mujoco())
+    ours = min(r["wall"] for r in runs["biped9"])
+    ours_cpu = min(r["cpu"] for r in runs["biped9"])
     print(
-        f"closed loop: {loop_s:.2f} s wall for {sim_s:.2f} s simulated = {per_sim_ms:.0f} ms/sim s"
+        f"load average {os.getloadavg()[0]:.1f}; best of {args.repeat}, {args.steps} steps, "
+        f"ms of wall (cpu) per simulated second"
     )
+    print(f"biped9 closed loop:        {ours:7.0f} ({ours_cpu:.0f})")
+    if runs["against"]:
+        other = min(r["wall"] for r in runs["against"])
+        other_cpu = min(r["cpu"] for r in runs["against"])
+        print(
+            f"{args.against} closed loop: {other:7.0f} ({other_cpu:.0f});  this / that = "
+            f"{ours / other:.2f} wall, {ours_cpu / other_cpu:.2f} cpu"
+        )
+    if mujoco_runs:
+        theirs = min(mujoco_runs)
+        print(
+            f"MuJoCo-driven loop:        {theirs:7.1f};  biped9 / MuJoCo = {ours / theirs:.2f} "
+            f"(target <= 1)"
+        )
+    else:
+        print("MuJoCo-driven loop: skipped (MuJoCo is not installed: pip install biped9[mujoco])")
+    tick, dyn = controller_tick()
     print(
-        f"bare Pinocchio floor: {floor_tick * 1e6:.1f} us per tick ({substeps} x (4 ABA "
-        f"{aba * 1e6:.2f} us + FK {fk * 1e6:.2f} us) + CRBA/C/G {dyn * 1e6:.2f} us)"
-        f" = {floor_per_sim_s * 1000:.0f} ms/sim s"
+        f"SMC controller tick: {tick * 1e6:.1f} us (target <= 20 us), "
+        f"CRBA + C + G of its model {dyn * 1e6:.1f} us"
     )
-    print(f"ratio loop / floor: {loop_s / sim_s / floor_per_sim_s:.2f}x (target <= 2.5x)")
-    print(
-        f"SMC controller tick: {smc_tick * 1e6:.1f} us (target <= 20 us), "
-        f"of which CRBA/C/G floor {dyn * 1e6:.1f} us"
-    )
+    return 0
 
 
 if __name__ == "__main__":
-    main()
+    raise SystemExit(main())

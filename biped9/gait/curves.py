@@ -9,6 +9,7 @@ position, velocity and acceleration (a curve that ends at rest holds its positio
 
 from __future__ import annotations
 
+import bisect
 import itertools
 from dataclasses import dataclass
 
@@ -64,6 +65,9 @@ class QuinticSpline:
         self._t = times
         self._h = np.diff(times)
         self._c = np.array([_quintic_coefficients(a, b) for a, b in itertools.pairwise(knots)])
+        # the same numbers as Python floats, for `_at` (a scalar call in the synthesis' RK4)
+        self._t_list, self._h_list = times.tolist(), self._h.tolist()
+        self._c_list = [tuple(row) for row in self._c.tolist()]
 
     @property
     def t_start(self) -> float:
@@ -81,6 +85,8 @@ class QuinticSpline:
         Outside the knots the curve continues with the end knot's position, velocity and
         acceleration as a quadratic (so a curve ending at rest holds its position).
         """
+        if isinstance(t, float):
+            return self._at(t)
         t = np.asarray(t, dtype=float)
         seg = np.clip(np.searchsorted(self._t, t, side="right") - 1, 0, len(self._h) - 1)
         h = self._h[seg]
@@ -102,3 +108,21 @@ class QuinticSpline:
             vel = np.where(out, k_v + k_a * dt, vel)
             acc = np.where(out, k_a, acc)
         return pos, vel, acc
+
+    def _at(self, t: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """`__call__` at a scalar ``t``: the same operations on Python floats (no array calls)."""
+        times, last = self._t_list, len(self._h_list) - 1
+        seg = min(max(bisect.bisect_right(times, t) - 1, 0), last)
+        h = self._h_list[seg]
+        u = min(max((t - times[seg]) / h, 0.0), 1.0)
+        c0, c1, c2, c3, c4, c5 = self._c_list[seg]
+        pos = c0 + u * (c1 + u * (c2 + u * (c3 + u * (c4 + u * c5))))
+        vel = (c1 + u * (2 * c2 + u * (3 * c3 + u * (4 * c4 + u * 5 * c5)))) / h
+        acc = (2 * c2 + u * (6 * c3 + u * (12 * c4 + u * 20 * c5))) / (h * h)
+        if t < times[0] or t > times[-1]:
+            knot = self.knots[0] if t < times[0] else self.knots[-1]
+            dt = t - knot.t
+            pos = knot.q + knot.qd * dt + 0.5 * knot.qdd * dt * dt
+            vel, acc = knot.qd + knot.qdd * dt, knot.qdd
+        values = np.array((pos, vel, acc))  # numpy scalars, as the array path returns
+        return values[0], values[1], values[2]
