@@ -16,6 +16,7 @@ import numpy as np
 
 from biped9.errors import ParameterError
 from biped9.gait.pattern import GaitPattern
+from biped9.gait.reference_cache import cached_on_disk
 from biped9.gait.step_reference import StepReference
 from biped9.gait.synthesis import synthesize_step
 from biped9.gait.touchdown import TouchdownPose, solve_touchdown
@@ -166,16 +167,22 @@ def cached_walking_reference(
     first_support: str = "left",
     impact_mode: str = "flat",
 ) -> WalkingReference:
-    """`build_walking_reference` for the robot of ``params``, built once per process.
+    """`build_walking_reference` for the robot of ``params``, built once per process and machine.
 
     A sweep runs thousands of closed loops against the same nominal references; synthesizing
-    them takes a few seconds, so a worker builds them once.
+    them takes seconds, so a process builds them once, and keeps them on disk for the next
+    (`reference_cache.cached_on_disk`: keyed by these arguments, biped9's version and source).
     """
     key = (repr(params), pattern, first_support, impact_mode)
     if key not in _CACHE:
         if len(_CACHE) >= 8:
             _CACHE.pop(next(iter(_CACHE)))
-        _CACHE[key] = build_walking_reference(Robot(params), pattern, first_support, impact_mode)
+        _CACHE[key] = cached_on_disk(
+            "walking-reference",
+            (repr(params), repr(pattern), first_support, impact_mode),
+            lambda: build_walking_reference(Robot(params), pattern, first_support, impact_mode),
+            WalkingReference,
+        )
     return _CACHE[key]
 
 
