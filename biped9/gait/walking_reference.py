@@ -14,9 +14,9 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
+from biped9.disk_cache import cached_on_disk
 from biped9.errors import ParameterError
 from biped9.gait.pattern import GaitPattern
-from biped9.gait.reference_cache import cached_on_disk
 from biped9.gait.step_reference import StepReference
 from biped9.gait.synthesis import synthesize_step
 from biped9.gait.touchdown import TouchdownPose, solve_touchdown
@@ -171,7 +171,7 @@ def cached_walking_reference(
 
     A sweep runs thousands of closed loops against the same nominal references; synthesizing
     them takes seconds, so a process builds them once, and keeps them on disk for the next
-    (`reference_cache.cached_on_disk`: keyed by these arguments, biped9's version and source).
+    (`biped9.disk_cache.cached_on_disk`: keyed by these arguments, biped9's version and source).
     """
     key = (repr(params), pattern, first_support, impact_mode)
     if key not in _CACHE:

@@ -13,13 +13,17 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
-import yourdfpy
 
+from biped9.disk_cache import cached_on_disk
 from biped9.errors import UnknownNameError
 from biped9.model.foot import foot_geometry
 from biped9.model.parameters import SIDES, RobotParameters
+
+if TYPE_CHECKING:  # yourdfpy (and trimesh) take seconds to import: only to build a URDF
+    import yourdfpy
 
 #: Joint names in the order of the chain from the support toe: the paper's q1..q8.
 JOINT_KINDS = ("mtp", "ankle", "knee", "hip")
@@ -167,6 +171,8 @@ def _origin(xz: np.ndarray, pitch: float = 0.0) -> np.ndarray:
 
 def _bar(start: np.ndarray, end: np.ndarray, y: float, color: yourdfpy.Material) -> yourdfpy.Visual:
     """A box from ``start`` to ``end`` in the x-z plane, as visual geometry."""
+    import yourdfpy
+
     delta = end - start
     length = float(np.hypot(*delta))
     pitch = float(np.arctan2(delta[0], delta[1]))  # rotation taking +z onto the bar
@@ -187,6 +193,8 @@ def build_urdf(params: RobotParameters, support: str) -> yourdfpy.URDF:
     Returns:
         a yourdfpy URDF (without a scene graph; write it with `urdf_xml`).
     """
+    import yourdfpy
+
     check_side(support)
     specs = link_chain(params, support)
     materials = {
@@ -240,7 +248,15 @@ def build_urdf(params: RobotParameters, support: str) -> yourdfpy.URDF:
 
 
 def urdf_xml(params: RobotParameters, support: str) -> str:
-    """The URDF of ``params`` rooted at ``support`` as an XML string (see `build_urdf`)."""
+    """The URDF of ``params`` rooted at ``support`` as an XML string (see `build_urdf`).
+
+    Kept on disk (`biped9.disk_cache`): a warm start does not import yourdfpy.
+    """
+    check_side(support)
+    return cached_on_disk("urdf", (repr(params), support), lambda: _xml(params, support), str)
+
+
+def _xml(params: RobotParameters, support: str) -> str:
     from lxml import etree
 
     tree = build_urdf(params, support).write_xml()

@@ -1,4 +1,4 @@
-"""The disk cache of the walking references: a value comes back only if intact and current."""
+"""The disk cache (walking references, URDFs): a value comes back only if intact and current."""
 
 from __future__ import annotations
 
@@ -9,8 +9,8 @@ import numpy as np
 import pytest
 
 import biped9
-from biped9.gait import reference_cache
-from biped9.gait.reference_cache import cache_dir, cache_key, cached_on_disk
+from biped9 import disk_cache
+from biped9.disk_cache import cache_dir, cache_key, cached_on_disk
 
 
 @dataclass(frozen=True)
@@ -93,7 +93,7 @@ def test_another_version_or_source_is_a_stale_entry(
     cached_on_disk("walking-reference", ("a",), build, Value, tmp_path)
     assert build.calls == 2
     monkeypatch.undo()
-    monkeypatch.setattr(reference_cache, "source_digest", lambda: "edited source")
+    monkeypatch.setattr(disk_cache, "source_digest", lambda: "edited source")
     assert cache_key("walking-reference", "a") != key
     cached_on_disk("walking-reference", ("a",), build, Value, tmp_path)
     assert build.calls == 3

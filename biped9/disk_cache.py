@@ -1,8 +1,9 @@
-"""The nominal walking references on disk: built once per machine, rebuilt when anything changes.
+"""Values that take long to build, on disk: built once per machine, rebuilt when anything changes.
 
-Synthesizing a walk's references takes seconds; `biped9 walk` and every sweep worker need the
-same ones. `cached_on_disk` keeps a built value in a file named by a SHA-256 key of everything
-the value depends on: the caller's arguments (the robot's parameters, the pattern, ...),
+Synthesizing a walk's nominal references takes seconds (and generating a robot's URDF needs
+yourdfpy, whose import takes seconds); `biped9 walk` and every sweep worker need the same ones.
+`cached_on_disk` keeps a built value in a file named by a SHA-256 key of everything the value
+depends on: the caller's arguments (the robot's parameters, the pattern, ...),
 biped9's version and the SHA-256 of biped9's own source files (any change to the code that
 builds the references makes a new key). The file holds a magic string, the key again, the
 SHA-256 of the payload and the payload (a pickle). It is used only if all three match and the
