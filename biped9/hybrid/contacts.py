@@ -104,8 +104,7 @@ class ContactSet:
 
     def on(self, side: str) -> tuple[str, ...]:
         """The points of the ``side`` foot in the set."""
-        check_side(side)
-        return tuple(p for p in self.points if p.startswith(f"{side}_"))
+        return _on(self.points, side)
 
     def holds_toe(self, side: str) -> bool:
         """Whether the ``side`` toe segment is held: both its M and its B are on the ground."""
@@ -123,6 +122,13 @@ class ContactSet:
             if on:
                 parts.append(f"{side} {' '.join(on)}")
         return ", ".join(parts) if parts else "air"
+
+
+@functools.cache
+def _on(points: tuple[str, ...], side: str) -> tuple[str, ...]:
+    """`ContactSet.on` (the walk asks it several times a tick: computed once per set)."""
+    check_side(side)
+    return tuple(p for p in points if p.startswith(f"{side}_"))
 
 
 def held_both_ways(point: str, points: tuple[str, ...]) -> bool:

@@ -300,7 +300,7 @@ class Plant:
         rows, J = constraint_rows(air, q_air, mode.contacts.points, mode.sticking)
         # J^T lambda = RNEA - tau holds exactly (the motion keeps the rows), and J has full row
         # rank: the normal equations (J J^T positive definite) give its unique solution
-        _, lam, info = dposv(J @ J.T, J @ generalized)
+        _, lam, info = dposv(np.dot(J, J.T), np.dot(J, generalized))
         if info != 0:
             raise PlantStateError(f"the contact rows {rows} are not independent (LAPACK {info})")
         forces = {p: np.zeros(2) for p in mode.contacts.points}

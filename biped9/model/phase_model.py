@@ -145,6 +145,18 @@ class RigidBodyDynamics:
         """(x, z) of frame ``name`` [m]."""
         return self._placement(q, name).translation[_PLANE_LINEAR].copy()
 
+    def frame_positions(self, q: np.ndarray, names: tuple[str, ...] | list[str]) -> np.ndarray:
+        """(len(names), 2): (x, z) of each frame [m] in one kinematics pass (`frame_position`)."""
+        ids = [self.frame_id(name) for name in names]
+        try:
+            pin.forwardKinematics(self.model, self.data, q)
+        except (ValueError, TypeError) as error:
+            raise self._bad_input(error, q=q) from None
+        out = np.empty((len(ids), 2))
+        for i, fid in enumerate(ids):
+            out[i] = pin.updateFramePlacement(self.model, self.data, fid).translation[_PLANE_LINEAR]
+        return out
+
     def frame_pitch(self, q: np.ndarray, name: str) -> float:
         """Pitch of frame ``name`` about +y [rad] (0 when the link is as in the upright pose)."""
         R = self._placement(q, name).rotation

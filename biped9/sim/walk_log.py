@@ -153,8 +153,8 @@ class WalkLog:
         inside the span of the points on the ground (0 on a single point).
         """
         points = state.mode.contacts.on(support)
-        x_M = self.world_air.frame_position(q_world, f"{support}_M")[0]
-        xs = [self.world_air.frame_position(q_world, p)[0] - x_M for p in points]
+        x = self.world_air.frame_positions(q_world, (f"{support}_M", *points))[:, 0]
+        xs = [float(x_p) - x[0] for x_p in x[1:]]
         F_x = sum(guards.forces[p][0] for p in points)
         F_z = sum(guards.forces[p][1] for p in points)
         M_y = -sum(x * guards.forces[p][1] for x, p in zip(xs, points, strict=True))

@@ -209,3 +209,19 @@ def test_unknown_frame_lists_the_frames(robot: Robot) -> None:
 def test_wrong_shapes_say_which_input(robot: Robot, call, message: str) -> None:
     with pytest.raises(ShapeError, match=message):
         call(robot.model("left", "kick"))
+
+
+@pytest.mark.parametrize("phase", ["kick", "air"])
+def test_one_pass_kinematics_give_the_per_frame_numbers(robot: Robot, phase: str) -> None:
+    """`frame_positions` and `frame_state` are `frame_position`, `frame_pitch`, `frame_velocity`."""
+    model = robot.model("left", phase)
+    rng = np.random.default_rng(3)
+    names = ("right_A", "right_M", "right_toe", "trunk_top")
+    for _ in range(5):
+        q, v = rng.normal(0.0, 0.4, model.nq), rng.normal(0.0, 2.0, model.nv)
+        expected = np.array([model.frame_position(q, name) for name in names])
+        np.testing.assert_array_equal(model.frame_positions(q, names), expected)
+        pose, velocity = model.frame_state(q, v, "right_toe")
+        np.testing.assert_array_equal(pose[:2], model.frame_position(q, "right_toe"))
+        assert pose[2] == model.frame_pitch(q, "right_toe")
+        np.testing.assert_array_equal(velocity, model.frame_velocity(q, v, "right_toe"))
