@@ -176,6 +176,9 @@ def advance(
     for point, upper in brackets:
 
         def guard(s: PlantState, point: str = point) -> float:
+            if point in start_guards.heights:  # a point in the air: its height alone
+                z = heights_and_rates(plant.tree(mode), s.q, s.v, (point,))[0][point]
+                return z + TOUCHDOWN_DEPTH_M + shift.get(point, 0.0)
             return guards(plant, s, tau, side_of_tau).values()[point] + shift.get(point, 0.0)
 
         if upper < h and guard(step(upper)) > 0.0:
