@@ -19,7 +19,7 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 import pinocchio as pin
-from scipy.linalg.lapack import dposv
+from scipy.linalg.lapack import dpotrf, dpotrs
 
 from biped9.errors import Biped9Error
 from biped9.hybrid.contacts import (
@@ -111,6 +111,8 @@ class Plant:
         self._trees: dict[tuple[str, str], PhaseModel] = {}
         # the last state `to_air` converted, per side, and its (q, v) there
         self._world: dict[str, tuple[PlantState, np.ndarray, np.ndarray]] = {}
+        # the last fixed-base mode's contact rows and force solver (`_force_solver`)
+        self._solver: tuple[PlantMode, list[Row], np.ndarray] | None = None
 
     # --- modes ---------------------------------------------------------------------------------
     def tree(self, mode: PlantMode) -> PhaseModel:
@@ -297,16 +299,35 @@ class Plant:
         a_air = a if mode.phase == "air" else _padded(a)
         generalized = pin.rnea(air.model, air.data, q_air, v_air, a_air)
         generalized[3:] -= tau if side_of_tau == mode.side else -tau[::-1]
-        rows, J = constraint_rows(air, q_air, mode.contacts.points, mode.sticking)
-        # J^T lambda = RNEA - tau holds exactly (the motion keeps the rows), and J has full row
-        # rank: the normal equations (J J^T positive definite) give its unique solution
-        _, lam, info = dposv(np.dot(J, J.T), np.dot(J, generalized))
-        if info != 0:
-            raise PlantStateError(f"the contact rows {rows} are not independent (LAPACK {info})")
+        rows, solver = self._force_solver(mode, q_air)
+        lam = np.dot(solver, generalized)
         forces = {p: np.zeros(2) for p in mode.contacts.points}
         for (frame, axis), value in zip(rows, lam, strict=True):
             forces[frame][0 if axis == X else 1] = value
         return forces
+
+    def _force_solver(self, mode: PlantMode, q_air: np.ndarray) -> tuple[list[Row], np.ndarray]:
+        """The contact rows and (J J^T)^-1 J, which maps RNEA - tau to their forces.
+
+        J^T lambda = RNEA - tau holds exactly (the motion keeps the rows) and J has full row
+        rank, so lambda = (J J^T)^-1 J (RNEA - tau). A fixed-base tree without extra rows has
+        its contacts on its root foot, at rest on the ground with its metatarsal at 0 (locked)
+        or its toe's points alone on the root: J is the mode's constant, computed once.
+
+        Raises:
+            PlantStateError: if the rows are not independent (a bug in the contact set).
+        """
+        fixed = mode.phase != "air" and not mode.rows
+        if fixed and self._solver is not None and self._solver[0] is mode:
+            return self._solver[1], self._solver[2]
+        rows, J = constraint_rows(self._air[mode.side], q_air, mode.contacts.points, mode.sticking)
+        factor, info = dpotrf(np.dot(J, J.T))
+        if info != 0:
+            raise PlantStateError(f"the contact rows {rows} are not independent (LAPACK {info})")
+        solver = dpotrs(factor, J)[0]
+        if fixed:
+            self._solver = (mode, rows, solver)
+        return rows, solver
 
     def with_contacts(
         self, state: PlantState, contacts: ContactSet, sticking: tuple[str, ...] | None = None

@@ -164,3 +164,32 @@ def test_projection_puts_the_rows_back(robot: Robot) -> None:
             abs(air.frame_velocity(projected.q, projected.v, point)[0 if axis == X else 1]) < 1e-12
         )
     assert Z == 2
+
+
+@pytest.mark.parametrize("contacts", [ContactSet.flat("left"), ContactSet.of("left_M", "left_B")])
+def test_a_fixed_tree_s_contact_forces_balance_the_motion_at_any_state(
+    robot: Robot, contacts: ContactSet
+) -> None:
+    """A fixed-base tree's force solver is computed once per mode: at every state of the mode
+    its forces still satisfy J^T lambda = RNEA - tau (the air model's Newton-Euler balance)."""
+    plant = Plant(robot)
+    rng = np.random.default_rng(5)
+    air = robot.model("left", "air")
+    mode = plant.mode_for(contacts, ("left",), np.zeros(11), "left")  # one mode, many states
+    for _ in range(6):
+        q_air = np.concatenate(([rng.uniform(-1, 1), 0.0, 0.0], rng.uniform(-0.4, 0.4, 8)))
+        v_air = np.concatenate((np.zeros(3), rng.uniform(-1.5, 1.5, 8)))
+        if contacts.is_flat("left"):
+            q_air[3] = v_air[3] = 0.0
+        state = plant.from_air(mode, q_air, v_air, "left")
+        tau = rng.uniform(-50, 50, 8)
+        a = plant.acceleration(mode, state.q, state.v, plant.tree_torque(mode, tau, "left"))
+        forces = plant.contact_forces(state, a, tau, "left")
+        q, v = plant.to_air(state, "left")
+        a_air = np.zeros(11)
+        a_air[11 - len(a) :] = a
+        residual = air.inverse_dynamics(q, v, a_air)
+        residual[3:] -= tau
+        rows, J = constraint_rows(air, q, contacts.points, ("left",))
+        lam = np.array([forces[p][0 if axis == X else 1] for p, axis in rows])
+        np.testing.assert_allclose(J.T @ lam, residual, atol=1e-9 * np.abs(residual).max())
