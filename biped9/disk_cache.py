@@ -10,6 +10,9 @@ SHA-256 of the payload and the payload (a pickle). It is used only if all three 
 payload is of the expected type; anything else (missing, truncated, damaged, written by other
 code) is rebuilt and written again, atomically (a reader never sees half a file).
 
+Each kind of value keeps at most `MAX_ENTRIES` files, the least recently used go first (a
+sweep's thousand perturbed robots would otherwise leave a thousand URDFs behind).
+
 The directory is ``$BIPED9_CACHE_DIR``, else ``$XDG_CACHE_HOME/biped9``, else
 ``~/.cache/biped9``; ``BIPED9_CACHE_DIR=off`` turns the disk cache off. A directory that
 cannot be written only costs the rebuild. The checksum detects damage, not malice: the cache
@@ -18,6 +21,7 @@ directory is the user's own, like their Python packages.
 
 from __future__ import annotations
 
+import contextlib
 import functools
 import hashlib
 import os
@@ -33,6 +37,8 @@ from biped9.outputs import write_atomic
 T = TypeVar("T")
 
 MAGIC = b"biped9-cache-1\n"
+#: Files kept per kind of value ("walking-reference", "urdf").
+MAX_ENTRIES = 64
 _DIGEST = hashlib.sha256().digest_size
 
 
@@ -123,4 +129,19 @@ def cached_on_disk(
     if value is None:
         value = build()
         _store(path, key, value)
+        _prune(directory, name)
+    else:
+        with contextlib.suppress(OSError):
+            path.touch()  # recently used: pruned last
     return value
+
+
+def _prune(directory: Path, name: str) -> None:
+    """Remove the least recently used files of ``name`` beyond `MAX_ENTRIES`."""
+    try:
+        files = sorted(directory.glob(f"{name}-*.pickle"), key=lambda p: p.stat().st_mtime)
+    except OSError:  # a file another process removed meanwhile: prune next time
+        return
+    for stale in files[: max(0, len(files) - MAX_ENTRIES)]:
+        with contextlib.suppress(OSError):
+            stale.unlink()

@@ -2,6 +2,9 @@
 
 from __future__ import annotations
 
+import os
+from collections.abc import Iterator
+
 import matplotlib
 import pytest
 from walk_fakes import StandInWalk
@@ -16,6 +19,18 @@ REFERENCE_FIXTURES = {"walking", "touchdowns"}
 
 #: (support, phase) of every phase model.
 PHASE_MODELS = [(s, p) for s in ("left", "right") for p in ("foot_flat", "kick", "air")]
+
+
+@pytest.fixture(scope="session", autouse=True)
+def _own_disk_cache(tmp_path_factory: pytest.TempPathFactory) -> Iterator[None]:
+    """The run's own disk cache (`biped9.disk_cache`): tests neither read nor fill the user's."""
+    before = os.environ.get("BIPED9_CACHE_DIR")
+    os.environ["BIPED9_CACHE_DIR"] = str(tmp_path_factory.mktemp("biped9-cache"))
+    yield
+    if before is None:
+        del os.environ["BIPED9_CACHE_DIR"]
+    else:
+        os.environ["BIPED9_CACHE_DIR"] = before
 
 
 @pytest.fixture(scope="session")

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import os
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -134,3 +135,23 @@ def test_the_directory_follows_the_environment(monkeypatch: pytest.MonkeyPatch) 
     monkeypatch.delenv("BIPED9_CACHE_DIR")
     monkeypatch.setenv("XDG_CACHE_HOME", "/xdg")
     assert cache_dir() == Path("/xdg/biped9")
+
+
+def test_only_the_most_recently_used_entries_are_kept(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    monkeypatch.setattr(disk_cache, "MAX_ENTRIES", 3)
+    build = Builder()
+    for part in "abc":
+        cached_on_disk("walking-reference", (part,), build, Value, tmp_path)
+    old = sorted(tmp_path.glob("*.pickle"), key=lambda p: p.stat().st_mtime)
+    os.utime(old[0], (1.0, 1.0))  # "a" unused for long
+    os.utime(old[1], (2.0, 2.0))
+    cached_on_disk("walking-reference", ("b",), build, Value, tmp_path)  # a hit: "b" is fresh
+    cached_on_disk("walking-reference", ("d",), build, Value, tmp_path)  # a 4th: "a" goes
+    assert len(list(tmp_path.glob("*.pickle"))) == 3
+    calls = build.calls
+    cached_on_disk("walking-reference", ("b",), build, Value, tmp_path)
+    assert build.calls == calls  # kept
+    cached_on_disk("walking-reference", ("a",), build, Value, tmp_path)
+    assert build.calls == calls + 1  # pruned, so rebuilt
