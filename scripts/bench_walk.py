@@ -3,15 +3,15 @@
 Times, interleaved ``--repeat`` times in one run (the best of each is printed, and the ratios):
 - biped9's closed loop: the 5-step nominal walk under SMC (`biped9.sim.simulator.walk`, no
   recording; the references are built once before), wall and CPU time per simulated second;
-- with ``--against DIR``: the same walk of the biped9 checkout in DIR (another version of the
-  code, e.g. the code before a change), in a subprocess of this interpreter with DIR first on
-  its path: the before/after ratio of a change;
+- with ``--against DIR`` (repeatable): the same walk of the biped9 checkout in DIR (another
+  version of the code, e.g. the code before a change), in a subprocess of this interpreter with
+  DIR first on its path: the before/after ratio of a change;
 - the MuJoCo-driven loop of ``scripts/bench_mujoco_loop.py`` (issue 11's reference point; skipped
   when MuJoCo is not installed);
 - the SMC controller tick and the CRBA + C + G floor of its nominal model.
 
     python scripts/bench_walk.py
-    python scripts/bench_walk.py --against /work/wt-base --repeat 3
+    python scripts/bench_walk.py --against /work/wt-base --against /work/main --repeat 3
 
 Not a test: the machine is shared and noisy; read the ratios, measured in the same run.
 """
@@ -109,31 +109,32 @@ def controller_tick() -> tuple[float, float]:
 def main(argv: Sequence[str] | None = None) -> int:
     """Print the loops' costs per simulated second, best of ``--repeat``, and their ratios."""
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--against", help="another biped9 checkout to time the same walk of")
+    parser.add_argument(
+        "--against", action="append", default=[], help="another biped9 checkout to time"
+    )
     parser.add_argument("--repeat", type=int, default=3, help="interleaved runs (default 3)")
     parser.add_argument("--steps", type=int, default=5, help="steps walked (default 5)")
     args = parser.parse_args(argv)
     mujoco = mujoco_loop(args.steps)
-    runs: dict[str, list[dict[str, float]]] = {"biped9": [], "against": []}
+    runs: dict[str | None, list[dict[str, float]]] = {c: [] for c in [None, *args.against]}
     mujoco_runs: list[float] = []
     for _ in range(args.repeat):
-        runs["biped9"].append(time_walk(None, args.steps))
-        if args.against:
-            runs["against"].append(time_walk(args.against, args.steps))
+        for checkout, timings in runs.items():
+            timings.append(time_walk(checkout, args.steps))
         if mujoco is not None:
             mujoco_runs.append(mujoco())
-    ours = min(r["wall"] for r in runs["biped9"])
-    ours_cpu = min(r["cpu"] for r in runs["biped9"])
+    ours = min(r["wall"] for r in runs[None])
+    ours_cpu = min(r["cpu"] for r in runs[None])
     print(
         f"load average {os.getloadavg()[0]:.1f}; best of {args.repeat}, {args.steps} steps, "
         f"ms of wall (cpu) per simulated second"
     )
     print(f"biped9 closed loop:        {ours:7.0f} ({ours_cpu:.0f})")
-    if runs["against"]:
-        other = min(r["wall"] for r in runs["against"])
-        other_cpu = min(r["cpu"] for r in runs["against"])
+    for checkout in args.against:
+        other = min(r["wall"] for r in runs[checkout])
+        other_cpu = min(r["cpu"] for r in runs[checkout])
         print(
-            f"{args.against} closed loop: {other:7.0f} ({other_cpu:.0f});  this / that = "
+            f"{checkout} closed loop: {other:7.0f} ({other_cpu:.0f});  this / that = "
             f"{ours / other:.2f} wall, {ours_cpu / other_cpu:.2f} cpu"
         )
     if mujoco_runs:
