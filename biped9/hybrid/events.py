@@ -9,11 +9,12 @@ state after it, in the mode of the new contacts.
 
 from __future__ import annotations
 
-from dataclasses import dataclass, replace
+import functools
+from dataclasses import dataclass
 
 import numpy as np
 
-from biped9.hybrid.contacts import CONTACT_POINTS, ContactSet, held_both_ways
+from biped9.hybrid.contacts import CONTACT_POINTS, ContactSet, heights_and_rates, held_both_ways
 from biped9.hybrid.impact import ImpactResult, touchdown_impact
 from biped9.hybrid.integrator import locate_event, rk4_step
 from biped9.hybrid.plant import Plant, PlantState
@@ -73,14 +74,21 @@ def guards(plant: Plant, state: PlantState, tau: np.ndarray, side_of_tau: str) -
     model = plant.tree(mode)
     tau_tree = plant.tree_torque(mode, tau, side_of_tau)
     a = plant.acceleration(mode, state.q, state.v, tau_tree)
-    in_air = [p for p in CONTACT_POINTS if p not in mode.contacts]
-    heights = {p: float(model.frame_position(state.q, p)[1]) for p in in_air}
-    rates = {p: float(model.frame_velocity(state.q, state.v, p)[1]) for p in in_air}
+    in_air, lifting = _guarded(mode.contacts)
+    heights, rates = heights_and_rates(model, state.q, state.v, in_air)
     forces = plant.contact_forces(state, a, tau, side_of_tau)
-    # a metatarsal held both ways by its sole's stop has no lift-off of its own
-    points = tuple(forces)
-    loads = {p: float(f[1]) for p, f in forces.items() if not held_both_ways(p, points)}
+    loads = {p: float(forces[p][1]) for p in lifting}
     return Guards(heights, rates, loads, forces, a)
+
+
+@functools.cache
+def _guarded(contacts: ContactSet) -> tuple[tuple[str, ...], tuple[str, ...]]:
+    """(the points in the air, the contacts that may lift off) of a contact set.
+
+    A metatarsal held both ways by its sole's stop has no lift-off of its own.
+    """
+    in_air = tuple(p for p in CONTACT_POINTS if p not in contacts)
+    return in_air, tuple(p for p in contacts.points if not held_both_ways(p, contacts.points))
 
 
 def _dips_below(z0: float, w0: float, z1: float, w1: float, h: float) -> float | None:
@@ -129,7 +137,8 @@ def advance(
         tau: (8,) joint torques of the ``side_of_tau`` chain [N m].
         side_of_tau: the chain ``tau`` is ordered in.
         h: the step [s].
-        start: the guards at ``state`` under ``tau``, if the caller has them.
+        start: the guards at ``state`` under ``tau``, if the caller has them (their
+            accelerations are RK4's first stage).
 
     Returns:
         (state, event or None, time integrated [s], guards there): the state at the end of the
@@ -141,11 +150,12 @@ def advance(
     def acceleration(_t: float, q: np.ndarray, v: np.ndarray) -> np.ndarray:
         return plant.acceleration(mode, q, v, tau_tree)
 
-    def step(s: float) -> PlantState:
-        q, v = rk4_step(acceleration, 0.0, state.q, state.v, s)
-        return plant.project(replace(state, q=q, v=v))
-
     start_guards = start if start is not None else guards(plant, state, tau, side_of_tau)
+
+    def step(s: float) -> PlantState:
+        q, v = rk4_step(acceleration, 0.0, state.q, state.v, s, start_guards.a)
+        return plant.project(PlantState(mode, q, v, state.x_base, state.snap))
+
     before = start_guards.values()
     end_state = step(h)
     end_guards = guards(plant, end_state, tau, side_of_tau)
@@ -166,6 +176,9 @@ def advance(
     for point, upper in brackets:
 
         def guard(s: PlantState, point: str = point) -> float:
+            if point in start_guards.heights:  # a point in the air: its height alone
+                z = heights_and_rates(plant.tree(mode), s.q, s.v, (point,))[0][point]
+                return z + TOUCHDOWN_DEPTH_M + shift.get(point, 0.0)
             return guards(plant, s, tau, side_of_tau).values()[point] + shift.get(point, 0.0)
 
         if upper < h and guard(step(upper)) > 0.0:

@@ -19,6 +19,7 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 import pinocchio as pin
+from scipy.linalg.lapack import dpotrf, dpotrs
 
 from biped9.errors import Biped9Error
 from biped9.hybrid.contacts import (
@@ -107,11 +108,20 @@ class Plant:
     def __init__(self, robot: Robot) -> None:
         self.robot = robot
         self._air = {side: robot.model(side, "air") for side in ("left", "right")}
+        self._trees: dict[tuple[str, str], PhaseModel] = {}
+        # the last state `to_air` converted, per side, and its (q, v) there
+        self._world: dict[str, tuple[PlantState, np.ndarray, np.ndarray]] = {}
+        # the last fixed-base mode's contact rows and force solver (`_force_solver`)
+        self._solver: tuple[PlantMode, list[Row], np.ndarray] | None = None
 
     # --- modes ---------------------------------------------------------------------------------
     def tree(self, mode: PlantMode) -> PhaseModel:
         """The Pinocchio model the mode integrates."""
-        return self.robot.model(mode.side, mode.phase)
+        key = (mode.side, mode.phase)
+        tree = self._trees.get(key)
+        if tree is None:
+            tree = self._trees[key] = self.robot.model(mode.side, mode.phase)
+        return tree
 
     def mode_for(
         self,
@@ -171,18 +181,23 @@ class Plant:
 
     def to_air(self, state: PlantState, side: str) -> tuple[np.ndarray, np.ndarray]:
         """(q, v) of the air model rooted at ``side``'s toe: the whole robot in the world, (11,)."""
-        mode = state.mode
-        if mode.phase == "air":
-            q_air, v_air = state.q, state.v
-        else:
-            j, jd = state.q, state.v
-            if mode.phase == "foot_flat":
-                j, jd = np.concatenate(([0.0], j)), np.concatenate(([0.0], jd))
-            q_air = np.concatenate(([state.x_base, 0.0, 0.0], j))
-            v_air = np.concatenate((np.zeros(3), jd))
-        if side == mode.side:
-            return q_air.copy(), v_air.copy()
-        return swap_support(self.robot, mode.side, q_air, v_air)
+        memo = self._world.get(side)
+        if memo is None or memo[0] is not state:
+            q_air, v_air = self._own_air(state)
+            if side != state.mode.side:
+                q_air, v_air = swap_support(self.robot, state.mode.side, q_air, v_air)
+            # the walk asks for the same state's coordinates several times per tick
+            memo = self._world[side] = (state, q_air.copy(), v_air.copy())
+        return memo[1].copy(), memo[2].copy()
+
+    def _own_air(self, state: PlantState) -> tuple[np.ndarray, np.ndarray]:
+        """(q, v) of the air model rooted at the mode's side; the state's own arrays for air."""
+        if state.mode.phase == "air":
+            return state.q, state.v
+        # the root (x_base, 0, 0) and, for a flat foot, the locked metatarsal at 0
+        q_air = _padded(state.q)
+        q_air[0] = state.x_base
+        return q_air, _padded(state.v)
 
     def from_air(
         self, mode: PlantMode, q_air: np.ndarray, v_air: np.ndarray, side_of_q: str
@@ -277,23 +292,42 @@ class Plant:
             side_of_tau: the chain ``tau`` is ordered in.
         """
         mode = state.mode
-        side = mode.side
-        air = self._air[side]
-        q_air, v_air = self.to_air(state, side)
-        if mode.phase == "air":
-            a_air = a
-        else:
-            aj = np.concatenate(([0.0], a)) if mode.phase == "foot_flat" else a
-            a_air = np.concatenate((np.zeros(3), aj))
-        tau_side = tau if side_of_tau == side else -tau[::-1]
+        if not mode.contacts.points:
+            return {}
+        air = self._air[mode.side]
+        q_air, v_air = self._own_air(state)
+        a_air = a if mode.phase == "air" else _padded(a)
         generalized = pin.rnea(air.model, air.data, q_air, v_air, a_air)
-        generalized[3:] -= tau_side
-        rows, J = constraint_rows(air, q_air, mode.contacts.points, mode.sticking)
-        lam = np.linalg.lstsq(J.T, generalized, rcond=None)[0]
+        generalized[3:] -= tau if side_of_tau == mode.side else -tau[::-1]
+        rows, solver = self._force_solver(mode, q_air)
+        lam = np.dot(solver, generalized)
         forces = {p: np.zeros(2) for p in mode.contacts.points}
         for (frame, axis), value in zip(rows, lam, strict=True):
             forces[frame][0 if axis == X else 1] = value
         return forces
+
+    def _force_solver(self, mode: PlantMode, q_air: np.ndarray) -> tuple[list[Row], np.ndarray]:
+        """The contact rows and (J J^T)^-1 J, which maps RNEA - tau to their forces.
+
+        J^T lambda = RNEA - tau holds exactly (the motion keeps the rows) and J has full row
+        rank, so lambda = (J J^T)^-1 J (RNEA - tau). A fixed-base tree without extra rows has
+        its contacts on its root foot, at rest on the ground with its metatarsal at 0 (locked)
+        or its toe's points alone on the root: J is the mode's constant, computed once.
+
+        Raises:
+            PlantStateError: if the rows are not independent (a bug in the contact set).
+        """
+        fixed = mode.phase != "air" and not mode.rows
+        if fixed and self._solver is not None and self._solver[0] is mode:
+            return self._solver[1], self._solver[2]
+        rows, J = constraint_rows(self._air[mode.side], q_air, mode.contacts.points, mode.sticking)
+        factor, info = dpotrf(np.dot(J, J.T))
+        if info != 0:
+            raise PlantStateError(f"the contact rows {rows} are not independent (LAPACK {info})")
+        solver = dpotrs(factor, J)[0]
+        if fixed:
+            self._solver = (mode, rows, solver)
+        return rows, solver
 
     def with_contacts(
         self, state: PlantState, contacts: ContactSet, sticking: tuple[str, ...] | None = None
@@ -383,3 +417,10 @@ class Plant:
         if not mode.rows:
             return 0.0
         return float(np.abs(self._row_positions(mode, state.q) - np.array(mode.anchors)).max())
+
+
+def _padded(x: np.ndarray) -> np.ndarray:
+    """A fixed-base tree's (7,) or (8,) joint vector as the air model's (11,): zeros in front."""
+    padded = np.zeros(11)
+    padded[11 - len(x) :] = x
+    return padded

@@ -145,6 +145,18 @@ class RigidBodyDynamics:
         """(x, z) of frame ``name`` [m]."""
         return self._placement(q, name).translation[_PLANE_LINEAR].copy()
 
+    def frame_positions(self, q: np.ndarray, names: tuple[str, ...] | list[str]) -> np.ndarray:
+        """(len(names), 2): (x, z) of each frame [m] in one kinematics pass (`frame_position`)."""
+        ids = [self.frame_id(name) for name in names]
+        try:
+            pin.forwardKinematics(self.model, self.data, q)
+        except (ValueError, TypeError) as error:
+            raise self._bad_input(error, q=q) from None
+        out = np.empty((len(ids), 2))
+        for i, fid in enumerate(ids):
+            out[i] = pin.updateFramePlacement(self.model, self.data, fid).translation[_PLANE_LINEAR]
+        return out
+
     def frame_pitch(self, q: np.ndarray, name: str) -> float:
         """Pitch of frame ``name`` about +y [rad] (0 when the link is as in the upright pose)."""
         R = self._placement(q, name).rotation
@@ -159,6 +171,23 @@ class RigidBodyDynamics:
             raise self._bad_input(error, q=q, v=v) from None
         twist = pin.getFrameVelocity(self.model, self.data, fid, _WORLD)
         return np.array([twist.linear[0], twist.linear[2], twist.angular[1]])
+
+    def frame_state(self, q: np.ndarray, v: np.ndarray, name: str) -> tuple[np.ndarray, np.ndarray]:
+        """((x, z, pitch), (x', z', pitch')) of frame ``name``, in one kinematics pass.
+
+        The same numbers as `frame_position`, `frame_pitch` and `frame_velocity`.
+        """
+        fid = self.frame_id(name)
+        try:
+            pin.forwardKinematics(self.model, self.data, q, v)
+        except (ValueError, TypeError) as error:
+            raise self._bad_input(error, q=q, v=v) from None
+        placement = pin.updateFramePlacement(self.model, self.data, fid)
+        x, _, z = placement.translation
+        R = placement.rotation
+        twist = pin.getFrameVelocity(self.model, self.data, fid, _WORLD)
+        pose = np.array([x, z, np.arctan2(R[0, 2], R[0, 0])])
+        return pose, np.array([twist.linear[0], twist.linear[2], twist.angular[1]])
 
     def contact_jacobian(self, q: np.ndarray, name: str) -> np.ndarray:
         """J: (2, nv) with (x', z') of the point ``name`` = J v (the paper's J_a of eq. 3-6)."""
