@@ -64,23 +64,47 @@ class WalkResult:
         trajectory: the `Trajectory`, or None.
         impacts: every impact, in order.
         events: (t [s], kind, points) of every contact event, in order.
+        end: where the next step would start, after the last step's exchange (None if a step
+            failed): the state a return map reads.
     """
 
     metrics: RunMetrics
     trajectory: Trajectory | None
     impacts: tuple[ImpactResult, ...] = field(default=())
     events: tuple[tuple[float, str, tuple[str, ...]], ...] = field(default=())
+    end: StepStart | None = None
+
+
+@dataclass(frozen=True, eq=False)
+class StepStart:
+    """Where a step of the walk starts: just after the last touchdown's exchange.
+
+    Attributes:
+        index: the step's index in the walk (0-based; its reference is
+            `WalkingReference.step` of it, so the support alternates with its parity).
+        support: the step's support foot.
+        state: the plant's state, just after the exchange.
+    """
+
+    index: int
+    support: str
+    state: PlantState
 
 
 def walk(
-    config: WalkConfig | None = None, progress: Callable[[float], None] | None = None
+    config: WalkConfig | None = None,
+    progress: Callable[[float], None] | None = None,
+    *,
+    start: StepStart | None = None,
 ) -> WalkResult:
-    """Walk the robot under closed-loop control (a pure function of ``config``).
+    """Walk the robot under closed-loop control (a pure function of ``config`` and ``start``).
 
     Args:
         config: the walk (default: `WalkConfig()`, 5 steps of the nominal robot under SMC).
         progress: called once per control tick with the simulated time so far [s] (a progress
             bar); it does not change the walk.
+        start: walk ``config.steps`` steps from this post-touchdown state, at time 0 (a return
+            map's step, `biped9.stability`), instead of from standing upright.
 
     Returns:
         the `WalkResult`; its ``metrics.status`` is "ok" only if the robot walked every step
@@ -93,7 +117,7 @@ def walk(
     )
     true = Robot(config.true_params if config.true_params is not None else nominal.params)
     reference = cached_walking_reference(nominal.params, config.pattern, "left", config.impact)
-    return _Walk(config, nominal, true, reference, progress).run(started)
+    return _Walk(config, nominal, true, reference, progress).run(started, start)
 
 
 class _Walk:
@@ -119,13 +143,15 @@ class _Walk:
             self.world_air, config.friction, config.contact == "strict", config.record
         )
 
-    def run(self, started: float) -> WalkResult:
-        support = "left"
+    def run(self, started: float, start: StepStart | None = None) -> WalkResult:
+        support, first = "left", 0
         j, jd = self.reference.start_state(0)
         j = standing_pose(self.true, support, j)
         lowest = sole_height(self.true.model(support, "kick"), j, other_side(support))
         state = None
-        if lowest < 0.0:
+        if start is not None:
+            support, first, state = start.support, start.index, start.state
+        elif lowest < 0.0:
             self.log.fail(
                 "scuffed",
                 f"step 1: the true robot cannot stand in the start pose: its swing sole is "
@@ -136,16 +162,19 @@ class _Walk:
             v_air = np.concatenate((np.zeros(3), jd))
             mode = self.plant.mode_for(ContactSet.flat(support), (support,), q_air, support)
             state = self.plant.from_air(mode, q_air, v_air, support)
-        t = 0.0
-        for index in range(self.config.steps if state is not None else 0):
+        t, end = 0.0, None
+        for index in range(first, first + (self.config.steps if state is not None else 0)):
             assert state is not None
             outcome = self.run_step(index, self.reference.step(index), support, t, state)
             if outcome is None:
+                end = None
                 break
             support, t, state = outcome
+            end = StepStart(index + 1, support, state)
         distance = self.plant.to_air(state, support)[0][0] if state is not None else 0.0
         metrics, trajectory = self.log.result(started, float(distance))
-        return WalkResult(metrics, trajectory, tuple(self.log.impacts), tuple(self.log.events))
+        impacts, events = tuple(self.log.impacts), tuple(self.log.events)
+        return WalkResult(metrics, trajectory, impacts, events, end)
 
     def energy(self, state: PlantState) -> float:
         return mechanical_energy(self.world_air, *self.plant.to_air(state, "left"))

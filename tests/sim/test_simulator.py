@@ -157,3 +157,21 @@ def test_the_upper_corner_lands_on_its_toe_first() -> None:
     assert m.steps[0].mean_abs_error_rad < 1e-2
     assert m.max_penetration_m < 1e-10
     assert m.max_energy_residual_rel < 1e-8
+
+
+def test_a_walk_continues_from_where_the_last_one_ended() -> None:
+    """Two steps, or one step and then one more from its end, are the same walk.
+
+    The second walk's clock starts at 0, not at the touchdown's 2.06 s: the closed loop is
+    time-invariant but for the rounding of the tick times (measured 9e-13 rad)."""
+    config = WalkConfig(steps=1, record=False)
+    first = walk(config)
+    assert first.end is not None and first.end.index == 1 and first.end.support == "right"
+    then = walk(config, start=first.end)
+    both = walk(WalkConfig(steps=2, record=False))
+    assert then.metrics.status == both.metrics.status == "ok"
+    assert then.end is not None and both.end is not None
+    assert then.end.index == both.end.index == 2 and then.end.support == both.end.support
+    np.testing.assert_allclose(then.end.state.q, both.end.state.q, rtol=0, atol=1e-10)
+    np.testing.assert_allclose(then.end.state.v, both.end.state.v, rtol=0, atol=1e-9)
+    assert then.end.state.mode == both.end.state.mode
