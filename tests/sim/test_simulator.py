@@ -174,4 +174,4 @@ def test_a_walk_continues_from_where_the_last_one_ended() -> None:
     assert then.end.index == both.end.index == 2 and then.end.support == both.end.support
     np.testing.assert_allclose(then.end.state.q, both.end.state.q, rtol=0, atol=1e-10)
     np.testing.assert_allclose(then.end.state.v, both.end.state.v, rtol=0, atol=1e-9)
-    assert then.end.state.mode == both.end.state.mode
+    assert then.end.state.mode.describe() == both.end.state.mode.describe()
