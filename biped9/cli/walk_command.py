@@ -23,15 +23,15 @@ from biped9.cli import exit_codes
 from biped9.cli.options import add_params_option, robot_from_args
 from biped9.cli.walk_options import (
     add_common_walk_options,
+    add_contact_options,
     add_controller_options,
     add_plant_options,
     controller_settings,
     true_robot,
 )
-from biped9.hybrid.impact import IMPACT_MODES
 from biped9.model.parameters import RobotParameters, parameters_toml
 from biped9.outputs import Writer, check_output_dir, png_writer, write_files
-from biped9.sim.config import CONTACT_MODES, KICK_TRIGGERS, WalkConfig
+from biped9.sim.config import WalkConfig
 from biped9.sim.simulator import WalkResult, walk
 from biped9.sim.table import format_table
 
@@ -55,29 +55,7 @@ def add_parser(subparsers: argparse._SubParsersAction) -> argparse.ArgumentParse
     add_controller_options(parser)
     add_plant_options(parser)
     add_params_option(parser)
-    parser.add_argument(
-        "--impact",
-        choices=IMPACT_MODES,
-        default="flat",
-        help="points that land at the same instant: stopped together (flat, default) or one "
-        "after the other, toe, heel, metatarsal (paper: eqs. 4, 6)",
-    )
-    parser.add_argument(
-        "--contact",
-        choices=CONTACT_MODES,
-        default="report",
-        help="a contact the ground cannot hold (friction beyond mu, a support foot rolled): "
-        "report it and go on, or stop (strict)",
-    )
-    parser.add_argument(
-        "--friction", type=float, default=0.8, help="ground friction coefficient (default 0.8)"
-    )
-    parser.add_argument(
-        "--kick-trigger",
-        choices=KICK_TRIGGERS,
-        default="reference",
-        help="when the support heel rises (default: the reference's kick time)",
-    )
+    add_contact_options(parser)
     parser.add_argument(
         "--out",
         type=Path,

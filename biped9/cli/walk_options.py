@@ -16,9 +16,11 @@ from typing import Any
 from biped9.control.registry import CONTROLLER_NAMES
 from biped9.control.settings import ControllerSettings
 from biped9.errors import ParameterError
+from biped9.hybrid.impact import IMPACT_MODES
 from biped9.model.parameters import RobotParameters, load_parameters
 from biped9.model.perturb import draw_factors, scale_parameters
 from biped9.model.uncertainty import DRAWS, PAPER_ERRORS, ParameterErrors, UncertaintyModel
+from biped9.sim.config import CONTACT_MODES, KICK_TRIGGERS
 
 #: The fields of `ParameterErrors`, in the order an errors option lists them.
 ERROR_FIELDS = tuple(f.name for f in dataclasses.fields(ParameterErrors))
@@ -234,4 +236,31 @@ def add_common_walk_options(parser: argparse.ArgumentParser) -> None:
     """--controller and --steps."""
     parser.add_argument(
         "--controller", choices=CONTROLLER_NAMES, default="smc", help="controller (default smc)"
+    )
+
+
+def add_contact_options(parser: argparse.ArgumentParser) -> None:
+    """--impact, --contact, --friction, --kick-trigger: how the feet meet the ground."""
+    parser.add_argument(
+        "--impact",
+        choices=IMPACT_MODES,
+        default="flat",
+        help="points that land at the same instant: stopped together (flat, default) or one "
+        "after the other, toe, heel, metatarsal (paper: eqs. 4, 6)",
+    )
+    parser.add_argument(
+        "--contact",
+        choices=CONTACT_MODES,
+        default="report",
+        help="a contact the ground cannot hold (friction beyond mu, a support foot rolled): "
+        "report it and go on, or stop (strict)",
+    )
+    parser.add_argument(
+        "--friction", type=float, default=0.8, help="ground friction coefficient (default 0.8)"
+    )
+    parser.add_argument(
+        "--kick-trigger",
+        choices=KICK_TRIGGERS,
+        default="reference",
+        help="when the support heel rises (default: the reference's kick time)",
     )
