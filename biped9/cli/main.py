@@ -25,6 +25,7 @@ from biped9.cli import (
     info_command,
     mjcf_command,
     reproduce_command,
+    stability_command,
     sweep_command,
     urdf_command,
     walk_command,
@@ -39,6 +40,7 @@ COMMANDS: list[ModuleType] = [
     walk_command,
     reproduce_command,
     sweep_command,
+    stability_command,
     animate_command,
 ]
 

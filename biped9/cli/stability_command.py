@@ -1,0 +1,106 @@
+"""``biped9 stability``: is the closed-loop gait a stable limit cycle? (issue 13).
+
+The robot, controller and plant are walk's options. The walk warms up from standing, then the
+step-to-step map on the section just after touchdown is analysed: its fixed point by Newton, the
+multipliers (eigenvalues of DP, central differences at two steps) and the steps the warm-up's
+landing takes to converge. Each evaluation of the map is one step walked (about 5 s), and the
+analysis takes about 2 (m + 1) per Newton iteration plus 4 m for the multipliers, m = 14.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+
+from biped9.cli import exit_codes
+from biped9.cli.options import add_params_option
+from biped9.cli.walk_command import config_from_args
+from biped9.cli.walk_options import (
+    add_common_walk_options,
+    add_contact_options,
+    add_controller_options,
+    add_plant_options,
+)
+from biped9.stability.biped_analysis import BipedStability, analyze_biped
+from biped9.stability.biped_map import WARMUP_STEPS
+from biped9.stability.settings import StabilitySettings
+
+
+def add_parser(subparsers: argparse._SubParsersAction) -> argparse.ArgumentParser:
+    """Register the ``stability`` subcommand."""
+    defaults = StabilitySettings()
+    parser = subparsers.add_parser(
+        "stability",
+        help="the gait's step-to-step map: fixed point, Floquet multipliers, convergence",
+        description="Walk the robot (walk's options), place the Poincare section just after a "
+        "touchdown, and find the step-to-step map's fixed point (Newton), its multipliers "
+        "(eigenvalues of the map's Jacobian, central differences at two steps) and the steps "
+        "the walk takes to converge to it. Slow: each evaluation of the map walks a step.",
+        epilog=exit_codes.epilog(
+            "a fixed point was found and every multiplier is inside the unit circle",
+            "no fixed point (the robot fell, or the map has none near the walk), or an "
+            "unstable one",
+        ),
+    )
+    add_common_walk_options(parser)
+    add_controller_options(parser)
+    add_plant_options(parser)
+    add_params_option(parser)
+    add_contact_options(parser)
+    parser.add_argument(
+        "--warmup",
+        type=int,
+        default=WARMUP_STEPS,
+        help=f"steps walked from standing before the section (default {WARMUP_STEPS})",
+    )
+    parser.add_argument(
+        "--tol",
+        type=float,
+        default=defaults.tol,
+        help=f"Newton stops at |P(y) - y| <= tol (default {defaults.tol:g})",
+    )
+    parser.add_argument("--json", action="store_true", help="print the analysis as one JSON object")
+    parser.set_defaults(run=run, steps=1)
+    return parser
+
+
+def format_stability(stability: BipedStability) -> str:
+    """The analysis as a few lines of text."""
+    result = stability.result
+    lines = [
+        f"section: just after {stability.support or '(none)'} touchdown, resting on "
+        f"{', '.join(stability.contacts) or '-'}, dimension {result.fixed_point.size}",
+        f"fixed point: {'found' if result.fixed_point_found else 'not found'}, residual "
+        f"{result.fixed_point_residual:.3g} after {result.newton_iterations} Newton steps",
+    ]
+    if result.multipliers.size:
+        values = ", ".join(f"{z.real:+.4g}{z.imag:+.4g}j" for z in result.multipliers)
+        lines += [
+            f"multipliers (step {result.multiplier_steps[0]:g}): {values}",
+            f"max |multiplier| {result.max_abs_multiplier:.4g} (agreement between steps "
+            f"{result.multiplier_agreement:.2g})",
+        ]
+    converge = result.steps_to_converge
+    lines += [
+        f"stable: {'yes' if result.stable else 'no'}; steps to converge from the warm-up's "
+        f"landing: {converge if converge is not None else '-'}",
+        f"steps walked: {stability.warmup_steps} warm-up + {result.map_evaluations}",
+    ]
+    if result.reason:
+        lines.append(f"note: {result.reason}")
+    return "\n".join(lines)
+
+
+def run(args: argparse.Namespace) -> int:
+    """Analyse the gait and print it (or JSON); 0 if it is stable, else 1.
+
+    The JSON carries, in ``true_robot``, how the plant was drawn (as ``walk --json``).
+    """
+    config, drawn = config_from_args(args, record=False)
+    settings = StabilitySettings(tol=args.tol)
+    stability = analyze_biped(config, settings, args.warmup)
+    if args.json:
+        print(json.dumps({**stability.to_dict(), "true_robot": drawn}))
+    else:
+        print(format_stability(stability))
+    return exit_codes.OK if stability.result.stable else exit_codes.NOT_OK
