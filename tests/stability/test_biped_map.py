@@ -1,0 +1,53 @@
+"""The biped's return map: a self-map of the section, a fixed point from any nearby start.
+
+The closed-loop tests walk (about 5 s a step) and are marked slow.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from biped9.model import nominal_parameters
+from biped9.model.perturb import draw_parameters
+from biped9.model.uncertainty import PAPER_ERRORS, UncertaintyModel
+from biped9.sim.config import WalkConfig
+from biped9.stability import StabilityError, find_fixed_point
+from biped9.stability.biped_map import BipedReturnMap, biped_return_map, is_symmetric
+
+
+def test_a_robot_is_symmetric_when_its_legs_share_their_draw() -> None:
+    assert is_symmetric(nominal_parameters())
+    built_symmetric = UncertaintyModel(errors=PAPER_ERRORS, symmetric=True)
+    assert is_symmetric(draw_parameters(nominal_parameters(), built_symmetric, seed=1))
+    every_link = UncertaintyModel(errors=PAPER_ERRORS, symmetric=False)
+    assert not is_symmetric(draw_parameters(nominal_parameters(), every_link, seed=1))
+
+
+def test_the_warm_up_walks_at_least_a_step() -> None:
+    with pytest.raises(StabilityError, match="warmup_steps must be an integer >= 1, got 0"):
+        biped_return_map(WalkConfig(), warmup_steps=0)
+
+
+@pytest.fixture(scope="module")
+def nominal_map() -> tuple[BipedReturnMap, np.ndarray]:
+    return biped_return_map(WalkConfig(), warmup_steps=5)
+
+
+@pytest.mark.slow
+def test_the_nominal_fixed_point_does_not_depend_on_the_start(
+    nominal_map: tuple[BipedReturnMap, np.ndarray],
+) -> None:
+    """Newton from the warm-up's landing and from a start 1e-3 off it (in each of the
+    section's directions, rad and rad/s mixed) find one fixed point, to the map's noise."""
+    return_map, y0 = nominal_map
+    assert return_map.section.dimension == 14 and return_map.config.steps == 1
+    assert return_map.section.contacts.points == ("left_M", "left_B", "right_B")
+    nominal = find_fixed_point(return_map, y0, tol=1e-9, max_iterations=3)
+    offset = 1e-3 * np.random.default_rng(0).choice([-1.0, 1.0], y0.size)
+    perturbed = find_fixed_point(return_map, y0 + offset, tol=1e-9, max_iterations=3)
+    assert nominal.converged and perturbed.converged, (nominal.reason, perturbed.reason)
+    assert nominal.residual <= 1e-9 and perturbed.residual <= 1e-9
+    np.testing.assert_allclose(perturbed.x, nominal.x, rtol=0, atol=1e-8)
+    # the fixed point is where the walk goes: not its start
+    assert np.linalg.norm(nominal.x - y0) > 1e-7
