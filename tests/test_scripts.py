@@ -36,3 +36,11 @@ def test_leg_length_difference(capsys: pytest.CaptureFixture[str]) -> None:
     assert 13.0 < independent[0] < 15.0  # seed 0: the 14 cm of docs/sweeps.md
     mismatch = [float(v) for v in lines["symmetric, mismatch 0.1"].split(" | ")[1:5]]
     assert 0.0 < mismatch[3] <= 10.0  # at most 10 % of a ~0.97 m leg
+
+
+def test_plot_stability_draws_the_reports(tmp_path: Path) -> None:
+    report = tmp_path / "smc.json"
+    report.write_text('{"multipliers": [[0.05, 0.0], [-0.01, 0.02], [-0.01, -0.02]]}')
+    out = tmp_path / "multipliers.png"
+    assert load("plot_stability.py")["main"]([f"nominal, smc={report}", "--out", str(out)]) == 0
+    assert out.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
