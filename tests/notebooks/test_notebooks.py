@@ -28,6 +28,7 @@ EXPECTED = (
     "03_sliding_mode_walking",
     "04_uncertainty_sweep",
     "05_animation",
+    "06_stability",
 )
 #: Per-cell timeout [s]: generous, a notebook takes well under a minute.
 CELL_TIMEOUT_S = 600

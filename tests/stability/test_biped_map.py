@@ -38,16 +38,21 @@ def nominal_map() -> tuple[BipedReturnMap, np.ndarray]:
 def test_the_nominal_fixed_point_does_not_depend_on_the_start(
     nominal_map: tuple[BipedReturnMap, np.ndarray],
 ) -> None:
-    """Newton from the warm-up's landing and from a start 1e-3 off it (in each of the
-    section's directions, rad and rad/s mixed) find one fixed point, to the map's noise."""
+    """Newton from a start 1e-3 off the warm-up's landing (in each of the section's 14
+    directions, rad and rad/s mixed) finds the gait the walk itself settles on: P iterated from
+    the landing (it contracts by about 0.05 a step), to the map's noise."""
     return_map, y0 = nominal_map
     assert return_map.section.dimension == 14 and return_map.config.steps == 1
     assert return_map.section.contacts.points == ("left_M", "left_B", "right_B")
-    nominal = find_fixed_point(return_map, y0, tol=1e-9, max_iterations=3)
+    walked, increment = y0, np.inf
+    for _ in range(8):
+        y_next = return_map(walked)
+        increment, walked = float(np.linalg.norm(y_next - walked)), y_next
+        if increment < 1e-10:
+            break
+    assert increment < 1e-10
     offset = 1e-3 * np.random.default_rng(0).choice([-1.0, 1.0], y0.size)
-    perturbed = find_fixed_point(return_map, y0 + offset, tol=1e-9, max_iterations=3)
-    assert nominal.converged and perturbed.converged, (nominal.reason, perturbed.reason)
-    assert nominal.residual <= 1e-9 and perturbed.residual <= 1e-9
-    np.testing.assert_allclose(perturbed.x, nominal.x, rtol=0, atol=1e-8)
-    # the fixed point is where the walk goes: not its start
-    assert np.linalg.norm(nominal.x - y0) > 1e-7
+    newton = find_fixed_point(return_map, y0 + offset, tol=1e-9, max_iterations=3)
+    assert newton.converged and newton.residual <= 1e-9, newton.reason
+    np.testing.assert_allclose(newton.x, walked, rtol=0, atol=1e-8)
+    assert np.linalg.norm(newton.x - (y0 + offset)) > 1e-3  # it went somewhere
