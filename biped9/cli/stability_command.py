@@ -20,9 +20,10 @@ from biped9.cli.walk_options import (
     add_contact_options,
     add_controller_options,
     add_plant_options,
+    parse_fraction,
 )
 from biped9.stability.biped_analysis import BipedStability, analyze_biped
-from biped9.stability.biped_map import WARMUP_STEPS
+from biped9.stability.biped_map import BIPED_MULTIPLIER_STEPS, WARMUP_STEPS
 from biped9.stability.settings import StabilitySettings
 
 
@@ -59,6 +60,15 @@ def add_parser(subparsers: argparse._SubParsersAction) -> argparse.ArgumentParse
         default=defaults.tol,
         help=f"Newton stops at |P(y) - y| <= tol (default {defaults.tol:g})",
     )
+    steps = ",".join(f"{h:g}" for h in BIPED_MULTIPLIER_STEPS)
+    parser.add_argument(
+        "--multiplier-steps",
+        default=steps,
+        metavar="H1,H2",
+        help=f"relative difference steps of the multipliers, the reported one first (default "
+        f"{steps}: the landing grazes the section, its other sole points a few um up, and a "
+        "step of 1e-4 puts them into the ground)",
+    )
     parser.add_argument("--json", action="store_true", help="print the analysis as one JSON object")
     parser.set_defaults(run=run, steps=1)
     return parser
@@ -91,13 +101,24 @@ def format_stability(stability: BipedStability) -> str:
     return "\n".join(lines)
 
 
+def parse_steps(option: str, text: str) -> tuple[float, ...]:
+    """Comma-separated difference steps as floats (`StabilitySettings` checks their values).
+
+    Raises:
+        ParameterError: one line naming the option, for a non-number.
+    """
+    return tuple(parse_fraction(option, part) for part in text.split(","))
+
+
 def run(args: argparse.Namespace) -> int:
     """Analyse the gait and print it (or JSON); 0 if it is stable, else 1.
 
     The JSON carries, in ``true_robot``, how the plant was drawn (as ``walk --json``).
     """
     config, drawn = config_from_args(args, record=False)
-    settings = StabilitySettings(tol=args.tol)
+    settings = StabilitySettings(
+        tol=args.tol, multiplier_steps=parse_steps("--multiplier-steps", args.multiplier_steps)
+    )
     stability = analyze_biped(config, settings, args.warmup)
     if args.json:
         print(json.dumps({**stability.to_dict(), "true_robot": drawn}))

@@ -27,6 +27,10 @@ from biped9.stability.errors import ReturnMapFailedError, check_count
 #: Steps walked from upright before the section is placed: the first step starts from standing
 #: and lands differently; by the third the references are steady.
 WARMUP_STEPS = 3
+#: The biped's difference steps for the multipliers: the closed loop lands on its toe tip with
+#: the sole within ~2e-5 rad of flat, its heel and metatarsal points ~1 um up, so a perturbation
+#: of 1e-4 can put them into the ground (measured: the step 1e-4 fails, 1e-5 does not).
+BIPED_MULTIPLIER_STEPS = (1e-6, 1e-5)
 
 
 def is_symmetric(params: RobotParameters) -> bool:

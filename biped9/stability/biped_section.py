@@ -22,7 +22,7 @@ from dataclasses import dataclass
 import numpy as np
 import scipy.linalg
 
-from biped9.hybrid.contacts import ContactSet, constraint_rows, point_side
+from biped9.hybrid.contacts import CONTACT_POINTS, ContactSet, constraint_rows, point_side
 from biped9.hybrid.plant import Plant, PlantState
 from biped9.model.urdf import other_side
 from biped9.stability.errors import ReturnMapFailedError
@@ -108,8 +108,22 @@ class BipedSection:
         return _constraints(self.plant, self.support, self.contacts, self.sticking, z)
 
     def state(self, y: np.ndarray) -> PlantState:
-        """The plant's state on the section at chart coordinates ``y`` (m,), in its mode."""
+        """The plant's state on the section at chart coordinates ``y`` (m,), in its mode.
+
+        Raises:
+            ReturnMapFailedError: no state of the chart there, or one with a point that is not
+                resting on the ground below it (a landing grazes the section: its other sole
+                points are a few um up, so a large perturbation puts them into the ground).
+        """
         q_air, v_air = air_coordinates(self.point(y))
+        air = self.plant.robot.model(self.support, "air")
+        for point in CONTACT_POINTS:
+            height = air.frame_position(q_air, point)[1]
+            if point not in self.contacts and height < 0.0:
+                raise ReturnMapFailedError(
+                    f"{point} is {-height * 1e6:.3g} um below the ground at |y| = "
+                    f"{np.linalg.norm(y):.3g}"
+                )
         mode = self.plant.mode_for(self.contacts, self.sticking, q_air, self.support)
         return self.plant.from_air(mode, q_air, v_air, self.support)
 
