@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from biped9.hybrid.contacts import ContactSet, constraint_rows
+from biped9.hybrid.contacts import CONTACT_POINTS, ContactSet, constraint_rows
 from biped9.hybrid.plant import Plant, PlantState
 from biped9.model import Robot, nominal_parameters
 from biped9.stability import ReturnMapFailedError
@@ -20,16 +20,19 @@ def plant() -> Plant:
 def on_the_ground(plant: Plant, contacts: ContactSet, seed: int) -> PlantState:
     """A state of the left-rooted air model resting on ``contacts``, left foot sticking.
 
-    A random bent pose, moved down until its resting points' lowest is at 0 and pitched until
-    all are (two points: the toe segment's M and B), rates with the rows' velocities removed.
+    A random bent pose with the other points 5 mm up or more, moved down until its resting
+    points' lowest is at 0, rates with the rows' velocities removed.
     """
     rng = np.random.default_rng(seed)
     air = plant.robot.model("left", "air")
-    q = np.concatenate(([0.0, 0.0, 0.0], rng.uniform(-0.3, 0.3, 8)))
-    q[3] = 0.0 if "left_M" in contacts else 0.2  # the toe alone, or the sole flat
-    if "left_M" in contacts:
-        q[2] = 0.0
-    q[1] -= min(air.frame_position(q, p)[1] for p in contacts.points)
+    while True:  # a pose whose other points are well clear of the ground
+        q = np.concatenate(([0.0, 0.0, 0.0], rng.uniform(-0.3, 0.3, 8)))
+        # the sole flat (toe level, mtp straight), or tipped onto its toe tip alone
+        q[2], q[3] = (0.0, 0.0) if "left_M" in contacts else rng.uniform(-0.4, 0.4, 2)
+        q[1] -= min(air.frame_position(q, p)[1] for p in contacts.points)
+        others = [p for p in CONTACT_POINTS if p not in contacts]
+        if min(air.frame_position(q, p)[1] for p in others) > 0.005:
+            break
     v = rng.normal(0.0, 1.0, 11)
     _, J = constraint_rows(air, q, contacts.points, ("left",))
     v -= J.T @ np.linalg.solve(J @ J.T, J @ v)
@@ -76,3 +79,12 @@ def test_mirrored_contacts_swap_the_feet() -> None:
     assert mirrored(ContactSet.of("left_M", "left_B", "right_B")) == ContactSet.of(
         "left_B", "right_M", "right_B"
     )
+
+
+def test_a_state_with_a_point_in_the_ground_is_a_failed_map(plant: Plant) -> None:
+    """The rows hold the resting points; a chart point that sinks another is no state."""
+    contacts = ContactSet.of("left_B")
+    section = BipedSection.through(plant, "left", on_the_ground(plant, contacts, seed=3))
+    sink = section.basis.T @ np.eye(21)[0]  # the root's height, down, within the section
+    with pytest.raises(ReturnMapFailedError, match="um below the ground"):
+        section.state(-0.3 * sink / np.linalg.norm(sink))
