@@ -12,7 +12,7 @@ from biped9.model import nominal_parameters
 from biped9.model.perturb import draw_parameters
 from biped9.model.uncertainty import PAPER_ERRORS, UncertaintyModel
 from biped9.sim.config import WalkConfig
-from biped9.stability import StabilityError, find_fixed_point
+from biped9.stability import ReturnMapFailedError, StabilityError, find_fixed_point
 from biped9.stability.biped_map import BipedReturnMap, biped_return_map, is_symmetric
 
 
@@ -38,9 +38,10 @@ def nominal_map() -> tuple[BipedReturnMap, np.ndarray]:
 def test_the_nominal_fixed_point_does_not_depend_on_the_start(
     nominal_map: tuple[BipedReturnMap, np.ndarray],
 ) -> None:
-    """Newton from a start 1e-3 off the warm-up's landing (in each of the section's 14
-    directions, rad and rad/s mixed) finds the gait the walk itself settles on: P iterated from
-    the landing (it contracts by about 0.05 a step), to the map's noise."""
+    """Newton from a start 1e-3 off the warm-up's landing (a seeded direction of the section's
+    14, rad and rad/s mixed, that keeps the soles out of the ground: the landing grazes, its
+    heel and metatarsal ~1 um up) finds the gait the walk itself settles on: P iterated from the
+    landing (it contracts by about 0.05 a step), to the map's noise."""
     return_map, y0 = nominal_map
     assert return_map.section.dimension == 14 and return_map.config.steps == 1
     assert return_map.section.contacts.points == ("left_M", "left_B", "right_B")
@@ -51,8 +52,16 @@ def test_the_nominal_fixed_point_does_not_depend_on_the_start(
         if increment < 1e-10:
             break
     assert increment < 1e-10
-    offset = 1e-3 * np.random.default_rng(0).choice([-1.0, 1.0], y0.size)
+    rng = np.random.default_rng(0)
+    for _ in range(100):
+        direction = rng.normal(size=y0.size)
+        offset = 1e-3 * direction / np.linalg.norm(direction)
+        try:
+            return_map.section.state(y0 + offset)
+            break
+        except ReturnMapFailedError:
+            continue
     newton = find_fixed_point(return_map, y0 + offset, tol=1e-9, max_iterations=3)
     assert newton.converged and newton.residual <= 1e-9, newton.reason
     np.testing.assert_allclose(newton.x, walked, rtol=0, atol=1e-8)
-    assert np.linalg.norm(newton.x - (y0 + offset)) > 1e-3  # it went somewhere
+    assert np.linalg.norm(newton.x - (y0 + offset)) > 5e-4  # it went somewhere
