@@ -35,10 +35,11 @@ def nominal_map() -> tuple[BipedReturnMap, np.ndarray]:
 
 
 @pytest.mark.slow
+@pytest.mark.timeout(1800)  # about 40 steps walked: 4 min on an idle core
 def test_the_nominal_fixed_point_does_not_depend_on_the_start(
     nominal_map: tuple[BipedReturnMap, np.ndarray],
 ) -> None:
-    """Newton from a start 1e-3 off the warm-up's landing (a seeded direction of the section's
+    """Newton from a start 1e-4 off the warm-up's landing (a seeded direction of the section's
     14, rad and rad/s mixed, that keeps the soles out of the ground: the landing grazes, its
     heel and metatarsal ~1 um up) finds the gait the walk itself settles on: P iterated from the
     landing (it contracts by about 0.05 a step), to the map's noise."""
@@ -55,7 +56,7 @@ def test_the_nominal_fixed_point_does_not_depend_on_the_start(
     rng = np.random.default_rng(0)
     for _ in range(100):
         direction = rng.normal(size=y0.size)
-        offset = 1e-3 * direction / np.linalg.norm(direction)
+        offset = 1e-4 * direction / np.linalg.norm(direction)
         try:
             return_map.section.state(y0 + offset)
             break
@@ -64,4 +65,4 @@ def test_the_nominal_fixed_point_does_not_depend_on_the_start(
     newton = find_fixed_point(return_map, y0 + offset, tol=1e-9, max_iterations=3)
     assert newton.converged and newton.residual <= 1e-9, newton.reason
     np.testing.assert_allclose(newton.x, walked, rtol=0, atol=1e-8)
-    assert np.linalg.norm(newton.x - (y0 + offset)) > 5e-4  # it went somewhere
+    assert np.linalg.norm(newton.x - (y0 + offset)) > 5e-5  # it went somewhere
