@@ -24,6 +24,7 @@ from biped9.cli.options import add_params_option, robot_from_args
 from biped9.cli.walk_options import (
     add_common_walk_options,
     add_controller_options,
+    add_floor_options,
     add_plant_options,
     controller_settings,
     true_robot,
@@ -52,6 +53,7 @@ def add_parser(subparsers: argparse._SubParsersAction) -> argparse.ArgumentParse
     )
     parser.add_argument("--steps", type=int, default=5, help="steps to walk (default 5)")
     add_common_walk_options(parser)
+    add_floor_options(parser)
     add_controller_options(parser)
     add_plant_options(parser)
     add_params_option(parser)
@@ -205,10 +207,14 @@ def check_before_walking(args: argparse.Namespace) -> None:
     Raises:
         OutputError: for an output directory that cannot be written.
         BrowserNotFoundError, MissingDependencyError: for --animate without a browser or
-            meshcat.
+            meshcat, or --plant mujoco without mujoco.
     """
     if args.out is not None:
         check_output_dir(args.out)
+    if args.plant == "mujoco":
+        from biped9.mujoco._deps import import_mujoco
+
+        import_mujoco()
     if args.animate:
         from biped9.cli.animate_command import check_can_show
 
@@ -226,7 +232,12 @@ def run(args: argparse.Namespace) -> int:
     check_before_walking(args)
     show = not (args.json or args.no_progress)
     with progress_bar(expected_sim_time(config), show) as progress:
-        result = walk(config, progress)
+        if args.plant == "mujoco":
+            from biped9.mujoco.plant_loop import mujoco_settings, walk_mujoco
+
+            result = walk_mujoco(config, mujoco_settings(config, args.stance), progress)
+        else:
+            result = walk(config, progress)
     metrics = dataclasses.replace(
         result.metrics, extra={**result.metrics.extra, "true_robot": drawn}
     )

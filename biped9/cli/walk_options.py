@@ -230,6 +230,31 @@ def true_robot(
     return scale_parameters(nominal, factors), record
 
 
+#: The plants a walk can run on: biped9's exact hybrid plant, or MuJoCo's floor.
+PLANTS = ("ideal", "mujoco")
+
+
+def add_floor_options(parser: argparse.ArgumentParser) -> None:
+    """--plant and --stance (how MuJoCo's floor holds the support toe)."""
+    from biped9.mujoco.mjcf import STANCES
+
+    group = parser.add_argument_group("plant")
+    group.add_argument(
+        "--plant",
+        choices=PLANTS,
+        default="ideal",
+        help="the plant: biped9's exact hybrid model (ideal, default) or MuJoCo's contact "
+        "floor (mujoco: needs the mujoco extra)",
+    )
+    group.add_argument(
+        "--stance",
+        choices=STANCES,
+        default="held",
+        help="on the MuJoCo plant: the support toe welded where it lands, as the ideal "
+        "plant's fixed base (held, default), or resting on the floor's contacts only (free)",
+    )
+
+
 def add_common_walk_options(parser: argparse.ArgumentParser) -> None:
     """--controller and --steps."""
     parser.add_argument(

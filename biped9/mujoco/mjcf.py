@@ -42,6 +42,8 @@ ROOT_JOINTS = ("root_x", "root_z", "root_pitch")
 CONTACT_POINTS = ("A", "M", "B")
 #: MuJoCo's integrators, by their MJCF names.
 INTEGRATORS = ("Euler", "RK4", "implicit", "implicitfast")
+#: How the support toe is held: by the floor's contacts only, or welded (`MujocoSettings`).
+STANCES = ("free", "held")
 #: The file `write_mjcf` writes.
 MJCF_FILENAME = "biped9.xml"
 #: Gravity [m/s^2]: Pinocchio's default, which the air model uses.
@@ -60,6 +62,9 @@ class MujocoSettings:
         timestep_s: the integration step [s].
         integrator: one of `INTEGRATORS` ("RK4", as the ideal plant's integrator).
         contact_radius: radius of the sole's contact spheres [m].
+        stance: "free" (the soles rest on the floor through their contacts only) or "held"
+            (the MJCF also has a weld per toe to a mocap anchor, inactive until the walk holds
+            that toe: the ideal plant's fixed support toe, `biped9.mujoco.plant_loop`).
 
     Raises:
         ParameterError: for a value out of range, naming the field.
@@ -71,6 +76,7 @@ class MujocoSettings:
     timestep_s: float = 0.001
     integrator: str = "RK4"
     contact_radius: float = 0.005
+    stance: str = "free"
 
     def __post_init__(self) -> None:
         for name in ("friction", "timestep_s", "contact_radius"):
@@ -86,6 +92,11 @@ class MujocoSettings:
                     f"MuJoCo settings, field {name!r}: expected {size} finite numbers, "
                     f"got {value!r}"
                 )
+        if self.stance not in STANCES:
+            raise ParameterError(
+                f"MuJoCo settings, field 'stance': unknown {self.stance!r}; "
+                f"stances are: {', '.join(STANCES)}"
+            )
         if self.integrator not in INTEGRATORS:
             raise ParameterError(
                 f"MuJoCo settings, field 'integrator': unknown {self.integrator!r}; "
@@ -184,6 +195,28 @@ def _body(
     return body
 
 
+def _stance_welds(root: ET.Element, world: ET.Element, settings: MujocoSettings) -> None:
+    """A mocap anchor per toe and an inactive weld of the toe to it (the walk moves and arms it).
+
+    The weld's relative pose is the identity: once the walk puts the anchor where the toe is
+    and activates the weld, the toe is held there, with the contacts' solref/solimp.
+    """
+    equality = ET.SubElement(root, "equality")
+    for side in ("left", "right"):
+        ET.SubElement(world, "body", name=f"{side}_anchor", mocap="true")
+        ET.SubElement(
+            equality,
+            "weld",
+            name=f"{side}_stance",
+            body1=f"{side}_toe",
+            body2=f"{side}_anchor",
+            relpose="0 0 0 1 0 0 0",
+            active="false",
+            solref=_text(*settings.solref),
+            solimp=_text(*settings.solimp),
+        )
+
+
 def mjcf_xml(params: RobotParameters, settings: MujocoSettings | None = None) -> str:
     """The MJCF of the robot ``params`` on a planar floating root at the left toe's M.
 
@@ -221,6 +254,8 @@ def mjcf_xml(params: RobotParameters, settings: MujocoSettings | None = None) ->
     parent = world
     for index in range(len(specs)):
         parent = _body(parent, specs, index, params, settings.contact_radius)
+    if settings.stance == "held":
+        _stance_welds(root, world, settings)
     actuators = ET.SubElement(root, "actuator")
     for name in joint_names("left"):
         ET.SubElement(actuators, "motor", name=name, joint=name, gear="1")

@@ -1,0 +1,173 @@
+"""What a walk on the MuJoCo floor writes down: the ticks, the steps' figures and the status.
+
+The same record as the ideal plant's (`biped9.sim.recorder.Recorder`, `Trajectory`,
+`StepMetrics`, `RunMetrics`), read from MuJoCo's contact forces, plus what only a floor shows:
+how far the support sole turned off the ground (foot rotation) and how far its metatarsal point
+M slid (slip), per step. Those two stop the walk as ``foot-rolled`` and ``slipped`` beyond
+`FOOT_ROLL_RAD` and `SLIP_M`. The energy balance is the floor's: the joint torques' work minus
+the change of kinetic plus potential energy is what MuJoCo's soft contacts (and its integrator)
+took, reported as the step's impact loss; there is no residual to close.
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass, field, replace
+from typing import Any
+
+import numpy as np
+
+from biped9.hybrid.contacts import CONTACT_POINTS
+from biped9.sim.metrics import RunMetrics, StepMetrics, step_metrics
+from biped9.sim.recorder import Recorder
+from biped9.sim.trajectory import Trajectory
+
+#: The support sole's toe segment (M-B) may pitch this far off the ground before the walk
+#: stops as "foot-rolled" [rad] (3 degrees: B or M lifted by about 3 mm on the nominal toe).
+FOOT_ROLL_RAD = 0.05
+#: The support M may slide this far over a step before the walk stops as "slipped" [m].
+SLIP_M = 0.01
+
+
+@dataclass
+class FloorStep:
+    """What one step on the floor keeps while it runs."""
+
+    index: int
+    support: str
+    t_start: float
+    first_row: int
+    x_m_start: float
+    landing: str = ""
+    t_end: float = float("nan")
+    work: float = 0.0
+    energy_start: float = float("nan")
+    energy_end: float = float("nan")
+    foot_rotation: float = 0.0
+    slip: float = 0.0
+
+
+@dataclass
+class FloorLog:
+    """The record of one walk on the MuJoCo floor (module doc).
+
+    Args:
+        record: keep the world pose and velocity of each tick (for a `Trajectory`).
+    """
+
+    record: bool
+    recorder: Recorder = field(default_factory=Recorder)
+    steps: list[StepMetrics] = field(default_factory=list)
+    floor_steps: list[FloorStep] = field(default_factory=list)
+    status: str = "ok"
+    reason: str = ""
+    max_penetration: float = 0.0
+    toe_pull_ticks: int = 0
+
+    @property
+    def ok(self) -> bool:
+        """Whether nothing has failed yet."""
+        return self.status == "ok"
+
+    def fail(self, status: str, reason: str) -> None:
+        """Set the status (the first failure only)."""
+        if self.status == "ok":
+            self.status, self.reason = status, reason
+
+    def tick(self, step: FloorStep, forces: dict[str, np.ndarray], **row: Any) -> None:
+        """Record one control tick: ``row`` has every `Trajectory` field but the contacts'."""
+        contact_force = np.zeros((len(CONTACT_POINTS), 2))
+        for i, point in enumerate(CONTACT_POINTS):
+            if point in forces:
+                contact_force[i] = forces[point]
+        if not self.record:
+            row["q_world"] = row["v_world"] = None
+        self.recorder.add(
+            step=step.index,
+            support=step.support,
+            contact=np.array([p in forces for p in CONTACT_POINTS]),
+            contact_force=contact_force,
+            regular=True,
+            **row,
+        )
+
+    def watch_support(self, step: FloorStep, t: float, toe_pitch: float, x_M: float) -> None:
+        """The support sole's rotation off the ground and its M's slide; stop beyond the limits."""
+        step.foot_rotation = max(step.foot_rotation, abs(toe_pitch))
+        step.slip = max(step.slip, abs(x_M - step.x_m_start))
+        where = f"step {step.index + 1} at t={t:.3f} s"
+        if step.foot_rotation > FOOT_ROLL_RAD:
+            self.fail(
+                "foot-rolled",
+                f"{where}: the {step.support} toe turned {toe_pitch:+.3f} rad off the ground",
+            )
+        elif step.slip > SLIP_M:
+            self.fail(
+                "slipped",
+                f"{where}: the {step.support} M slid {(x_M - step.x_m_start) * 1000:+.1f} mm",
+            )
+
+    def finish_step(self, step: FloorStep, touchdown: bool) -> None:
+        """Close the step: its `StepMetrics` from its ticks, the floor's energy and its landing."""
+        self.floor_steps.append(step)
+        rows = self.recorder.arrays(step.first_row)
+        if not len(rows["t"]):
+            return
+        metrics = step_metrics(
+            step.index,
+            step.support,
+            rows["t"],
+            rows["joints"] - rows["joints_ref"],
+            rows["tracked"],
+            rows["torque"],
+            rows["wrench"][:, 1],
+            rows["friction_ratio"],
+            rows["cop_margin"],
+            rows["sliding_violations"],
+            step.t_end - step.t_start,
+            touchdown,
+        )
+        change = step.energy_end - step.energy_start
+        self.steps.append(
+            replace(
+                metrics,
+                impact_energy_loss_j=step.work - change,
+                landing=step.landing,
+                energy_work_j=step.work,
+                energy_change_j=change,
+            )
+        )
+
+    def result(
+        self, started: float, distance: float, extra: dict[str, Any]
+    ) -> tuple[RunMetrics, Trajectory | None]:
+        """The run's `RunMetrics` (``extra["floor"]``: rotation, slip per step) and trajectory."""
+        rows = self.recorder.arrays()
+        n = len(rows["t"])
+        last = self.steps[-1] if self.steps else None
+        floor = {
+            "foot_rotation_rad": [s.foot_rotation for s in self.floor_steps],
+            "slip_m": [s.slip for s in self.floor_steps],
+            "toe_pull_ticks": self.toe_pull_ticks,
+            "foot_roll_limit_rad": FOOT_ROLL_RAD,
+            "slip_limit_m": SLIP_M,
+        }
+        metrics = RunMetrics(
+            status=self.status,
+            reason=self.reason,
+            steps=tuple(self.steps),
+            steps_completed=sum(1 for s in self.steps if s.touchdown),
+            distance_m=distance,
+            sim_time_s=float(last.t_start + last.duration) if last else 0.0,
+            wall_time_s=time.perf_counter() - started,
+            min_normal_force_n=min((s.min_normal_force_n for s in self.steps), default=np.nan),
+            max_friction_ratio=max((s.max_friction_ratio for s in self.steps), default=np.nan),
+            min_cop_margin_m=min((s.min_cop_margin_m for s in self.steps), default=np.nan),
+            contact_violation="",
+            infeasible_contact_ticks=0,
+            sliding_violation_ticks=int(np.count_nonzero(rows["sliding_violations"])) if n else 0,
+            control_ticks=n,
+            max_penetration_m=self.max_penetration,
+            extra={**extra, "floor": floor},
+        )
+        return metrics, Trajectory(**rows) if self.record else None

@@ -1,0 +1,427 @@
+"""The closed-loop walk on the MuJoCo plant: biped9's controllers over MuJoCo's floor.
+
+The controller's side is the ideal plant's, unchanged (`biped9.sim.control_tick.ControlTick`):
+the nominal phase model of its support foot (D^, C^, G^ from Pinocchio), the step's references
+with the recovery blend, the same controller, and a zero-order hold of ``config.dt_control``
+(2 ms). Only the plant differs: the true robot's MJCF (`MujocoBiped`) on a plane with soft
+unilateral contacts and Coulomb friction, integrated by ``mj_step`` between ticks with the
+torques held as the motors' controls.
+
+What the controller assumes of the support and the phase:
+- the support foot follows the reference's schedule (left, right, ...), and a step ends at the
+  swing foot's first *measured* touchdown (a sole sphere loaded after the swing sole rose
+  `LIFT_HEIGHT_M`), as on the ideal plant; the next step's reference is re-based at once on the
+  measured state (`ControlTick.rebase`). The schedule is what the phase models are built for
+  (one support at a time); the touchdown is measured because a soft floor lands the foot when it
+  lands, not when the reference says;
+- foot flat turns to kick at the reference's kick time, or earlier when the measured support
+  heel A carries no load any more after the sole lay flat, as on the ideal plant; the flat
+  foot's metatarsal torque shares the load from the measured loads of A, M and B
+  (`FlatFootSharing`, the paper's sole force sensors), and a support foot that has not lain flat
+  yet keeps its ankle and metatarsal free.
+So the controller is told exactly what it is told on the ideal plant, from MuJoCo's contacts.
+
+The floor does not re-tick the controller at an impact (its impacts last milliseconds, not an
+instant); a landing ends the step at the first substep that shows it.
+"""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Callable
+
+import numpy as np
+
+from biped9.control.registry import make_controller
+from biped9.errors import ParameterError
+from biped9.gait.step_reference import StepReference
+from biped9.gait.walking_reference import cached_walking_reference
+from biped9.hybrid.energy import mechanical_energy
+from biped9.model.coordinates import swap_support
+from biped9.model.parameters import nominal_parameters
+from biped9.model.robot import Robot
+from biped9.model.urdf import other_side
+from biped9.mujoco.floor import Floor, support_reaction
+from biped9.mujoco.floor_log import FloorLog, FloorStep
+from biped9.mujoco.mjcf import MujocoSettings
+from biped9.mujoco.model import MujocoBiped
+from biped9.sim.config import WalkConfig
+from biped9.sim.control_tick import ControlTick, phase_slice
+from biped9.sim.simulator import (
+    COM_HEIGHT_MIN_M,
+    FALL_CHECK_S,
+    LANDING_GRACE_S,
+    LIFT_HEIGHT_M,
+    RATE_LIMIT,
+    TRUNK_LIMIT_RAD,
+    WalkResult,
+)
+from biped9.sim.step_start import standing_pose
+
+#: How long a landing lasts on the soft floor, in the contacts' time constants (solref[0]):
+#: critically damped, the impact force has decayed to about 1 % of its peak after 4 (measured:
+#: docs/contact.md); rounded up to whole control ticks.
+IMPACT_TIME_CONSTANTS = 4.0
+#: How far the soles start below the floor's surface [m] (`_FloorWalk.run`).
+START_SINK_M = 1e-9
+
+
+def mujoco_settings(config: WalkConfig, stance: str = "held") -> MujocoSettings:
+    """The floor of a walk on MuJoCo: stiff contacts, the walk's friction, 1 ms RK4 steps.
+
+    MuJoCo's default contact (solref 0.02 s, solimp 0.9/0.95) is far softer than the
+    controller: its 2 ms zero-order hold at lambda = 100 rad/s and the flat foot's load
+    sharing assume a sole that does not give, and on the default floor the walk diverges within
+    5 ms (docs/contact.md). A time constant of 4 ms (twice the control period; MuJoCo wants it
+    at least twice the timestep) with the impedance at 0.9999 makes the floor give less than
+    0.1 mm under the robot; the convergence table of docs/contact.md shows what shorter
+    timesteps and stiffer contacts change.
+
+    Args:
+        config: the walk (its friction and control period).
+        stance: "held" (the support toe welded where it lands) or "free" (`MujocoSettings`).
+    """
+    return MujocoSettings(
+        friction=config.friction,
+        solref=(0.004, 1.0),
+        solimp=(0.9999, 0.9999, 0.001, 0.5, 2.0),
+        timestep_s=min(0.001, config.dt_control),
+        integrator="RK4",
+        stance=stance,
+    )
+
+
+def walk_mujoco(
+    config: WalkConfig | None = None,
+    settings: MujocoSettings | None = None,
+    progress: Callable[[float], None] | None = None,
+) -> WalkResult:
+    """Walk the robot under closed-loop control on the MuJoCo plant (a pure function).
+
+    Args:
+        config: the walk, as for `biped9.sim.simulator.walk` (its ``substeps`` and
+            ``friction`` give the default floor; ``impact`` and ``contact`` are the ideal
+            plant's and do not apply).
+        settings: the floor and integrator (default: `mujoco_settings` of ``config``); its
+            timestep must divide the control period.
+        progress: called once per control tick with the simulated time so far [s].
+
+    Returns:
+        the `WalkResult`, the ideal plant's type; its status is "ok" only if the robot walked
+        every step without falling, its support toe turning or its support sliding
+        (`biped9.mujoco.floor_log`). ``metrics.extra`` has the floor's settings and, per step,
+        the foot rotation and slip; ``impacts`` and ``events`` are empty (a soft floor has no
+        impact instants).
+
+    Raises:
+        ParameterError: if the timestep does not divide the control period.
+        MissingDependencyError: if mujoco is not installed.
+    """
+    config = config if config is not None else WalkConfig()
+    settings = settings if settings is not None else mujoco_settings(config)
+    substeps = round(config.dt_control / settings.timestep_s)
+    if substeps < 1 or abs(substeps * settings.timestep_s - config.dt_control) > 1e-12:
+        raise ParameterError(
+            f"the MuJoCo timestep {settings.timestep_s} s must divide the control period "
+            f"{config.dt_control} s"
+        )
+    started = time.perf_counter()
+    nominal = Robot(
+        config.nominal_params if config.nominal_params is not None else nominal_parameters()
+    )
+    true = Robot(config.true_params if config.true_params is not None else nominal.params)
+    loop = _FloorWalk(config, settings, substeps, nominal, true, progress)
+    return loop.run(started)
+
+
+class _FloorWalk:
+    """The mutable state of one walk on the floor (kept off the models, per STYLE)."""
+
+    def __init__(
+        self,
+        config: WalkConfig,
+        settings: MujocoSettings,
+        substeps: int,
+        nominal: Robot,
+        true: Robot,
+        progress: Callable[[float], None] | None,
+    ) -> None:
+        self.config, self.settings, self.substeps = config, settings, substeps
+        self.true, self.progress = true, progress
+        self.reference = cached_walking_reference(
+            nominal.params, config.pattern, "left", config.impact
+        )
+        self.biped = MujocoBiped(true.params, settings)
+        self.floor = Floor(self.biped)
+        self.world_air = true.model("left", "air")
+        controller = make_controller(config.controller, config.settings)
+        self.control = ControlTick(config, nominal, true, controller, LANDING_GRACE_S)
+        self.log = FloorLog(config.record)
+        self.held: str | None = None  # the toe the weld holds ("held" stance)
+        ticks = np.ceil(IMPACT_TIME_CONSTANTS * settings.solref[0] / config.dt_control - 1e-9)
+        self.impact_s = float(ticks) * config.dt_control
+
+    # --- coordinates ---------------------------------------------------------------------------
+    def world(self) -> tuple[np.ndarray, np.ndarray]:
+        """The left-rooted air model's (q, v): MuJoCo's qpos and qvel."""
+        return self.biped.air_state()
+
+    def joints(self, support: str) -> tuple[np.ndarray, np.ndarray]:
+        """(j, j') (8,) each in the chain rooted at ``support``."""
+        q, v = self.world()
+        if support != "left":
+            q, v = swap_support(self.true, "left", q, v)
+        return q[3:], v[3:]
+
+    def toe_pitch(self, support: str) -> float:
+        """Pitch of the support's toe segment off the ground [rad]."""
+        return float(self.world_air.frame_pitch(self.world()[0], f"{support}_toe"))
+
+    def release(self) -> None:
+        """Release both toes' welds ("held" stance): the feet rest on their contacts only."""
+        model, data = self.biped.model, self.biped.data
+        for side in ("left", "right"):
+            data.eq_active[model.equality(f"{side}_stance").id] = False
+            self.floor.enable((f"{side}_M", f"{side}_B"), True)
+        self.held = None
+        self.forward()
+
+    def held_loads(self, side: str) -> np.ndarray:
+        """(f_M, f_B) [N]: the welded toe's wrench as the normal loads of its M and B."""
+        _, F_z, M_y = self.floor.toe_wrench(side)
+        x_B = float(self.floor.point_xz(f"{side}_B")[0] - self.floor.point_xz(f"{side}_M")[0])
+        f_B = -M_y / x_B  # M_y = -x_B f_B about M (`floor.support_reaction`)
+        return np.array([F_z - f_B, f_B])
+
+    def forces(self) -> dict[str, np.ndarray]:
+        """The floor's forces per point (`Floor.forces`), the welded toe's from its weld."""
+        forces = self.floor.forces()
+        if self.held is not None:
+            F_x = self.floor.toe_wrench(self.held)[0]
+            f_M, f_B = self.held_loads(self.held)
+            forces[f"{self.held}_M"] = np.array([F_x, f_M])
+            forces[f"{self.held}_B"] = np.array([0.0, f_B])
+        return forces
+
+    def touching(self) -> set[str]:
+        """The points on the ground (`Floor.touching`), the welded toe's M and B among them."""
+        on = self.floor.touching()
+        return on | {f"{self.held}_M", f"{self.held}_B"} if self.held is not None else on
+
+    def hold(self, support: str) -> None:
+        """Weld the ``support`` toe where it is and release the other ("held" stance)."""
+        model, data = self.biped.model, self.biped.data
+        for side in ("left", "right"):
+            data.eq_active[model.equality(f"{side}_stance").id] = side == support
+        self.floor.enable((f"{support}_M", f"{support}_B"), False)  # the weld carries them
+        self.held = support
+        anchor = model.body(f"{support}_anchor").mocapid[0]
+        toe = model.body(f"{support}_toe").id
+        data.mocap_pos[anchor], data.mocap_quat[anchor] = data.xpos[toe], data.xquat[toe]
+        self.forward()
+
+    def forward(self) -> None:
+        """MuJoCo's forward dynamics at the current state (contacts and forces up to date)."""
+        self.biped._mujoco.mj_forward(self.biped.model, self.biped.data)
+
+    # --- the walk ------------------------------------------------------------------------------
+    def run(self, started: float) -> WalkResult:
+        support = "left"
+        j, jd = self.reference.start_state(0)
+        j = standing_pose(self.true, support, j)
+        # the soles start on the floor: MuJoCo's contacts act from a distance below zero, so the
+        # robot starts START_SINK_M into it (the ideal plant's start holds the flat sole at once)
+        root = np.array([0.0, -START_SINK_M, 0.0])
+        self.biped.set_state(np.concatenate((root, j)), np.concatenate((np.zeros(3), jd)))
+        self.biped.data.ctrl[:] = 0.0
+        self.forward()
+        t = 0.0
+        for index in range(self.config.steps):
+            outcome = self.run_step(index, self.reference.step(index), support, t)
+            if outcome is None:
+                break
+            support, t = outcome
+        extra = {
+            "plant": "mujoco",
+            "mujoco": {
+                "friction": self.settings.friction,
+                "solref": list(self.settings.solref),
+                "solimp": list(self.settings.solimp),
+                "timestep_s": self.settings.timestep_s,
+                "integrator": self.settings.integrator,
+            },
+        }
+        distance = float(self.world()[0][0])
+        metrics, trajectory = self.log.result(started, distance, extra)
+        return WalkResult(metrics, trajectory)
+
+    def run_step(
+        self, index: int, step_ref: StepReference, support: str, t0: float
+    ) -> tuple[str, float] | None:
+        """Walk one step from ``t0``: the next step's (support, start time), or None."""
+        log, control, floor = self.log, self.control, self.floor
+        swing = other_side(support)
+        toe_tip = float(self.true.foot(support).B[0])
+        x_M = float(floor.point_xz(f"{support}_M")[0])
+        step = FloorStep(index, support, t0, len(log.recorder), x_M)
+        step.energy_start = mechanical_energy(self.world_air, *self.world())
+        recovery = control.rebase(step_ref, 0.0, t0, *self.joints(support))
+        control.sharing.reset()
+        phase, flat_seen, lifted = "foot_flat", False, False
+        toe_points, held = {f"{support}_M", f"{support}_B"}, False
+        # a landing (every step but the first starts with one) lasts a few contact time
+        # constants on the soft floor; the sole's loads are impact forces until it has settled
+        impact_end = t0 + self.impact_s if index > 0 else None
+        if self.settings.stance == "held":
+            self.release()  # the old support leaves the weld at the landing, as its contacts
+        dt, h = self.config.dt_control, self.settings.timestep_s
+        last_fall_check = -np.inf
+        for k in range(round((step_ref.duration + LANDING_GRACE_S) / dt)):
+            t = t0 + k * dt
+            if self.progress is not None:
+                self.progress(t)
+            if self.settings.stance == "held" and not held and self.touching() >= toe_points:
+                self.hold(support)
+                held = True
+            j, jd = self.joints(support)
+            forces = self.forces()  # under the last tick's torques, as the sole sensors
+            on = {p for p in self.touching() if p.startswith(f"{support}_")}
+            flat = len(on) == 3
+            flat_seen = flat_seen or flat
+            heel_up = flat_seen and f"{support}_A" not in on
+            if phase == "foot_flat" and (heel_up or control.kick_now(step_ref, t - t0, support, j)):
+                phase = "kick"
+            if impact_end is not None:
+                # the ideal plant re-bases right after its instantaneous impact: here the impact
+                # lasts until impact_end, and every tick of it re-bases on the measured state
+                recovery = control.rebase(step_ref, t - t0, t, j, jd)
+                if t >= impact_end - 1e-9:
+                    impact_end = None
+            if self.held is not None and min(forces[p][1] for p in toe_points) < 0.0:
+                log.toe_pull_ticks += 1  # the weld holds a toe that a floor would let turn
+            sole = None
+            if flat and impact_end is None:
+                sole = np.array([forces.get(f"{support}_{p}", (0.0, 0.0))[1] for p in "AMB"])
+            tau, violations, ref_j, ref_jd = control.torques(
+                t, step_ref, t - t0, recovery, phase, j, jd, sole, not flat_seen
+            )
+            self.record(t, step, phase, forces, (j, jd), (ref_j, ref_jd), tau, violations)
+            if t - last_fall_check >= FALL_CHECK_S - 1e-12:
+                last_fall_check = t
+                if fallen := self.fallen():
+                    log.fail("fell", f"step {index + 1}: {fallen} at t={t:.3f} s")
+            if not log.ok:
+                break
+            # the motors are the left chain's joints: a right-rooted torque is reversed, negated
+            self.biped.data.ctrl[:] = tau if support == "left" else -tau[::-1]
+            for sub in range(self.substeps):
+                self.biped._mujoco.mj_step(self.biped.model, self.biped.data)
+                self.forward()
+                t_sub = t + (sub + 1) * h
+                if not self.watch(index, t_sub):
+                    break
+                landed = [p for p in floor.forces() if p.startswith(f"{swing}_")]
+                if lifted and landed:
+                    step.work += float(tau @ (self.joints(support)[0] - j))
+                    return self.land(index, step, support, landed, toe_tip, t_sub)
+                lifted = lifted or floor.sole_height(swing) > LIFT_HEIGHT_M
+            step.work += float(tau @ (self.joints(support)[0] - j))
+            if not log.ok:
+                break
+            x_M = float(floor.point_xz(f"{support}_M")[0])
+            log.watch_support(step, t + dt, self.toe_pitch(support), x_M)
+            if not log.ok:
+                break
+        else:
+            t_late = t0 + step_ref.duration + LANDING_GRACE_S
+            log.fail("fell", f"step {index + 1}: no touchdown by t={t_late:.3f} s")
+        step.t_end = t0 + (k + 1) * dt
+        step.energy_end = mechanical_energy(self.world_air, *self.world())
+        log.finish_step(step, touchdown=False)
+        return None
+
+    def land(
+        self, index: int, step: FloorStep, support: str, landed: list[str], toe_tip: float, t: float
+    ) -> tuple[str, float] | None:
+        """End the step at the swing foot's touchdown (or a scuff, behind the support toe)."""
+        length = (
+            self.floor.point_xz(f"{other_side(support)}_M")[0]
+            - self.floor.point_xz(f"{support}_M")[0]
+        )
+        step.t_end = t
+        step.energy_end = mechanical_energy(self.world_air, *self.world())
+        step.landing = "+".join(sorted(landed))
+        if length <= toe_tip:
+            self.log.fail(
+                "scuffed",
+                f"step {index + 1}: swing foot hit the ground {length:.3f} m from the support M, "
+                f"behind its toe, t={t:.3f} s",
+            )
+            self.log.finish_step(step, touchdown=False)
+            return None
+        self.log.finish_step(step, touchdown=True)
+        return other_side(support), t
+
+    # --- what the walk watches and records -----------------------------------------------------
+    def watch(self, index: int, t: float) -> bool:
+        """Divergence (a non-finite or runaway state) and how deep a sphere went (penetration)."""
+        _, v = self.world()
+        if not np.all(np.isfinite(v)) or np.abs(v).max() > RATE_LIMIT:
+            self.log.fail(
+                "diverged", f"step {index + 1}: non-finite or runaway state at t={t:.3f} s"
+            )
+            return False
+        self.log.max_penetration = max(self.log.max_penetration, self.floor.penetration())
+        return True
+
+    def fallen(self) -> str:
+        """Why the robot has fallen ("" if it has not): the trunk's pitch, the c.o.g.'s height."""
+        q = self.world()[0]
+        trunk = float(self.world_air.frame_pitch(q, "trunk_top"))
+        if abs(trunk) > TRUNK_LIMIT_RAD:
+            return f"trunk pitched {trunk:+.2f} rad"
+        com_z = self.world_air.center_of_mass(q)[1]
+        if com_z < COM_HEIGHT_MIN_M:
+            return f"c.o.g. down to {com_z:.2f} m"
+        return ""
+
+    def record(
+        self,
+        t: float,
+        step: FloorStep,
+        phase: str,
+        forces: dict[str, np.ndarray],
+        measured: tuple[np.ndarray, np.ndarray],
+        reference: tuple[np.ndarray, np.ndarray],
+        tau: np.ndarray,
+        violations: int,
+    ) -> None:
+        """One control tick into the log, the support's reaction from the floor's forces."""
+        q_world, v_world = self.world()
+        x_M = self.floor.point_xz(f"{step.support}_M")[0]
+        points_x = {
+            f"{step.support}_{p}": float(self.floor.point_xz(f"{step.support}_{p}")[0] - x_M)
+            for p in "AMB"
+        }
+        wrench, cop, margin, ratio = support_reaction(forces, points_x, step.support)
+        tracked = np.zeros(8, dtype=bool)
+        tracked[phase_slice(phase)] = True
+        self.log.tick(
+            step,
+            forces,
+            t=t,
+            phase=phase,
+            joints=measured[0].copy(),
+            rates=measured[1].copy(),
+            joints_ref=reference[0],
+            rates_ref=reference[1],
+            torque=tau.copy(),
+            tracked=tracked,
+            wrench=wrench,
+            cop=cop,
+            cop_margin=margin,
+            friction_ratio=ratio,
+            q_world=q_world,
+            v_world=v_world,
+            sliding_violations=violations,
+        )
