@@ -217,7 +217,10 @@ class _FloorWalk:
         self.held = support
         anchor = model.body(f"{support}_anchor").mocapid[0]
         toe = model.body(f"{support}_toe").id
-        data.mocap_pos[anchor], data.mocap_quat[anchor] = data.xpos[toe], data.xquat[toe]
+        # held flat on the floor where it landed, as the ideal plant's exchange sets the landed
+        # root's residual height and pitch to zero (`PlantState.snap`)
+        data.mocap_pos[anchor] = (data.xpos[toe][0], 0.0, 0.0)
+        data.mocap_quat[anchor] = (1.0, 0.0, 0.0, 0.0)
         self.forward()
 
     def forward(self) -> None:
@@ -251,7 +254,7 @@ class _FloorWalk:
                 "integrator": self.settings.integrator,
             },
         }
-        distance = float(self.world()[0][0])
+        distance = float(self.floor.point_xz(f"{support}_M")[0])  # as the ideal plant's
         metrics, trajectory = self.log.result(started, distance, extra)
         return WalkResult(metrics, trajectory)
 

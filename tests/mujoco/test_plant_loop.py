@@ -1,0 +1,77 @@
+"""The closed loop on the MuJoCo plant: it walks, and with the toe held it is the ideal plant's."""
+
+from __future__ import annotations
+
+import dataclasses
+
+import numpy as np
+import pytest
+
+from biped9.errors import ParameterError
+from biped9.mujoco.plant_loop import mujoco_settings, walk_mujoco
+from biped9.mujoco.validation import first_step_agreement
+from biped9.sim.config import WalkConfig
+from biped9.sim.simulator import walk
+
+
+def test_timestep_must_divide_the_control_period() -> None:
+    config = WalkConfig(steps=1)
+    settings = dataclasses.replace(mujoco_settings(config), timestep_s=0.0015)
+    with pytest.raises(ParameterError, match="must divide the control period"):
+        walk_mujoco(config, settings)
+
+
+def test_default_floor_is_stiff_and_held() -> None:
+    settings = mujoco_settings(WalkConfig(friction=0.6))
+    assert settings.friction == 0.6 and settings.stance == "held"
+    assert settings.solref[0] >= 2 * settings.timestep_s  # MuJoCo's own stability bound
+
+
+@pytest.fixture(scope="module")
+def one_step() -> tuple:
+    """One step of the nominal robot on both plants, recorded."""
+    config = WalkConfig(steps=1)
+    return walk(config), walk_mujoco(config, mujoco_settings(config))
+
+
+@pytest.mark.slow
+def test_held_stance_reproduces_the_ideal_step(one_step: tuple) -> None:
+    """Validation: the toe welded, MuJoCo's step is the ideal plant's (docs/contact.md)."""
+    ideal, mujoco = one_step
+    assert ideal.metrics.status == mujoco.metrics.status == "ok"
+    row = first_step_agreement(ideal, mujoco)
+    assert row["max_joint_difference_rad"] < 2e-3
+    assert abs(row["touchdown_difference_s"]) <= 0.004
+    step = mujoco.metrics.steps[0]
+    assert step.max_abs_error_rad < 2 * ideal.metrics.steps[0].max_abs_error_rad
+    assert row["penetration_m"] < 1e-4
+
+
+@pytest.mark.slow
+def test_floor_figures_are_physical(one_step: tuple) -> None:
+    _, mujoco = one_step
+    trajectory = mujoco.trajectory
+    weight = 75.76 * 9.81
+    # the ground carries the robot: over the step the mean vertical reaction is its weight
+    F_z = trajectory.wrench[:, 1]
+    assert np.mean(F_z) == pytest.approx(weight, rel=0.02)
+    floor = mujoco.metrics.extra["floor"]
+    assert floor["foot_rotation_rad"][0] < 1e-3 and floor["slip_m"][0] < 1e-3
+    assert mujoco.metrics.max_friction_ratio < 0.8  # within the cone: MuJoCo's own
+    assert mujoco.metrics.steps[0].touchdown
+
+
+@pytest.mark.slow
+def test_nominal_robot_walks_five_steps_on_mujoco() -> None:
+    result = walk_mujoco(WalkConfig(steps=5, record=False))
+    assert result.metrics.status == "ok", result.metrics.reason
+    assert result.metrics.steps_completed == 5
+    assert result.metrics.distance_m > 2.0
+
+
+@pytest.mark.slow
+def test_agreement_needs_recorded_walks(one_step: tuple) -> None:
+    ideal, mujoco = one_step
+    unrecorded = dataclasses.replace(mujoco, trajectory=None)
+    with pytest.raises(ValueError, match="must be recorded"):
+        first_step_agreement(ideal, unrecorded)
