@@ -58,10 +58,13 @@ from biped9.sim.simulator import (
 )
 from biped9.sim.step_start import standing_pose
 
-#: How long a landing lasts on the soft floor, in the contacts' time constants (solref[0]):
-#: critically damped, the impact force has decayed to about 1 % of its peak after 4 (measured:
-#: docs/contact.md); rounded up to whole control ticks.
-IMPACT_TIME_CONSTANTS = 4.0
+#: How long a landing lasts on the soft floor, in the contacts' time constants (solref[0]),
+#: rounded up to whole control ticks: while it lasts, the controller re-bases its reference on
+#: the measured state every tick and the flat foot's load sharing waits (its loads are impact
+#: forces). One time constant (2 ticks at the default 4 ms) is the shortest that walks: with
+#: one tick the second step diverges, and 4 time constants let the heel rise while the load
+#: sharing waits, with 2-3x the tracking error (docs/contact.md).
+IMPACT_TIME_CONSTANTS = 1.0
 #: How far the soles start below the floor's surface [m] (`_FloorWalk.run`).
 START_SINK_M = 1e-9
 
