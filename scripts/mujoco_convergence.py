@@ -5,17 +5,20 @@ with the support toe held (``stance="held"``: the weld is the ideal plant's fixe
 and the swing foot on MuJoCo's contacts). For each (timestep, contact time constant) the table
 gives the largest difference of the joint angles between the two plants at the ticks both ran
 (the same 2 ms grid from t = 0 to the earlier touchdown), the touchdown times' difference, the
-step's mean and max tracking error on MuJoCo, and how deep the floor let a sphere sink.
+step's mean and max tracking error on MuJoCo, and how deep the floor let a sphere sink. A
+second table: the floors that do not walk (MuJoCo's default contact; the toe not held).
 
-    python scripts/mujoco_convergence.py            # the table of docs/contact.md
+    python scripts/mujoco_convergence.py            # the tables of docs/contact.md
+    python scripts/mujoco_convergence.py --floors   # the second table only
 """
 
 from __future__ import annotations
 
 import argparse
-import dataclasses
 from collections.abc import Sequence
+from dataclasses import replace
 
+from biped9.mujoco.mjcf import MujocoSettings
 from biped9.mujoco.plant_loop import mujoco_settings, walk_mujoco
 from biped9.mujoco.validation import first_step_agreement
 from biped9.sim.config import WalkConfig
@@ -36,8 +39,17 @@ def main(argv: Sequence[str] | None = None) -> int:
     """Print the table as markdown."""
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--steps", type=int, default=1, help="steps to walk (default 1)")
+    parser.add_argument("--floors", action="store_true", help="the second table only")
     args = parser.parse_args(argv)
     config = WalkConfig(steps=args.steps)
+    if not args.floors:
+        convergence_table(config)
+    floors_table(config)
+    return 0
+
+
+def convergence_table(config: WalkConfig) -> None:
+    """The first table (module doc)."""
     ideal = walk(config)
     first = ideal.metrics.steps[0]
     print(
@@ -50,7 +62,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     )
     print("|---|---|---|---|---|---|---|---|")
     for timestep, time_constant in GRID:
-        settings = dataclasses.replace(
+        settings = replace(
             mujoco_settings(config), timestep_s=timestep, solref=(time_constant, 1.0)
         )
         result = walk_mujoco(config, settings)
@@ -63,7 +75,23 @@ def main(argv: Sequence[str] | None = None) -> int:
             f"{row['penetration_m'] * 1000:.3f} |",
             flush=True,
         )
-    return 0
+
+
+def floors_table(config: WalkConfig) -> None:
+    """The second table (module doc)."""
+    print()
+    print("| floor | status | reason |")
+    print("|---|---|---|")
+    default = MujocoSettings()
+    for name, settings in (
+        (
+            "held, MuJoCo's default contact",
+            replace(mujoco_settings(config), solref=default.solref, solimp=default.solimp),
+        ),
+        ("free (contacts only), the walk's stiff contact", mujoco_settings(config, "free")),
+    ):
+        metrics = walk_mujoco(replace(config, record=False), settings).metrics
+        print(f"| {name} | {metrics.status} | {metrics.reason} |", flush=True)
 
 
 if __name__ == "__main__":
