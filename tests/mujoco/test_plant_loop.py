@@ -40,11 +40,12 @@ def test_held_stance_reproduces_the_ideal_step(one_step: tuple) -> None:
     ideal, mujoco = one_step
     assert ideal.metrics.status == mujoco.metrics.status == "ok"
     row = first_step_agreement(ideal, mujoco)
-    assert row["max_joint_difference_rad"] < 2e-3
-    assert abs(row["touchdown_difference_s"]) <= 0.004
+    # measured 3.5e-5 rad at the default floor (4 ms), 8.8e-6 at 2 ms: docs/contact.md
+    assert row["max_joint_difference_rad"] < 1e-4
+    assert abs(row["touchdown_difference_s"]) <= 0.001  # one MuJoCo step
     step = mujoco.metrics.steps[0]
     assert step.max_abs_error_rad < 2 * ideal.metrics.steps[0].max_abs_error_rad
-    assert row["penetration_m"] < 1e-4
+    assert row["penetration_m"] < 5e-5  # measured 0.014 mm
 
 
 @pytest.mark.slow
