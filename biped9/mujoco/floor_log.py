@@ -113,6 +113,7 @@ class FloorLog:
         rows = self.recorder.arrays(step.first_row)
         if not len(rows["t"]):
             return
+        regular = rows["regular"]  # the contact figures leave the landings' ticks out
         metrics = step_metrics(
             step.index,
             step.support,
@@ -120,9 +121,9 @@ class FloorLog:
             rows["joints"] - rows["joints_ref"],
             rows["tracked"],
             rows["torque"],
-            rows["wrench"][:, 1],
-            rows["friction_ratio"],
-            rows["cop_margin"],
+            rows["wrench"][regular, 1],
+            rows["friction_ratio"][regular],
+            rows["cop_margin"][regular],
             rows["sliding_violations"],
             step.t_end - step.t_start,
             touchdown,

@@ -311,7 +311,10 @@ class _FloorWalk:
             tau, violations, ref_j, ref_jd = control.torques(
                 t, step_ref, t - t0, recovery, phase, j, jd, sole, not flat_seen
             )
+            landing = index > 0 and t - t0 <= self.impact_s + 1e-9
             self.record(t, step, phase, forces, (j, jd), (ref_j, ref_jd), tau, violations)
+            if landing:  # a tick of the landing is part of the impact (`Trajectory.regular`)
+                log.recorder.rows["regular"][-1] = False
             if t - last_fall_check >= FALL_CHECK_S - 1e-12:
                 last_fall_check = t
                 if fallen := self.fallen():
