@@ -275,6 +275,7 @@ class _FloorWalk:
         control.sharing.reset()
         phase, flat_seen, lifted = "foot_flat", False, False
         toe_points, held = {f"{support}_M", f"{support}_B"}, False
+        toe_down = False  # the support's M and B have been on the ground together
         # a landing (every step but the first starts with one) lasts a few contact time
         # constants on the soft floor; the sole's loads are impact forces until it has settled
         impact_end = t0 + self.impact_s if index > 0 else None
@@ -337,8 +338,13 @@ class _FloorWalk:
             step.work += float(tau @ (self.joints(support)[0] - j))
             if not log.ok:
                 break
-            x_M = float(floor.point_xz(f"{support}_M")[0])
-            log.watch_support(step, t + dt, self.toe_pitch(support), x_M)
+            if not toe_down and self.touching() >= toe_points:
+                # a landing foot turns until its toe lies on the ground: from then on it can
+                # roll, and its slide is measured from there
+                toe_down, step.x_m_start = True, float(floor.point_xz(f"{support}_M")[0])
+            if toe_down:
+                x_M = float(floor.point_xz(f"{support}_M")[0])
+                log.watch_support(step, t + dt, self.toe_pitch(support), x_M)
             if not log.ok:
                 break
         else:
