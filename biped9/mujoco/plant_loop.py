@@ -22,7 +22,13 @@ What the controller assumes of the support and the phase:
 So the controller is told exactly what it is told on the ideal plant, from MuJoCo's contacts.
 
 The floor does not re-tick the controller at an impact (its impacts last milliseconds, not an
-instant); a landing ends the step at the first substep that shows it.
+instant); a landing ends the step at the first substep that shows it, and for
+`IMPACT_TIME_CONSTANTS` after it the reference is re-based every tick.
+
+The stance (`MujocoSettings.stance`): "held" welds the support toe flat on the floor from the
+tick its M and B touch the ground to the next landing (the ideal plant's fixed base, the paper's
+assumption; its loads are the weld's wrench), "free" leaves it on its contacts. The controller
+needs the held toe: on the free floor it rolls the toe within a few ticks (docs/contact.md).
 """
 
 from __future__ import annotations
@@ -76,9 +82,9 @@ def mujoco_settings(config: WalkConfig, stance: str = "held") -> MujocoSettings:
     controller: its 2 ms zero-order hold at lambda = 100 rad/s and the flat foot's load
     sharing assume a sole that does not give, and on the default floor the walk diverges within
     5 ms (docs/contact.md). A time constant of 4 ms (twice the control period; MuJoCo wants it
-    at least twice the timestep) with the impedance at 0.9999 makes the floor give less than
-    0.1 mm under the robot; the convergence table of docs/contact.md shows what shorter
-    timesteps and stiffer contacts change.
+    at least twice the timestep) with the impedance at 0.9999 makes the floor give 0.014 mm
+    under the standing robot and 0.34 mm at the nominal walk's landings; the convergence table
+    of docs/contact.md shows what shorter timesteps and stiffer contacts change.
 
     Args:
         config: the walk (its friction and control period).
@@ -102,9 +108,9 @@ def walk_mujoco(
     """Walk the robot under closed-loop control on the MuJoCo plant (a pure function).
 
     Args:
-        config: the walk, as for `biped9.sim.simulator.walk` (its ``substeps`` and
-            ``friction`` give the default floor; ``impact`` and ``contact`` are the ideal
-            plant's and do not apply).
+        config: the walk, as for `biped9.sim.simulator.walk` (its ``friction`` and control
+            period give the default floor; ``substeps``, ``impact`` and ``contact`` are the
+            ideal plant's and do not apply).
         settings: the floor and integrator (default: `mujoco_settings` of ``config``); its
             timestep must divide the control period.
         progress: called once per control tick with the simulated time so far [s].
