@@ -125,6 +125,7 @@ class FloorLog:
             rows["friction_ratio"][regular],
             rows["cop_margin"][regular],
             rows["sliding_violations"],
+            rows["filter_change"],
             step.t_end - step.t_start,
             touchdown,
         )
@@ -168,6 +169,7 @@ class FloorLog:
             infeasible_contact_ticks=0,
             sliding_violation_ticks=int(np.count_nonzero(rows["sliding_violations"])) if n else 0,
             control_ticks=n,
+            filter_active_ticks=int(np.count_nonzero(rows["filter_change"])) if n else 0,
             max_penetration_m=self.max_penetration,
             extra={**extra, "floor": floor},
         )

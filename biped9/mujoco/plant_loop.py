@@ -14,11 +14,13 @@ What the controller assumes of the support and the phase:
   measured state (`ControlTick.rebase`). The schedule is what the phase models are built for
   (one support at a time); the touchdown is measured because a soft floor lands the foot when it
   lands, not when the reference says;
-- foot flat turns to kick at the reference's kick time, or earlier when the measured support
-  heel A carries no load any more after the sole lay flat, as on the ideal plant; the flat
-  foot's metatarsal torque shares the load from the measured loads of A, M and B
-  (`FlatFootSharing`, the paper's sole force sensors), and a support foot that has not lain flat
-  yet keeps its ankle and metatarsal free.
+- foot flat turns to kick at the reference's kick time, or when the measured support heel A
+  carries no load any more from `EARLY_KICK_S` before it (`ControlTick.kick_now`), as on the
+  ideal plant; the flat foot's metatarsal torque shares the load from the measured loads of A,
+  M and B (`FlatFootSharing`, the paper's sole force sensors), the contact filter reads the
+  sole's measured wrench, and a support foot whose segment the floor does not hold keeps its
+  ankle and metatarsal free while the body is tracked as if it lay flat
+  (`ControlTick.view`).
 So the controller is told exactly what it is told on the ideal plant, from MuJoCo's contacts.
 
 The floor does not re-tick the controller at an impact (its impacts last milliseconds, not an
@@ -175,6 +177,14 @@ class _FloorWalk:
         """The left-rooted air model's (q, v): MuJoCo's qpos and qvel."""
         return self.biped.air_state()
 
+    def trunk(self) -> tuple[float, float]:
+        """The trunk's pitch [rad] and pitch rate [rad/s] over the ground (its inertial sensor)."""
+        q, v = self.world()
+        return (
+            self.world_air.frame_pitch(q, "trunk"),
+            float(self.world_air.frame_velocity(q, v, "trunk")[2]),
+        )
+
     def joints(self, support: str) -> tuple[np.ndarray, np.ndarray]:
         """(j, j') (8,) each in the chain rooted at ``support``."""
         q, v = self.world()
@@ -279,6 +289,7 @@ class _FloorWalk:
         step.energy_start = mechanical_energy(self.world_air, *self.world())
         recovery = control.rebase(step_ref, 0.0, t0, *self.joints(support))
         control.sharing.reset()
+        control.leveling.reset(t0)
         phase, flat_seen, lifted = "foot_flat", False, False
         toe_points, held = {f"{support}_M", f"{support}_B"}, False
         toe_down = False  # the support's M and B have been on the ground together
@@ -302,8 +313,15 @@ class _FloorWalk:
             flat = len(on) == 3
             flat_seen = flat_seen or flat
             heel_up = flat_seen and f"{support}_A" not in on
-            if phase == "foot_flat" and (heel_up or control.kick_now(step_ref, t - t0, support, j)):
+            # the held stance's weld holds the toe segment: a raised heel is the kick model's
+            # case at any time of the step (the ideal plant's early heel is a foot that rolls)
+            early = heel_up and self.held is not None
+            if phase == "foot_flat" and (
+                early or control.kick_now(step_ref, t - t0, support, j, heel_up)
+            ):
                 phase = "kick"
+            # the ground holds the segment the phase's model fixes: the sole, or the toe
+            holds = on >= {f"{support}_{p}" for p in ("AMB" if phase == "foot_flat" else "MB")}
             if impact_end is not None:
                 # the ideal plant re-bases right after its instantaneous impact: here the impact
                 # lasts until impact_end, and every tick of it re-bases on the measured state
@@ -313,13 +331,15 @@ class _FloorWalk:
             if self.held is not None and min(forces[p][1] for p in toe_points) < 0.0:
                 log.toe_pull_ticks += 1  # the weld holds a toe that a floor would let turn
             sole = None
-            if flat and impact_end is None:
-                sole = np.array([forces.get(f"{support}_{p}", (0.0, 0.0))[1] for p in "AMB"])
+            if impact_end is None:
+                sole = np.array([forces.get(f"{support}_{p}", (0.0, 0.0)) for p in "AMB"])
+            j_seen, jd_seen = control.view(support, holds, j, jd, self.trunk())
+            swinging = not any(p.startswith(f"{swing}_") for p in self.touching())
             tau, violations, ref_j, ref_jd = control.torques(
-                t, step_ref, t - t0, recovery, phase, j, jd, sole, not flat_seen
+                t, step_ref, t - t0, recovery, phase, j_seen, jd_seen, sole, holds, swinging
             )
             landing = index > 0 and t - t0 <= self.impact_s + 1e-9
-            self.record(t, step, phase, forces, (j, jd), (ref_j, ref_jd), tau, violations)
+            self.record(t, step, phase, forces, (j, jd), (ref_j, ref_jd), tau, violations, holds)
             if landing:  # a tick of the landing is part of the impact (`Trajectory.regular`)
                 log.recorder.rows["regular"][-1] = False
             if t - last_fall_check >= FALL_CHECK_S - 1e-12:
@@ -416,6 +436,7 @@ class _FloorWalk:
         reference: tuple[np.ndarray, np.ndarray],
         tau: np.ndarray,
         violations: int,
+        holds: bool,
     ) -> None:
         """One control tick into the log, the support's reaction from the floor's forces."""
         q_world, v_world = self.world()
@@ -427,6 +448,7 @@ class _FloorWalk:
         wrench, cop, margin, ratio = support_reaction(forces, points_x, step.support)
         tracked = np.zeros(8, dtype=bool)
         tracked[phase_slice(phase)] = True
+        tracked[:2] &= holds  # a support foot the floor does not hold is not tracked
         self.log.tick(
             step,
             forces,
@@ -445,4 +467,5 @@ class _FloorWalk:
             q_world=q_world,
             v_world=v_world,
             sliding_violations=violations,
+            filter_change=self.control.filter_change,
         )
