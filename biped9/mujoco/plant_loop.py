@@ -37,6 +37,7 @@ from __future__ import annotations
 
 import time
 from collections.abc import Callable
+from dataclasses import replace
 
 import numpy as np
 
@@ -166,6 +167,12 @@ class _FloorWalk:
         self.floor = Floor(self.biped)
         self.world_air = true.model("left", "air")
         controller = make_controller(config.controller, config.settings)
+        if settings.stance == "held":
+            # the weld holds any wrench, as the paper's fixed base: the contact filter (which
+            # keeps the torques to a wrench a sole that only pushes can give) reads the weld's
+            # pulls as sole loads and, measured, ends the nominal walk in step 3 (t = 4.03 s);
+            # the held stance runs the controller as the paper writes it
+            config = replace(config, settings=replace(config.settings, contact_filter=False))
         self.control = ControlTick(config, nominal, true, controller, LANDING_GRACE_S)
         self.log = FloorLog(config.record)
         self.held: str | None = None  # the toe the weld holds ("held" stance)
