@@ -23,15 +23,16 @@ def test_a_warm_up_of_no_steps_is_refused_in_one_line(capsys: pytest.CaptureFixt
 def test_a_robot_that_falls_has_no_fixed_point_and_exits_1(
     capsys: pytest.CaptureFixture[str],
 ) -> None:
-    """The upper corner of the paper's box diverges just after its first landing (today)."""
-    code = main(["stability", "--errors", "paper", "--draw", "upper", "--warmup", "2", "--json"])
+    """The x3 robot (masses and inertias at 200 %) falls in its second step, on a ground that
+    only pushes (docs/walking.md)."""
+    code = main(["stability", "--errors", "2,2,0,0", "--draw", "upper", "--warmup", "2", "--json"])
     captured = capsys.readouterr()
     assert code == 1, captured.err
     report = json.loads(captured.out)
     assert report["fixed_point_found"] is False and report["stable"] is False
     assert report["multipliers"] == [] and report["max_abs_multiplier"] is None
     assert report["fixed_point_residual"] is None and report["steps_to_converge"] is None
-    assert "warm-up" in report["reason"] and "diverged" in report["reason"]
+    assert "warm-up" in report["reason"] and "fell" in report["reason"]
     assert report["true_robot"]["draw"] == "upper"
 
 
