@@ -26,13 +26,13 @@ def nominal_walk():  # type: ignore[no-untyped-def]
 
 def test_smc_walks_the_nominal_robot_with_near_zero_error(nominal_walk) -> None:  # type: ignore[no-untyped-def]
     """Exact model: the references are the nominal hybrid dynamics' own, so the errors are
-    near zero. Measured: mean 2.16e-5 / 1.05e-4 rad, max 5.23e-4 / 1.23e-2 rad (the landing's
+    near zero. Measured: mean 2.17e-5 / 3.62e-5 rad, max 5.39e-4 / 3.77e-3 rad (the landing's
     microsecond impacts), pinned to 25 %; CoP margins 18 / 30 mm, F_z >= 456 N, friction
     ratio <= 0.25."""
     m = nominal_walk.metrics
     assert m.status == "ok", m.reason
     assert m.steps_completed == 2
-    measured = ((2.16e-5, 5.23e-4), (1.05e-4, 1.23e-2))  # (mean, max) |error| [rad] per step
+    measured = ((2.17e-5, 5.39e-4), (3.62e-5, 3.77e-3))  # (mean, max) |error| [rad] per step
     for step, (mean, peak) in zip(m.steps, measured, strict=True):
         assert step.mean_abs_error_rad == pytest.approx(mean, rel=0.25)
         assert step.max_abs_error_rad == pytest.approx(peak, rel=0.25)
@@ -146,15 +146,16 @@ def test_without_recording_only_metrics_come_back() -> None:
 
 
 @pytest.mark.slow
-def test_the_upper_corner_lands_on_its_toe_first() -> None:
+def test_the_upper_corners_first_step_lands_on_its_heel_consistently() -> None:
     """45 % box, every parameter at its upper bound: the first step walks (measured mean error
-    6.9e-3 rad), and its longer swing leg lands on its toe tip B first, heel up; the walk is
-    consistent through it (no point below the touchdown depth, the energy balanced)."""
+    6.7e-3 rad); its longer swing leg, its sole leveled in the swing (`SoleLeveling`), lands on
+    its heel A first and turns down onto M and B; the walk is consistent through it (no point
+    below the touchdown depth, the energy balanced). Toe-first landings: tests/hybrid."""
     true = draw_parameters(nominal_parameters(), UncertaintyModel(PAPER_ERRORS, "upper"), 0)
     m = walk(WalkConfig(steps=1, true_params=true, record=False)).metrics
     assert m.status == "ok", m.reason
-    assert m.steps[0].landing == "right_B"
-    assert m.steps[0].mean_abs_error_rad < 1e-2
+    assert m.steps[0].landing == "right_A"
+    assert m.steps[0].mean_abs_error_rad == pytest.approx(6.72e-3, rel=0.15)
     assert m.max_penetration_m < 1e-10
     assert m.max_energy_residual_rel < 1e-8
 

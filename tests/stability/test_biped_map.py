@@ -45,7 +45,7 @@ def test_the_nominal_fixed_point_does_not_depend_on_the_start(
     landing (it contracts by about 0.05 a step), to the map's noise."""
     return_map, y0 = nominal_map
     assert return_map.section.dimension == 14 and return_map.config.steps == 1
-    assert return_map.section.contacts.points == ("left_M", "left_B", "right_B")
+    assert return_map.section.contacts.points == ("left_M", "left_B", "right_A")
     walked, increment = y0, np.inf
     for _ in range(8):
         y_next = return_map(walked)
