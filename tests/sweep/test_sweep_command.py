@@ -59,6 +59,7 @@ def kill_when_rows_appear(process: subprocess.Popen[str], out: Path, timeout_s: 
 
 
 @pytest.mark.slow
+@pytest.mark.timeout(1200)
 def test_killed_mid_way_then_resumed_gives_exactly_one_row_per_case(
     tmp_path: Path, capsys: pytest.CaptureFixture[str]
 ) -> None:
@@ -78,7 +79,12 @@ def test_killed_mid_way_then_resumed_gives_exactly_one_row_per_case(
     before = row_files(out)
 
     resumed = sweep_process(out, "--workers", "2")
-    stdout, stderr = resumed.communicate(timeout=300)
+    try:
+        # 60 one-step walks with the contact filter: about 5 min on 2 loaded cores
+        stdout, stderr = resumed.communicate(timeout=900)
+    finally:  # a timeout must not leave the sweep and its workers running
+        if group_alive(resumed.pid):
+            os.killpg(resumed.pid, signal.SIGKILL)
     assert resumed.returncode == 0, stderr
     assert f"resuming, {len(before)} of {CASES} cases already stored, " in stderr
     assert f"{CASES}/{CASES} [" in stderr  # the progress bar got to the end
