@@ -124,15 +124,26 @@ class ContactFilter:
             (S, c, G, h): w(tau) = S tau + c for tau (n,) on the driven joints (S (3, n),
             c (3,)), and the conditions G w <= h (G (5, 3), h (5,)).
         """
+        S, c, _ = self._affine(support, phase, j, jd, cut)
+        G, h = self._bounds(support, phase)
+        return S, c, G, h
+
+    def _affine(
+        self, support: str, phase: str, j: np.ndarray, jd: np.ndarray, cut: slice
+    ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """(S, c) of w(tau) = S tau + c, and the phase model's D^-1 (n, n) they come from."""
         model = self.nominal.model(support, phase)
         q, v = j[cut], jd[cut]
         D_inv = np.linalg.inv(model.mass_matrix(q))
         ground = self._ground[support]
         w0 = ground.wrench(j, jd, np.zeros(8))
-        W = np.column_stack([ground.wrench_per_acceleration(j, e) for e in np.eye(8)[:, cut].T])
+        W = ground.wrench_per_acceleration(j, np.eye(8)[:, cut])  # (3, n): one CRBA
         S = W @ D_inv
-        c = w0 - S @ model.nonlinear_effects(q, v)
-        interval = ground.intervals[phase].shrunk(self.cop_margin)
+        return S, w0 - S @ model.nonlinear_effects(q, v), D_inv
+
+    def _bounds(self, support: str, phase: str) -> tuple[np.ndarray, np.ndarray]:
+        """The conditions G w <= h on the wrench (G (5, 3), h (5,))."""
+        interval = self._ground[support].intervals[phase].shrunk(self.cop_margin)
         mu = self.friction
         # rows on (F_x, F_z, M_y): -F_z <= -F_min; M_y + low F_z <= 0; -M_y - high F_z <= 0;
         # +-F_x - mu F_z <= 0
@@ -146,7 +157,7 @@ class ContactFilter:
             ]
         )
         h = np.array([-self.min_normal_force, 0.0, 0.0, 0.0, 0.0])
-        return S, c, G, h
+        return G, h
 
     def filter(
         self,
@@ -171,18 +182,12 @@ class ContactFilter:
                 last tick's torques (0 where a point is off the ground), or None when nothing
                 was measured since the last `reset` (then no bias).
         """
-        S, c, G, h = self.conditions(support, phase, j, jd, cut)
+        S, c, D_inv = self._affine(support, phase, j, jd, cut)
+        G, h = self._bounds(support, phase)
         bias = np.zeros(3)
         if sole is not None and self._predicted is not None:
             bias = self.measured_wrench(support, sole) - self._predicted
-        tau = self._nearest(
-            S,
-            c + bias,
-            G,
-            h,
-            np.linalg.inv(self.nominal.model(support, phase).mass_matrix(j[cut])),
-            tau_c,
-        )
+        tau = self._nearest(S, c + bias, G, h, D_inv, tau_c)
         self._predicted = S @ tau + c  # what the model alone predicts for the applied torques
         change = float(np.abs(tau - tau_c).max())
         return FilterResult(tau, change > 0.0, change)

@@ -90,7 +90,7 @@ class GroundReactionModel:
         return pin.rnea(self._model, self._data, self._q, self._v, self._a)[:3].copy()
 
     def wrench_per_acceleration(self, j: np.ndarray, direction: np.ndarray) -> np.ndarray:
-        """d(F_x, F_z, M_y)/d(a) along joint-acceleration ``direction`` (8,), at angles j.
+        """d(F_x, F_z, M_y)/d(a) along joint-acceleration ``direction`` (8,) or (8, k), at j.
 
         The wrench is affine in the accelerations: its root rows of the air model's mass matrix.
         """
