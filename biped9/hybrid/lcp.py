@@ -105,7 +105,12 @@ def solve_contact_rows(
 ) -> tuple[list[Row], np.ndarray]:
     """`solve_unilateral` on contact rows: z rows push, x rows stick while their foot is loaded.
 
-    The z row of a metatarsal held both ways (`contacts.held_both_ways`) is not unilateral.
+    The z row of a metatarsal held both ways (`contacts.held_both_ways`) is not unilateral,
+    as long as the answer keeps its heel and toe pushing: a heel (or toe) that the answer lets
+    go takes the sole's stop with it, so then every z row is unilateral and the problem is solved
+    again. (Answering with the stop's bilateral row alone lets the heel go while the stop still
+    holds the sole up; in the mode that follows the heel falls back at once, and the walk
+    chattered, one touchdown every 0.6 us, on a 45 % robot under computed torque.)
 
     A foot whose points all take no normal impulse (or force) leaves the ground, so it takes no
     tangential one either: its x rows are dropped and the problem solved again.
@@ -121,6 +126,10 @@ def solve_contact_rows(
     points = tuple(p for p, axis in rows if axis == Z)
     normal = np.array([axis == Z and not held_both_ways(p, points) for p, axis in rows], dtype=bool)
     x = solve_unilateral(G, c, normal)
+    pushing = tuple(p for (p, axis), value in zip(rows, x, strict=True) if axis == Z and value > 0)
+    if any(held_both_ways(p, points) and not held_both_ways(p, (*pushing, p)) for p in points):
+        normal = np.array([axis == Z for _, axis in rows], dtype=bool)
+        x = solve_unilateral(G, c, normal)
     pushed = {
         point_side(p) for (p, axis), value in zip(rows, x, strict=True) if axis == Z and value > 0
     }

@@ -167,7 +167,7 @@ def step_metrics(
         max_abs_error_rad=float(abs_error.max()) if abs_error.size else 0.0,
         peak_torque_nm=float(np.abs(torque).max()),
         rms_torque_nm=float(np.sqrt(np.mean(torque[tracked] ** 2))) if abs_error.size else 0.0,
-        chattering_nm_per_s=float(variation / duration),
+        chattering_nm_per_s=float(variation / duration) if duration > 0.0 else 0.0,
         min_normal_force_n=float(np.min(normal_force)) if normal_force.size else float("nan"),
         max_friction_ratio=float(np.max(friction_ratio)) if friction_ratio.size else float("nan"),
         min_cop_margin_m=float(np.min(cop_margin)) if cop_margin.size else float("nan"),

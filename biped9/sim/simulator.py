@@ -53,6 +53,10 @@ FALL_CHECK_S = 0.01
 LIFT_HEIGHT_M = 0.005
 #: Time after the reference's touchdown by which the swing foot must have landed [s].
 LANDING_GRACE_S = 1.0
+#: Contact events in one control interval beyond which the contact modes chatter and the walk
+#: ends "inconsistent" (a landing has fewer than 10; an endless cycle of touchdowns and
+#: lift-offs, each a new tick at the impact, would never reach the next tick).
+MAX_TICK_EVENTS = 50
 
 
 @dataclass(frozen=True)
@@ -203,6 +207,7 @@ class _Walk:
         control.sharing.reset()
         control.leveling.reset(t0)
         t, k = t0, 0  # the tick's time; the next regular tick is t0 + (k + 1) dt
+        tick_events = 0  # contact events since the last regular tick
         last_fall_check = -np.inf
         while log.ok:
             if self.progress is not None:
@@ -271,6 +276,14 @@ class _Walk:
                 if event is None or not log.ok:
                     continue
                 log.events.append((t, event.kind, event.points))
+                tick_events += 1
+                if tick_events > MAX_TICK_EVENTS:
+                    log.fail(
+                        "inconsistent",
+                        f"step {index + 1}: {tick_events} contact events within the control "
+                        f"interval at t={t:.6f} s (the contact modes chatter)",
+                    )
+                    break
                 g = None  # the state changes below
                 if event.kind == "liftoff":
                     state = lift_off(self.plant, state, event.points[0], tau, support)
@@ -307,6 +320,7 @@ class _Walk:
             else:
                 log.check_contact(step, phase, flat_seen, tick_state, tick_guards, tick_t)
                 k += 1
+                tick_events = 0
                 t = t_next  # exact grid time (the substeps add up to it within rounding)
             measured = g if g is not None else guards(self.plant, state, tau, support)
             lifted = lifted or self.swing_height(state, swing) > LIFT_HEIGHT_M

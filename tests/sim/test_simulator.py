@@ -13,6 +13,7 @@ from biped9.hybrid.contacts import CONTACT_POINTS
 from biped9.model import Robot, nominal_parameters
 from biped9.model.perturb import draw_parameters, scale_parameters
 from biped9.model.uncertainty import PAPER_ERRORS, UncertaintyModel
+from biped9.sim import simulator
 from biped9.sim.config import WalkConfig
 from biped9.sim.simulator import walk
 
@@ -137,6 +138,25 @@ def test_strict_contact_stops_at_the_first_infeasible_contact() -> None:
     assert report.infeasible_contact_ticks > strict.infeasible_contact_ticks == 1
     assert "friction ratio" in strict.reason
     assert strict.sim_time_s < report.sim_time_s
+
+
+def test_contact_modes_that_chatter_end_the_walk(monkeypatch: pytest.MonkeyPatch) -> None:
+    """A plant that lifts a point off again and again at the same instant (no consistent contact
+    mode) ends the walk "inconsistent" within one control interval, instead of never reaching
+    the next tick (a 45 % robot under computed torque once did: a touchdown every 0.6 us)."""
+    from biped9.hybrid.events import Event, guards
+
+    def no_progress(plant, state, tau, side, h, start):  # type: ignore[no-untyped-def]
+        at = start if start is not None else guards(plant, state, tau, side)
+        return state, Event("liftoff", (f"{side}_A",), 0.0), 0.0, at
+
+    monkeypatch.setattr(simulator, "advance", no_progress)
+    monkeypatch.setattr(simulator, "lift_off", lambda plant, state, *args: state)
+    m = walk(WalkConfig(steps=1, record=False)).metrics
+    assert m.status == "inconsistent"
+    assert f"{simulator.MAX_TICK_EVENTS + 1} contact events" in m.reason
+    assert "chatter" in m.reason
+    assert m.sim_time_s == 0.0
 
 
 def test_without_recording_only_metrics_come_back() -> None:

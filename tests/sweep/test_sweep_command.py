@@ -80,7 +80,7 @@ def test_killed_mid_way_then_resumed_gives_exactly_one_row_per_case(
 
     resumed = sweep_process(out, "--workers", "2")
     try:
-        # 60 one-step walks with the contact filter: about 5 min on 2 loaded cores
+        # 60 one-step walks with the contact filter: 70 s on 2 idle cores (2026-12-16)
         stdout, stderr = resumed.communicate(timeout=900)
     finally:  # a timeout must not leave the sweep and its workers running
         if group_alive(resumed.pid):
