@@ -9,6 +9,7 @@ first few steps the touchdown rate changes by less than ``tolerance`` and the la
 
 from __future__ import annotations
 
+import functools
 import warnings
 from dataclasses import dataclass, replace
 
@@ -161,6 +162,7 @@ def build_walking_reference(
     )
 
 
+@functools.lru_cache(maxsize=8)
 def cached_walking_reference(
     params: RobotParameters,
     pattern: GaitPattern,
@@ -170,20 +172,13 @@ def cached_walking_reference(
     """`build_walking_reference` for the robot of ``params``, built once per process and machine.
 
     A sweep runs thousands of closed loops against the same nominal references; synthesizing
-    them takes seconds, so a process builds them once, and keeps them on disk for the next
-    (`biped9.disk_cache.cached_on_disk`: keyed by these arguments, biped9's version and source).
+    them takes seconds, so a process keeps the last 8 it built (`functools.lru_cache`, safe in
+    threads), and the disk keeps them for the next process (`biped9.disk_cache.cached_on_disk`:
+    keyed by these arguments, biped9's version and source).
     """
-    key = (repr(params), pattern, first_support, impact_mode)
-    if key not in _CACHE:
-        if len(_CACHE) >= 8:
-            _CACHE.pop(next(iter(_CACHE)))
-        _CACHE[key] = cached_on_disk(
-            "walking-reference",
-            (repr(params), repr(pattern), first_support, impact_mode),
-            lambda: build_walking_reference(Robot(params), pattern, first_support, impact_mode),
-            WalkingReference,
-        )
-    return _CACHE[key]
-
-
-_CACHE: dict[tuple[str, GaitPattern, str, str], WalkingReference] = {}
+    return cached_on_disk(
+        "walking-reference",
+        (repr(params), repr(pattern), first_support, impact_mode),
+        lambda: build_walking_reference(Robot(params), pattern, first_support, impact_mode),
+        WalkingReference,
+    )

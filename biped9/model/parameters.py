@@ -102,6 +102,10 @@ class RobotParameters:
     heel: HeelShape
     paper_coordinates: PaperCoordinates
 
+    def __hash__(self) -> int:
+        # the links are a dict (unhashable); equal parameters have equal (name, link) pairs
+        return hash((tuple(sorted(self.links.items())), self.heel, self.paper_coordinates))
+
     def link(self, name: str) -> LinkParameters:
         """The parameters of link ``name`` (e.g. ``"left_shin"``)."""
         try:

@@ -20,7 +20,6 @@ import json
 import math
 import os
 import socket
-import threading
 import time
 import traceback
 import typing
@@ -57,10 +56,6 @@ _PA_TYPES: dict[Any, pa.DataType] = {
     bool: pa.bool_(),
     str: pa.string(),
 }
-
-# One walk at a time per process: a threaded worker (Dask's default) shares the per-process
-# reference cache, and the walk is GIL-bound anyway.
-_WALK_LOCK = threading.Lock()
 
 
 def _scalar_fields(cls: type, skip: tuple[str, ...]) -> dict[str, pa.DataType]:
@@ -225,8 +220,7 @@ def execute_case(case: SweepCase, record: bool = False) -> CaseOutcome:
         config = case.walk_config(record)  # draws the true parameters
         assert config.true_params is not None
         row.update(parameter_values(config.true_params))
-        with _WALK_LOCK:
-            result = walk(config)
+        result = walk(config)  # pure: threaded workers (Dask's default) run walks side by side
         row.update(metrics_columns(result.metrics))
         trajectory = result.trajectory
     except Exception as error:  # a crashing case is an answer, stored as "error"

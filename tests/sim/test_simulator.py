@@ -196,3 +196,26 @@ def test_a_walk_continues_from_where_the_last_one_ended() -> None:
     np.testing.assert_allclose(then.end.state.q, both.end.state.q, rtol=0, atol=1e-10)
     np.testing.assert_allclose(then.end.state.v, both.end.state.v, rtol=0, atol=1e-9)
     assert then.end.state.mode.describe() == both.end.state.mode.describe()
+
+
+def test_walks_in_threads_are_the_walks_run_alone() -> None:
+    """`walk` is a pure function of its config: two robots walked side by side in threads (a
+    Dask worker's threads, with no lock) give exactly the metrics each gives alone."""
+    from concurrent.futures import ThreadPoolExecutor
+    from dataclasses import replace
+
+    from drawn_robots import drawn_robot
+
+    configs = [
+        WalkConfig(steps=1, record=False),
+        WalkConfig(steps=1, record=False, true_params=drawn_robot(7, symmetric=True).params),
+    ]
+
+    def figures(config: WalkConfig):  # type: ignore[no-untyped-def]
+        return replace(walk(config).metrics, wall_time_s=0.0)
+
+    alone = [figures(c) for c in configs]
+    with ThreadPoolExecutor(2) as pool:
+        together = list(pool.map(figures, configs))
+    assert together == alone
+    assert alone[0] != alone[1]
