@@ -63,19 +63,14 @@ def analyze_stability(
         step=settings.newton_step,
         scale=scale,
     )
-    partial = StabilityResult(
-        fixed_point_found=fixed.converged,
+    partial = StabilityResult.without_multipliers(
+        settings.multiplier_steps,
+        fixed.reason,
+        found=fixed.converged,
         fixed_point=fixed.x,
-        fixed_point_residual=fixed.residual,
+        residual=fixed.residual,
         newton_iterations=fixed.iterations,
-        multipliers=np.zeros(0, dtype=complex),
-        multiplier_steps=settings.multiplier_steps,
-        multiplier_agreement=float("nan"),
-        max_abs_multiplier=float("nan"),
-        stable=False,
-        steps_to_converge=None,
         map_evaluations=evaluations,
-        reason=fixed.reason,
     )
     if not fixed.converged:
         return partial

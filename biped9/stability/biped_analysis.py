@@ -77,7 +77,11 @@ def analyze_biped(
         return_map, y0 = biped_return_map(config, warmup_steps)
     except ReturnMapFailedError as failure:
         return BipedStability(
-            _no_section(failure.reason, settings), "", (), np.zeros(0), warmup_steps
+            StabilityResult.without_multipliers(settings.multiplier_steps, failure.reason),
+            "",
+            (),
+            np.zeros(0),
+            warmup_steps,
         )
     result = analyze_stability(return_map, y0, settings)
     section = return_map.section
@@ -87,22 +91,4 @@ def analyze_biped(
         section.contacts.points,
         section.point(result.fixed_point),
         warmup_steps,
-    )
-
-
-def _no_section(reason: str, settings: StabilitySettings) -> StabilityResult:
-    """The result of a walk that did not reach a section: nothing found, nothing computed."""
-    return StabilityResult(
-        fixed_point_found=False,
-        fixed_point=np.zeros(0),
-        fixed_point_residual=float("inf"),
-        newton_iterations=0,
-        multipliers=np.zeros(0, dtype=complex),
-        multiplier_steps=settings.multiplier_steps,
-        multiplier_agreement=float("nan"),
-        max_abs_multiplier=float("nan"),
-        stable=False,
-        steps_to_converge=None,
-        map_evaluations=0,
-        reason=reason,
     )

@@ -44,6 +44,34 @@ class StabilityResult:
     map_evaluations: int
     reason: str
 
+    @classmethod
+    def without_multipliers(
+        cls,
+        multiplier_steps: tuple[float, ...],
+        reason: str,
+        *,
+        found: bool = False,
+        fixed_point: np.ndarray | None = None,
+        residual: float = float("inf"),
+        newton_iterations: int = 0,
+        map_evaluations: int = 0,
+    ) -> StabilityResult:
+        """A result with no multipliers computed: a failed search, or one not yet differenced."""
+        return cls(
+            fixed_point_found=found,
+            fixed_point=fixed_point if fixed_point is not None else np.zeros(0),
+            fixed_point_residual=residual,
+            newton_iterations=newton_iterations,
+            multipliers=np.zeros(0, dtype=complex),
+            multiplier_steps=multiplier_steps,
+            multiplier_agreement=float("nan"),
+            max_abs_multiplier=float("nan"),
+            stable=False,
+            steps_to_converge=None,
+            map_evaluations=map_evaluations,
+            reason=reason,
+        )
+
     def to_dict(self) -> dict[str, Any]:
         """The result as plain numbers, ready for `json.dumps` (nan and inf become None).
 
