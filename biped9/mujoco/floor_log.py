@@ -18,7 +18,7 @@ from typing import Any
 import numpy as np
 
 from biped9.hybrid.contacts import CONTACT_POINTS
-from biped9.sim.metrics import RunMetrics, StepMetrics, step_metrics
+from biped9.sim.metrics import RunMetrics, StepMetrics
 from biped9.sim.recorder import Recorder
 from biped9.sim.trajectory import Trajectory
 
@@ -110,24 +110,10 @@ class FloorLog:
     def finish_step(self, step: FloorStep, touchdown: bool) -> None:
         """Close the step: its `StepMetrics` from its ticks, the floor's energy and its landing."""
         self.floor_steps.append(step)
-        rows = self.recorder.arrays(step.first_row)
-        if not len(rows["t"]):
+        if len(self.recorder) == step.first_row:
             return
-        regular = rows["regular"]  # the contact figures leave the landings' ticks out
-        metrics = step_metrics(
-            step.index,
-            step.support,
-            rows["t"],
-            rows["joints"] - rows["joints_ref"],
-            rows["tracked"],
-            rows["torque"],
-            rows["wrench"][regular, 1],
-            rows["friction_ratio"][regular],
-            rows["cop_margin"][regular],
-            rows["sliding_violations"],
-            rows["filter_change"],
-            step.t_end - step.t_start,
-            touchdown,
+        metrics = self.recorder.step_metrics(
+            step.index, step.support, step.first_row, step.t_end - step.t_start, touchdown
         )
         change = step.energy_end - step.energy_start
         self.steps.append(

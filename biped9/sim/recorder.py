@@ -4,6 +4,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from biped9.sim.metrics import StepMetrics, step_metrics
+
 #: What a walk records at each control tick (the fields of `Trajectory`).
 FIELDS = (
     "t",
@@ -44,6 +46,31 @@ class Recorder:
     def arrays(self, start: int = 0) -> dict[str, np.ndarray]:
         """The rows from ``start`` on, as arrays."""
         return {name: np.array(values[start:]) for name, values in self.rows.items()}
+
+    def step_metrics(
+        self, index: int, support: str, start: int, duration: float, touchdown: bool
+    ) -> StepMetrics:
+        """The `StepMetrics` of the step whose ticks are the rows from ``start`` on.
+
+        The contact figures leave out the ticks an impact cut short (not ``regular``).
+        """
+        rows = self.arrays(start)
+        regular = rows["regular"]
+        return step_metrics(
+            index,
+            support,
+            rows["t"],
+            rows["joints"] - rows["joints_ref"],
+            rows["tracked"],
+            rows["torque"],
+            rows["wrench"][regular, 1],
+            rows["friction_ratio"][regular],
+            rows["cop_margin"][regular],
+            rows["sliding_violations"],
+            rows["filter_change"],
+            duration,
+            touchdown,
+        )
 
     def __len__(self) -> int:
         return len(self.rows["t"])

@@ -19,7 +19,7 @@ from biped9.hybrid.events import Guards
 from biped9.hybrid.impact import ImpactResult
 from biped9.hybrid.plant import PlantState
 from biped9.model.phase_model import PhaseModel
-from biped9.sim.metrics import RunMetrics, StepMetrics, step_metrics
+from biped9.sim.metrics import RunMetrics, StepMetrics
 from biped9.sim.recorder import Recorder
 from biped9.sim.trajectory import Trajectory
 
@@ -199,8 +199,6 @@ class WalkLog:
     # --- steps and the run ---------------------------------------------------------------------
     def finish_step(self, step: StepLog, energy: float) -> None:
         """Close the step: its energy balance (else "inconsistent") and its `StepMetrics`."""
-        rows = self.recorder.arrays(step.first_row)
-        regular = rows["regular"]
         balance = step.audit.close(energy)
         self.max_energy_residual = max(self.max_energy_residual, balance.relative_residual)
         if balance.relative_residual > ENERGY_TOLERANCE:
@@ -209,20 +207,9 @@ class WalkLog:
                 f"step {step.index + 1}: the energy balance misses by {balance.residual:+.2e} J "
                 f"({balance.relative_residual:.1e} of the step's {balance.energy:.0f} J)",
             )
-        metrics = step_metrics(
-            step.index,
-            step.support,
-            rows["t"],
-            rows["joints"] - rows["joints_ref"],
-            rows["tracked"],
-            rows["torque"],
-            rows["wrench"][regular, 1],
-            rows["friction_ratio"][regular],
-            rows["cop_margin"][regular],
-            rows["sliding_violations"],
-            rows["filter_change"],
-            step.t_end - step.t_start,
-            step.landing is not None,
+        duration, touchdown = step.t_end - step.t_start, step.landing is not None
+        metrics = self.recorder.step_metrics(
+            step.index, step.support, step.first_row, duration, touchdown
         )
         landing = step.landing
         losses = [i.energy_loss for i in step.impacts]
