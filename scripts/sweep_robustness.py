@@ -1,19 +1,22 @@
-"""The paper's robustness claim as a table: levels 0, 45 %, 100 %, 200 % x three controllers.
+"""The paper's robustness claim as a table: 0, 45, 100, 200 % x three controllers x the filter.
 
 The paper (Section 5) reports that the sliding-mode controller, which assumes 45 % mass and
-inertia errors, tracks the gait with the real robot 45 % off, and stays robust with the masses
-and inertias 200 % off (Fig. 10). This script runs that question as a sweep (`biped9 sweep`):
-``--samples`` robots per level, built symmetric (the left and right links share their draw),
-the masses and inertias of every link pair and the trunk drawn (the paper's 200 % experiment
-perturbs those two groups: ``--box 1,1,0,0``, the errors at level 1; ``--box`` changes it),
-uniform in [1 - e, 1 + e] at 45 % and log-uniform in [1/(1 + e), 1 + e] from 100 % on, each
-robot walked by the sliding-mode, computed-torque and PD controllers. It prints, and writes to
-``DIR/robustness.md``, one line per level: per controller the success rate (walked every step,
-status ok) and the median mean tracking error.
+inertia errors (and 10 % lengths, 20 % c.o.g. distances), tracks the gait with the real robot
+45 % off, and stays robust with the masses and inertias 200 % off (Fig. 10). This script runs
+that question as sweeps (`biped9 sweep`) over the whole box: at a level e the masses and
+inertias are e off and the lengths and c.o.g. distances stay in the paper's 10 % / 20 % (box
+e,e,0.1,0.2; level 0 is the nominal robot), ``--samples`` robots per level built symmetric,
+drawn uniform in [1 - e, 1 + e] below 100 % and log-uniform in [1/(1 + e), 1 + e] from 100 % on,
+each walked by the sliding-mode, computed-torque and PD controllers, with the contact filter
+(the default) and without it (``--no-contact-filter``: the controllers as the paper writes
+them). One sweep per level and filter, in ``DIR/<filter>/e<level>``.
 
-Usage: ``python scripts/sweep_robustness.py --out DIR [--samples 22] [--steps 5]
-[--workers W | --scheduler ADDRESS | --dask-local N]``; the default, 22 samples, makes
-3 + 3 x 22 x 3 = 201 cases. Interrupted, the same command resumes.
+It prints, and writes to ``DIR/robustness.md``, a line per level: per controller and filter the
+success rate (walked every step, status ok) and the median mean tracking error.
+
+Usage: ``python scripts/sweep_robustness.py --out DIR [--samples 20] [--steps 5]
+[--workers W | --scheduler ADDRESS | --dask-local N]``; the default, 20 samples, makes
+2 x (3 + 3 x 3 x 20) = 366 cases. Interrupted, the same command resumes.
 """
 
 from __future__ import annotations
@@ -28,27 +31,43 @@ import pandas as pd
 from biped9.cli.main import main as biped9_main
 from biped9.sweep import load_rows, summarize
 
-LEVELS = "0,0.45,1,2"
+#: The mass and inertia errors of the paper's claim (45 % assumed, 200 % in its Fig. 10).
+LEVELS = (0.0, 0.45, 1.0, 2.0)
+#: The length and c.o.g.-distance errors every level keeps (the paper's box).
+LENGTH_COM = (0.10, 0.20)
 CONTROLLERS = ("smc", "computed-torque", "pd")
+FILTERS = {"filtered": [], "unfiltered": ["--no-contact-filter"]}
+
+
+def level_sweep(level: float) -> list[str]:
+    """The ``--box`` and ``--levels`` of the sweep of mass and inertia error ``level``."""
+    if level == 0.0:  # the nominal robot: one case per controller
+        return ["--box", "paper", "--levels", "0"]
+    box = ",".join(f"{e:g}" for e in (level, level, *LENGTH_COM))
+    return ["--box", box, "--levels", "1"]
 
 
 def robustness_table(summary: pd.DataFrame) -> str:
-    """Markdown: a line per level, per controller "success % (median error rad)"."""
-    controllers = [c for c in CONTROLLERS if c in set(summary["controller"])]
+    """Markdown: a line per level, per controller and filter "success % of n (median error)".
+
+    ``summary`` is `summarize`'s table with ``level`` the mass and inertia error and a
+    ``filter`` column.
+    """
+    columns = [(c, f) for c in CONTROLLERS for f in FILTERS if c in set(summary["controller"])]
     lines = [
-        "| level | " + " | ".join(controllers) + " |",
-        "|---|" + "---|" * len(controllers),
+        "| mass, inertia error | " + " | ".join(f"{c}, {f}" for c, f in columns) + " |",
+        "|---|" + "---|" * len(columns),
     ]
-    by = summary.set_index(["level", "controller"])
+    by = summary.set_index(["level", "controller", "filter"])
     for level in sorted(set(summary["level"])):
         cells = []
-        for controller in controllers:
-            if (level, controller) not in by.index:
+        for controller, filtered in columns:
+            if (level, controller, filtered) not in by.index:
                 cells.append("–")
                 continue
-            line = by.loc[(level, controller)]
+            line = by.loc[(level, controller, filtered)]
             error = line["mean_error_median_rad"]
-            error_text = "–" if math.isnan(error) else f"{error:.3g} rad"
+            error_text = "–" if math.isnan(error) else f"{error:.2g} rad"
             cells.append(
                 f"{100 * line['success_rate']:.0f} % of {int(line['cases'])} ({error_text})"
             )
@@ -59,10 +78,8 @@ def robustness_table(summary: pd.DataFrame) -> str:
 def main(argv: Sequence[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("--out", type=Path, default=Path("sweep-robustness"), metavar="DIR")
-    parser.add_argument("--samples", default="22")
+    parser.add_argument("--samples", default="20")
     parser.add_argument("--steps", default="5")
-    parser.add_argument("--levels", default=LEVELS)
-    parser.add_argument("--box", default="1,1,0,0")
     parser.add_argument("--seed", default="0")
     parser.add_argument("--workers", default=None)
     parser.add_argument("--scheduler", default=None)
@@ -70,23 +87,31 @@ def main(argv: Sequence[str] | None = None) -> int:
     parser.add_argument("--no-progress", action="store_true")
     parser.add_argument("--no-plots", action="store_true")
     args = parser.parse_args(argv)
-    command = ["sweep", "--out", str(args.out), "--samples", args.samples, "--steps", args.steps]
-    command += ["--levels", args.levels, "--box", args.box, "--seed", args.seed]
-    command += ["--controllers", ",".join(CONTROLLERS)]
+    common = ["--samples", args.samples, "--steps", args.steps, "--seed", args.seed]
+    common += ["--controllers", ",".join(CONTROLLERS)]
     for option in ("workers", "scheduler", "dask_local"):
         value = getattr(args, option)
         if value is not None:
-            command += [f"--{option.replace('_', '-')}", value]
-    command += ["--no-progress"] * args.no_progress + ["--no-plots"] * args.no_plots
-    code = biped9_main(command)
-    if code != 0:
-        return code
-    summary = summarize(load_rows(args.out))
+            common += [f"--{option.replace('_', '-')}", value]
+    common += ["--no-progress"] * args.no_progress + ["--no-plots"] * args.no_plots
+    summaries = []
+    for filtered, flags in FILTERS.items():
+        for level in LEVELS:
+            out = args.out / filtered / f"e{level:g}"
+            code = biped9_main(["sweep", "--out", str(out), *level_sweep(level), *common, *flags])
+            if code != 0:
+                return code
+            summary = summarize(load_rows(out))
+            summaries.append(summary.assign(level=level, filter=filtered))
+    summary = pd.concat(summaries, ignore_index=True)
+    summary.to_csv(args.out / "robustness.csv", index=False)
     text = (
-        "# The paper's robustness claim, as a sweep\n\n"
-        f"Success rate (status ok: walked {args.steps} steps, contact feasible) and median mean "
-        f"|tracking error|, robots built symmetric in the box {args.box} (mass, inertia, length, "
-        "c.o.g.) times the level; the controllers assume 45 % / 45 % / 10 % / 20 %."
+        "# The paper's robustness claim, as sweeps\n\n"
+        f"Success rate (status ok: walked {args.steps} steps, contact feasible at every tick) "
+        "and median mean |tracking error|, robots built symmetric with the masses and inertias "
+        f"the level off and the lengths and c.o.g. distances {100 * LENGTH_COM[0]:g} % / "
+        f"{100 * LENGTH_COM[1]:g} % off; the controllers assume 45 % / 45 % / 10 % / 20 %. "
+        "Filtered: the contact filter (the default); unfiltered: `--no-contact-filter`."
         "\n\n" + robustness_table(summary)
     )
     (args.out / "robustness.md").write_text(text)

@@ -3,11 +3,13 @@
 from __future__ import annotations
 
 import contextlib
+import json
 import runpy
 from collections.abc import Iterator
 from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 
+import pandas as pd
 import pytest
 
 SCRIPTS = Path(__file__).resolve().parents[2] / "scripts"
@@ -25,12 +27,24 @@ def test_sweep_robustness_writes_the_table(
     args = ["--out", str(out), "--samples", "2", "--steps", "1", "--no-progress"]
     assert load("sweep_robustness.py")["main"](args) == 0
     text = (out / "robustness.md").read_text()
-    assert "| level | smc | computed-torque | pd |" in text
+    header = "| mass, inertia error | smc, filtered | smc, unfiltered | computed-torque, filtered |"
+    assert header in text
     for level in ("0 %", "45 %", "100 %", "200 %"):
         assert f"| {level} | 100 % of" in text
     assert "| 0 % | 100 % of 1 (" in text and "| 200 % | 100 % of 2 (" in text
-    assert cli_on_threads.calls == 3 + 3 * 2 * 3 + 1  # and the worst case, recorded
+    # per filter: 3 nominal cases, 3 controllers x 2 robots at each of 3 levels
+    walks = 2 * (3 + 3 * 3 * 2)
+    assert walks <= cli_on_threads.calls <= walks + 8  # and each sweep's worst case, recorded
     assert text in capsys.readouterr().out
+    # each level is the box e,e,0.1,0.2 (the paper's lengths and c.o.g. distances), at level 1
+    definition = json.loads((out / "unfiltered" / "e2" / "manifest.json").read_text())["definition"]
+    assert definition["box"] == {"mass": 2.0, "inertia": 2.0, "length": 0.1, "com": 0.2}
+    assert definition["levels"] == [1.0] and definition["settings"]["contact_filter"] is False
+    filtered = json.loads((out / "filtered" / "e0" / "manifest.json").read_text())["definition"]
+    assert filtered["levels"] == [0.0] and filtered["settings"]["contact_filter"] is True
+    summary = pd.read_csv(out / "robustness.csv")
+    assert set(summary["filter"]) == {"filtered", "unfiltered"}
+    assert sorted(set(summary["level"])) == [0.0, 0.45, 1.0, 2.0]
 
 
 def test_bench_sweep_reports_rates_and_speedup(
