@@ -47,6 +47,35 @@ def test_sweep_robustness_writes_the_table(
     assert sorted(set(summary["level"])) == [0.0, 0.45, 1.0, 2.0]
 
 
+def test_sweep_mismatch_writes_the_curve(
+    tmp_path: Path, cli_on_threads, capsys: pytest.CaptureFixture[str]
+) -> None:
+    out = tmp_path / "mismatch"
+    args = ["--out", str(out), "--mismatches", "0,0.05", "--samples", "3", "--steps", "1"]
+    assert load("sweep_mismatch.py")["main"]([*args, "--no-progress"]) == 0
+    text = (out / "mismatch.md").read_text()
+    assert "| 0 % | 1/1, 100 % (" in text  # no mismatch at level 0: the nominal robot alone
+    assert "| 5 % | 3/3, 100 % (" in text  # a mismatch draws a robot per seed
+    assert "- smc: tolerates (success >= 95 %) a mismatch up to 5 %" in text
+    assert (out / "mismatch.png").stat().st_size > 0
+    definition = json.loads((out / "m0.05" / "manifest.json").read_text())["definition"]
+    assert definition["mismatch"] == 0.05 and definition["levels"] == [0.0]
+    assert text in capsys.readouterr().out
+
+
+def test_a_mismatch_is_tolerated_up_to_the_first_that_fails() -> None:
+    tolerated = load("sweep_mismatch.py")["tolerated"]
+    summary = pd.DataFrame(
+        {
+            "controller": ["smc"] * 4,
+            "mismatch": [0.0, 0.02, 0.05, 0.1],
+            "success_rate": [1.0, 0.95, 0.9, 1.0],
+        }
+    )
+    assert tolerated(summary, "smc") == 0.02  # 10 % succeeding again does not count
+    assert tolerated(summary.assign(success_rate=0.5), "smc") is None
+
+
 def test_bench_sweep_reports_rates_and_speedup(
     fake_walk, capsys: pytest.CaptureFixture[str]
 ) -> None:
