@@ -11,6 +11,9 @@ from __future__ import annotations
 
 import argparse
 import json
+import sys
+
+from tqdm import tqdm
 
 from biped9.cli import exit_codes
 from biped9.cli.options import add_params_option
@@ -70,6 +73,9 @@ def add_parser(subparsers: argparse._SubParsersAction) -> argparse.ArgumentParse
         "step of 1e-4 puts them into the ground)",
     )
     parser.add_argument("--json", action="store_true", help="print the analysis as one JSON object")
+    parser.add_argument(
+        "--no-progress", action="store_true", help="no progress bar (stderr; none with --json)"
+    )
     parser.set_defaults(run=run, steps=1)
     return parser
 
@@ -119,7 +125,15 @@ def run(args: argparse.Namespace) -> int:
     settings = StabilitySettings(
         tol=args.tol, multiplier_steps=parse_steps("--multiplier-steps", args.multiplier_steps)
     )
-    stability = analyze_biped(config, settings, args.warmup)
+    # the map's evaluations: about 2 (m + 1) per Newton step and 4 m for the multipliers
+    with tqdm(
+        desc="stability: steps walked",
+        unit="step",
+        disable=args.json or args.no_progress,
+        file=sys.stderr,
+        leave=False,
+    ) as bar:
+        stability = analyze_biped(config, settings, args.warmup, lambda n: bar.update(1))
     if args.json:
         print(json.dumps({**stability.to_dict(), "true_robot": drawn}))
     else:

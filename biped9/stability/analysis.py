@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import replace
 
 import numpy as np
@@ -23,6 +24,7 @@ def analyze_stability(
     *,
     scale: np.ndarray | None = None,
     tangent_basis: np.ndarray | None = None,
+    progress: Callable[[int], None] | None = None,
 ) -> StabilityResult:
     """Find the fixed point of P from ``x0``, its multipliers, and the steps from ``x0`` to it.
 
@@ -37,6 +39,8 @@ def analyze_stability(
         settings: tolerances and steps (None: the defaults of `StabilitySettings`).
         scale: (n,) per-coordinate scale of the difference steps (None: all ones).
         tangent_basis: (n, m) orthonormal directions the section keeps (None: all).
+        progress: called with the count after each evaluation of P (a progress bar); it does
+            not change the analysis.
 
     Returns:
         The result.
@@ -53,7 +57,10 @@ def analyze_stability(
     def counted(x: np.ndarray) -> np.ndarray:
         nonlocal evaluations
         evaluations += 1
-        return return_map(x)
+        value = return_map(x)
+        if progress is not None:
+            progress(evaluations)
+        return value
 
     fixed = find_fixed_point(
         counted,

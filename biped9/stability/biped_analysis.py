@@ -9,6 +9,7 @@ analysis does (`analyze_stability`).
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Any
 
@@ -58,6 +59,7 @@ def analyze_biped(
     config: WalkConfig,
     settings: StabilitySettings | None = None,
     warmup_steps: int = WARMUP_STEPS,
+    progress: Callable[[int], None] | None = None,
 ) -> BipedStability:
     """The fixed point, multipliers and convergence of ``config``'s closed-loop gait.
 
@@ -65,6 +67,7 @@ def analyze_biped(
         config: the walk (robot, controller, plant); its ``steps`` and ``record`` are ignored.
         settings: the analysis' tolerances and steps (None: `StabilitySettings()`).
         warmup_steps: steps walked from standing before the section.
+        progress: called with the count of map evaluations (steps walked) after each one.
 
     Returns:
         The stability; a robot that falls gives ``result.stable`` False and the reason.
@@ -83,7 +86,7 @@ def analyze_biped(
             np.zeros(0),
             warmup_steps,
         )
-    result = analyze_stability(return_map, y0, settings)
+    result = analyze_stability(return_map, y0, settings, progress=progress)
     section = return_map.section
     return BipedStability(
         result,

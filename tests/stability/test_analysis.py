@@ -131,3 +131,11 @@ def test_bad_input_is_rejected_before_the_map_runs() -> None:
         analyze_stability(must_not_run, np.zeros(2), tangent_basis=np.ones((2, 1)))
     with pytest.raises(StabilityError, match="x0"):
         analyze_stability(must_not_run, np.zeros((2, 2)))
+
+
+def test_progress_is_told_every_evaluation_and_changes_nothing() -> None:
+    told: list[int] = []
+    quiet = analyze_stability(lambda x: 0.5 * x + 1.0, np.array([3.0]))
+    result = analyze_stability(lambda x: 0.5 * x + 1.0, np.array([3.0]), progress=told.append)
+    assert told == list(range(1, result.map_evaluations + 1))
+    assert result.to_dict() == quiet.to_dict()
