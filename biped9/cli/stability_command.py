@@ -63,6 +63,14 @@ def add_parser(subparsers: argparse._SubParsersAction) -> argparse.ArgumentParse
         default=defaults.tol,
         help=f"Newton stops at |P(y) - y| <= tol (default {defaults.tol:g})",
     )
+    parser.add_argument(
+        "--newton-step",
+        type=float,
+        default=defaults.newton_step,
+        metavar="H",
+        help=f"relative difference step of Newton's Jacobian (default {defaults.newton_step:g}; "
+        "a landing that grazes the section may want 1e-6)",
+    )
     steps = ",".join(f"{h:g}" for h in BIPED_MULTIPLIER_STEPS)
     parser.add_argument(
         "--multiplier-steps",
@@ -123,7 +131,9 @@ def run(args: argparse.Namespace) -> int:
     """
     config, drawn = config_from_args(args, record=False)
     settings = StabilitySettings(
-        tol=args.tol, multiplier_steps=parse_steps("--multiplier-steps", args.multiplier_steps)
+        tol=args.tol,
+        newton_step=args.newton_step,
+        multiplier_steps=parse_steps("--multiplier-steps", args.multiplier_steps),
     )
     # the map's evaluations: about 2 (m + 1) per Newton step and 4 m for the multipliers
     with tqdm(
@@ -132,6 +142,7 @@ def run(args: argparse.Namespace) -> int:
         disable=args.json or args.no_progress,
         file=sys.stderr,
         leave=False,
+        delay=0.5,  # bad input is refused before: no bar for it
     ) as bar:
         stability = analyze_biped(config, settings, args.warmup, lambda n: bar.update(1))
     if args.json:

@@ -36,6 +36,11 @@ def test_a_robot_that_falls_has_no_fixed_point_and_exits_1(
     assert report["true_robot"]["draw"] == "upper"
 
 
+def test_a_newton_step_of_zero_is_refused_in_one_line(capsys: pytest.CaptureFixture[str]) -> None:
+    assert main(["stability", "--newton-step", "0"]) == 2
+    one_error_line(capsys.readouterr().err, "newton_step must be finite and > 0, got 0.0")
+
+
 def test_the_text_gives_the_multipliers_and_the_verdict() -> None:
     result = StabilityResult(
         fixed_point_found=True,
