@@ -29,9 +29,24 @@ otherwise solves the small QP
     min (tau - tau_c)^T D^^-1 (tau - tau_c)   s.t. the five linear conditions on w(tau),
 
 the change of torque that changes the joint accelerations least in the model's kinetic metric,
-with proxsuite's ProxQP. Only the nominal robot is used. While the filter acts, the sliding
-condition (eq. 18) is given up on purpose: the robot deviates from the references instead of
-rolling its foot, and the feedback takes it back when the ground allows.
+with proxsuite's ProxQP. Only the nominal robot is used.
+
+A flat sole has two segments, and the whole sole's CoP inside [A, B] does not keep both on the
+ground: the heel segment's balance about M does. The support metatarsal's torque tau_1 (the
+load sharing's, `biped9.control.flat_foot`) moves load between the heel A and toe tip B on one
+side and M on the other without moving the body, and through the RNEA's metatarsal row,
+
+    tau_1 + (-x_A) f_A = tau_lock(tau),   M_y = -(x_A f_A + x_B f_B),
+
+both f_A and f_B are affine in (tau, tau_1). In foot flat tau_1 is a variable of the QP too,
+nearly free in its cost, with f_A, f_B >= `MIN_POINT_FORCE_N` (the measured heel load corrects
+tau_lock as the measured wrench corrects w). Without it, 11 of 20 robots of the paper's box
+rolled their foot 15-25 ms after their first landing, the CoP well inside [A, B], because the
+sharing's integrator lagged the ankle torque by a tick (docs/walking.md).
+
+While the filter acts, the sliding condition (eq. 18) is given up on purpose: the robot
+deviates from the references instead of rolling its foot, and the feedback takes it back when
+the ground allows.
 """
 
 from __future__ import annotations
@@ -51,6 +66,8 @@ COP_MARGIN = 0.05
 FRICTION = 0.6
 #: The least normal force [N] the filter keeps on the sole (a tenth of the nominal weight).
 MIN_NORMAL_FORCE_N = 60.0
+#: The least load [N] the filter keeps on the heel A and on the toe tip B of a flat foot.
+MIN_POINT_FORCE_N = 20.0
 
 
 @dataclass(frozen=True)
@@ -61,11 +78,13 @@ class FilterResult:
         tau: the torques on the joints the phase drives [N m].
         active: whether the feedback's torques were changed.
         change: the largest change of a torque [N m] (0 if not active).
+        tau_1: the support metatarsal's torque [N m] in foot flat (None in the kick).
     """
 
     tau: np.ndarray
     active: bool
     change: float
+    tau_1: float | None = None
 
 
 class ContactFilter:
@@ -100,6 +119,7 @@ class ContactFilter:
     def reset(self) -> None:
         """Forget the last prediction (a step starts, an impact changed the state)."""
         self._predicted: np.ndarray | None = None
+        self._tau_1: float | None = None
 
     def measured_wrench(self, support: str, sole: np.ndarray) -> np.ndarray:
         """(F_x, F_z, M_y about M) of the sole's measured forces (3, 2): (f_x, f_z) at A, M, B."""
@@ -107,6 +127,17 @@ class ContactFilter:
         return np.array(
             [sole[:, 0].sum(), sole[:, 1].sum(), -(x_A * sole[0, 1] + x_B * sole[2, 1])]
         )
+
+    def _measured(self, support: str, sole: np.ndarray) -> np.ndarray:
+        """The measured wrench and the lock torque the heel's load means under the last tau_1.
+
+        tau_lock = tau_1 - x_A f_A (`FlatFootSharing`'s balance); the predicted one when no
+        tau_1 was applied.
+        """
+        assert self._predicted is not None
+        x_A = self._feet[support][0]
+        lock = self._predicted[3] if self._tau_1 is None else self._tau_1 - x_A * sole[0, 1]
+        return np.append(self.measured_wrench(support, sole), lock)
 
     def conditions(
         self, support: str, phase: str, j: np.ndarray, jd: np.ndarray, cut: slice
@@ -126,20 +157,40 @@ class ContactFilter:
         """
         S, c, _ = self._affine(support, phase, j, jd, cut)
         G, h = self._bounds(support, phase)
-        return S, c, G, h
+        return S[:3], c[:3], G, h
 
     def _affine(
         self, support: str, phase: str, j: np.ndarray, jd: np.ndarray, cut: slice
     ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """(S, c) of w(tau) = S tau + c, and the phase model's D^-1 (n, n) they come from."""
+        """(S, c) of (w, tau_lock)(tau) = S tau + c, and the D^-1 (n, n) they come from.
+
+        Four rows: the wrench, then the support metatarsal's lock torque.
+        """
         model = self.nominal.model(support, phase)
         q, v = j[cut], jd[cut]
         D_inv = np.linalg.inv(model.mass_matrix(q))
         ground = self._ground[support]
-        w0 = ground.wrench(j, jd, np.zeros(8))
-        W = ground.wrench_per_acceleration(j, np.eye(8)[:, cut])  # (3, n): one CRBA
+        w0 = ground.wrench(j, jd, np.zeros(8), rows=4)
+        W = ground.wrench_per_acceleration(j, np.eye(8)[:, cut], rows=4)  # (4, n): one CRBA
         S = W @ D_inv
         return S, w0 - S @ model.nonlinear_effects(q, v), D_inv
+
+    def _point_loads(
+        self, support: str, S: np.ndarray, c: np.ndarray
+    ) -> tuple[np.ndarray, np.ndarray]:
+        """(L, l): the loads (f_A, f_B) of a flat sole = L (tau, tau_1) + l.
+
+        The heel segment's balance about M gives f_A = (tau_lock - tau_1) / (-x_A); the sole's
+        moment about M, M_y = -(x_A f_A + x_B f_B), gives f_B (M, on the joint's axis, takes
+        what is left of F_z; held both ways by the sole's stop, it may pull).
+        """
+        x_A, x_B = self._feet[support]
+        n = S.shape[1]
+        L, l = np.zeros((2, n + 1)), np.zeros(2)
+        L[0, :n], L[0, n], l[0] = S[3] / -x_A, 1.0 / x_A, c[3] / -x_A
+        # f_B = (-M_y - x_A f_A) / x_B = (tau_lock - tau_1 - M_y) / x_B
+        L[1, :n], L[1, n], l[1] = (S[3] - S[2]) / x_B, -1.0 / x_B, (c[3] - c[2]) / x_B
+        return L, l
 
     def _bounds(self, support: str, phase: str) -> tuple[np.ndarray, np.ndarray]:
         """The conditions G w <= h on the wrench (G (5, 3), h (5,))."""
@@ -168,6 +219,7 @@ class ContactFilter:
         cut: slice,
         tau_c: np.ndarray,
         sole: np.ndarray | None,
+        tau_1c: float | None = None,
     ) -> FilterResult:
         """The torques nearest tau_c whose ground wrench the sole can give (module doc).
 
@@ -181,43 +233,56 @@ class ContactFilter:
             sole: (3, 2) the forces (f_x, f_z) [N] measured at the support A, M, B under the
                 last tick's torques (0 where a point is off the ground), or None when nothing
                 was measured since the last `reset` (then no bias).
+            tau_1c: in foot flat, the support metatarsal's torque the load sharing asks
+                (`FlatFootSharing`); the filter may move it too, so that the heel A and the toe
+                tip B each keep `MIN_POINT_FORCE_N` (it moves the loads between the foot's
+                segments, not the body). None: the metatarsal is not the filter's.
         """
         S, c, D_inv = self._affine(support, phase, j, jd, cut)
         G, h = self._bounds(support, phase)
-        bias = np.zeros(3)
+        bias = np.zeros(4)
         if sole is not None and self._predicted is not None:
-            bias = self.measured_wrench(support, sole) - self._predicted
-        tau = self._nearest(S, c + bias, G, h, D_inv, tau_c)
+            bias = self._measured(support, sole) - self._predicted
+        c_seen = c + bias
+        n = len(tau_c)
+        # the conditions A x <= b on x = tau (n), and tau_1 in foot flat
+        A, b = G @ S[:3], h - G @ c_seen[:3]
+        x_c, H = tau_c, 0.5 * (D_inv + D_inv.T)
+        if phase != "foot_flat":
+            tau_1c = None  # in the kick the metatarsal is a driven joint, in tau_c
+        flat = tau_1c is not None
+        if tau_1c is not None:
+            L, l = self._point_loads(support, S, c_seen)
+            A = np.vstack([np.hstack([A, np.zeros((len(A), 1))]), -L])
+            b = np.concatenate([b, l - MIN_POINT_FORCE_N])
+            x_c = np.append(tau_c, tau_1c)
+            # tau_1 does not move the body while the sole stays down: nearly free to change
+            H = np.block([[H, np.zeros((n, 1))], [np.zeros((1, n)), 1e-3 * np.diag(H).min()]])
+        x = self._nearest(A, b, H, x_c)
+        tau = x[:n]
+        self._tau_1 = float(x[n]) if flat else None
         self._predicted = S @ tau + c  # what the model alone predicts for the applied torques
-        change = float(np.abs(tau - tau_c).max())
-        return FilterResult(tau, change > 0.0, change)
+        change = float(np.abs(x - x_c).max())
+        return FilterResult(tau, change > 0.0, change, self._tau_1)
 
     @staticmethod
-    def _nearest(
-        S: np.ndarray,
-        c: np.ndarray,
-        G: np.ndarray,
-        h: np.ndarray,
-        D_inv: np.ndarray,
-        tau_c: np.ndarray,
-    ) -> np.ndarray:
-        """Tau_c if G (S tau_c + c) <= h, else the QP's minimizer (module doc)."""
-        if np.all(G @ (S @ tau_c + c) <= h):
-            return tau_c.copy()
-        H = 0.5 * (D_inv + D_inv.T)
+    def _nearest(A: np.ndarray, b: np.ndarray, H: np.ndarray, x_c: np.ndarray) -> np.ndarray:
+        """x_c if A x_c <= b, else the minimizer of (x - x_c)^T H (x - x_c) s.t. A x <= b."""
+        slack = b - A @ x_c
+        if np.all(slack >= 0.0):
+            return x_c.copy()
         # the solver's tolerance is absolute: solve for the change in units of the torque's size
-        scale = max(float(np.abs(tau_c).max()), 1.0)
-        A, b = G @ S, (h - G @ (S @ tau_c + c)) / scale
+        scale = max(float(np.abs(x_c).max()), 1.0)
         results = proxsuite.proxqp.dense.solve(
             H,
-            np.zeros(len(tau_c)),
+            np.zeros(len(x_c)),
             None,
             None,
             A,
             np.full(len(b), -np.inf),
-            b,
+            slack / scale,
             eps_abs=1e-10,
             eps_rel=0.0,
             max_iter=1000,
         )
-        return tau_c + np.asarray(results.x, dtype=float) * scale
+        return x_c + np.asarray(results.x, dtype=float) * scale

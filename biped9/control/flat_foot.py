@@ -25,7 +25,9 @@ It needs no model of the robot, only the nominal foot geometry, so it holds on a
 double support, where the sole carries only part of the weight. The first tick of a flat foot,
 with nothing measured yet, and a foot not flat on the ground (landing on its toe) get tau_1 = 0,
 the paper's free joint: the heel and M then share the load while the centre of pressure is
-behind M, where it is when a foot lands and when the robot stands.
+behind M, where it is when a foot lands and when the robot stands. With the contact filter on,
+this tau_1 is what the filter starts from: it moves it where the heel or the toe would lose its
+load (`biped9.control.contact_filter`), and the integrator goes on from the applied value.
 """
 
 from __future__ import annotations
@@ -65,6 +67,10 @@ class FlatFootSharing:
     def reset(self) -> None:
         """Start again from tau_1 = 0."""
         self._last = 0.0
+
+    def applied(self, tau_1: float) -> None:
+        """The tau_1 that was applied instead (the contact filter moved it): go on from it."""
+        self._last = tau_1
 
     def torque(self, support: str, measured: np.ndarray | None) -> float:
         """tau_1 [N m] from the sole's loads.

@@ -84,18 +84,27 @@ class GroundReactionModel:
             phase: support_interval(robot, support, phase) for phase in ("foot_flat", "kick")
         }
 
-    def wrench(self, j: np.ndarray, jd: np.ndarray, jdd: np.ndarray) -> np.ndarray:
-        """(F_x, F_z, M_y about M) for joint angles, rates, accelerations (8,) each."""
-        self._q[3:], self._v[3:], self._a[3:] = j, jd, jdd
-        return pin.rnea(self._model, self._data, self._q, self._v, self._a)[:3].copy()
+    def wrench(self, j: np.ndarray, jd: np.ndarray, jdd: np.ndarray, rows: int = 3) -> np.ndarray:
+        """(F_x, F_z, M_y about M) for joint angles, rates, accelerations (8,) each.
 
-    def wrench_per_acceleration(self, j: np.ndarray, direction: np.ndarray) -> np.ndarray:
+        With ``rows=4`` a fourth entry: the support metatarsal's torque that moves the foot so
+        with the heel unloaded (the heel segment carried by the toe: `FlatFootSharing`'s
+        tau_lock, the RNEA's first joint row).
+        """
+        self._q[3:], self._v[3:], self._a[3:] = j, jd, jdd
+        return pin.rnea(self._model, self._data, self._q, self._v, self._a)[:rows].copy()
+
+    def wrench_per_acceleration(
+        self, j: np.ndarray, direction: np.ndarray, rows: int = 3
+    ) -> np.ndarray:
         """d(F_x, F_z, M_y)/d(a) along joint-acceleration ``direction`` (8,) or (8, k), at j.
 
-        The wrench is affine in the accelerations: its root rows of the air model's mass matrix.
+        The wrench is affine in the accelerations: its root rows of the air model's mass matrix
+        (``rows=4``: and the metatarsal's lock torque, as `wrench`; pinocchio's CRBA fills the
+        upper triangle, which these rows are in).
         """
         self._q[3:] = j
-        return pin.crba(self._model, self._data, self._q)[:3, 3:] @ direction
+        return pin.crba(self._model, self._data, self._q)[:rows, 3:] @ direction
 
     def center_of_mass(self, j: np.ndarray, jd: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """(x, z) of the c.o.g. from the support M and its velocity, at angles and rates (8,)."""

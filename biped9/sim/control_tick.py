@@ -186,14 +186,22 @@ class ControlTick:
         )
         violations = self.premise_violations(support, phase, q, v)
         self.filter_change = 0.0
+        tau_1 = None  # the flat support foot's metatarsal: how its load is shared
+        if phase == "foot_flat":
+            tau_1 = self.sharing.torque(support, sole[:, 1] if sole is not None and held else None)
         if self.contact_filter is not None:
             if held:
-                filtered = self.contact_filter.filter(support, phase, j, jd, cut, tau[cut], sole)
+                filtered = self.contact_filter.filter(
+                    support, phase, j, jd, cut, tau[cut], sole, tau_1
+                )
                 tau[cut], self.filter_change = filtered.tau, filtered.change
+                if filtered.tau_1 is not None:  # it keeps the heel and the toe loaded
+                    tau_1 = filtered.tau_1
+                    self.sharing.applied(tau_1)
             else:
                 self.contact_filter.reset()
-        if phase == "foot_flat":
-            tau[0] = self.sharing.torque(support, sole[:, 1] if sole is not None and held else None)
+        if tau_1 is not None:
+            tau[0] = tau_1
         if not held:
             tau[:2] = 0.0
         return tau, violations, ref_j, ref_jd

@@ -116,3 +116,82 @@ def test_the_measured_sole_corrects_the_models_wrench(robot: Robot) -> None:
     contact.reset()
     again = contact.filter("left", "foot_flat", j, jd, cut, first.tau, sole)
     np.testing.assert_allclose(again.tau, first.tau)  # no prediction: no bias
+
+
+def flat_sole_state(seed: int) -> tuple[np.ndarray, np.ndarray, slice]:
+    """A foot-flat state: the support metatarsal at 0 (the sole straight) and not moving."""
+    j, jd, cut = random_state(seed, "foot_flat")
+    j[0] = 0.0
+    return j, jd, cut
+
+
+@settings(max_examples=12, deadline=None)
+@given(seed=seeds, symmetric=st.booleans(), tau_1=st.floats(-40.0, 40.0))
+def test_the_point_loads_balance_the_feet_segments(
+    seed: int, symmetric: bool, tau_1: float
+) -> None:
+    """The loads (f_A, f_B) the filter predicts, with f_M what is left of F_z and F_x at M, are
+    ground forces under which the air model's equations hold with the root and the metatarsal
+    at rest: its first four rows (the toe segment's wrench and the metatarsal joint, eq. 1 with
+    external forces) balance to rounding, for robots drawn across the box."""
+    import pinocchio as pin
+
+    robot = drawn_robot(seed, symmetric)
+    j, jd, cut = flat_sole_state(seed)
+    model = robot.model("left", "foot_flat")
+    tau = model.nonlinear_effects(j[cut], jd[cut])
+    tau += np.random.default_rng(seed + 3).uniform(-30.0, 30.0, model.nv)
+    contact = ContactFilter(robot)
+    S, c, _ = contact._affine("left", "foot_flat", j, jd, cut)
+    L, l = contact._point_loads("left", S, c)
+    f_A, f_B = L @ np.append(tau, tau_1) + l
+    F_x, F_z, _ = (S @ tau + c)[:3]
+    air = robot.model("left", "air")
+    q, v, a = np.zeros(11), np.zeros(11), np.zeros(11)
+    q[3:], v[3:] = j, jd
+    a[4:] = model.forward_dynamics(j[cut], jd[cut], tau)
+    for p in "AMB":  # the sole lies on the ground
+        assert abs(air.frame_position(q, f"left_{p}")[1]) < 1e-12
+    pin.computeJointJacobians(air.model, air.data, q)
+    generalized = pin.rnea(air.model, air.data, q, v, a).copy()
+    for p, force in (("A", (0.0, f_A)), ("M", (F_x, F_z - f_A - f_B)), ("B", (0.0, f_B))):
+        J = pin.getFrameJacobian(
+            air.model, air.data, air.frame_id(f"left_{p}"), pin.ReferenceFrame.LOCAL_WORLD_ALIGNED
+        )
+        generalized -= J[0] * force[0] + J[2] * force[1]
+    scale = np.abs(generalized[:4]).max() + abs(F_z)
+    np.testing.assert_allclose(generalized[:4], [0.0, 0.0, 0.0, tau_1], atol=1e-9 * scale)
+
+
+def test_a_sharing_that_would_lift_the_heel_is_moved(robot: Robot) -> None:
+    """A metatarsal torque that would unload the heel (the sharing's one-tick lag while the
+    ankle torque ramps) is moved until A and B each keep `MIN_POINT_FORCE_N`; the body's
+    torques and the wrench are left alone, since tau_1 only shares the load between the foot's
+    segments."""
+    from biped9.control.contact_filter import MIN_POINT_FORCE_N
+
+    model = robot.model("left", "foot_flat")
+    contact = ContactFilter(robot)
+    for seed in range(100):  # a state whose wrench the sole can give (most lean too far)
+        j, jd, cut = flat_sole_state(seed)
+        tau_c = model.nonlinear_effects(j[cut], jd[cut])
+        S, c, G, h = contact.conditions("left", "foot_flat", j, jd, cut)
+        if np.all(G @ (S @ tau_c + c) <= h):
+            break
+    S, c, _ = contact._affine("left", "foot_flat", j, jd, cut)
+    L, l = contact._point_loads("left", S, c)
+    lock = (S @ tau_c + c)[3]  # tau_1 = lock unloads the heel exactly
+    # tau_1 trades the loads of A and B against M's: raising it unloads both
+    for tau_1c in (lock, lock + 50.0):
+        result = contact.filter("left", "foot_flat", j, jd, cut, tau_c, None, tau_1c)
+        assert result.active and result.tau_1 is not None and result.tau_1 < tau_1c
+        loads = L @ np.append(result.tau, result.tau_1) + l
+        assert loads.min() == pytest.approx(MIN_POINT_FORCE_N, abs=1e-6)
+        np.testing.assert_allclose(result.tau, tau_c, atol=1e-6 * np.abs(tau_c).max())
+        contact.reset()
+    n = len(tau_c)
+    loaded = min((50.0 - L[i, :n] @ tau_c - l[i]) / L[i, n] for i in range(2))  # both >= 50 N
+    kept = contact.filter("left", "foot_flat", j, jd, cut, tau_c, None, loaded)
+    assert not kept.active and kept.tau_1 == loaded
+    in_the_kick = contact.filter("left", "kick", *random_state(5, "kick"), np.zeros(8), None, 0.0)
+    assert in_the_kick.tau_1 is None
