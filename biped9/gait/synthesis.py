@@ -24,6 +24,7 @@ acceleration in closed form.
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
@@ -188,58 +189,17 @@ def synthesize_step(
         support, t_start, duration, start_joints, start_rates, touchdown_joints, pattern, first_step
     )
     dynamics = StepDynamics.of(robot, pattern, designed)
-    t_kick = designed.kick_start - t_start
-    end_ankle = float(task_from_joints(touchdown_joints)[ANKLE])
-    end_kick = float(task_from_joints(touchdown_joints)[KICK])
     start_task, rate_task = task_from_joints(start_joints), task_from_joints(start_rates)
-    q = np.array([start_task[KICK], start_task[ANKLE]])
-    v = np.array([rate_task[KICK], rate_task[ANKLE]])
-    samples: list[tuple[float, np.ndarray, np.ndarray, np.ndarray]] = []
-    ankle_kick: QuinticSpline | None = None
-    t, t_limit = 0.0, duration + LATE_TOUCHDOWN_S
-    while t < t_limit:
-        if ankle_kick is None and t >= t_kick - 1e-12:
-            ankle_kick = _ankle_in_kick(dynamics, t, q, v, end_ankle, t_limit)
-            if dynamics.acceleration(t, q, v, ankle_kick)[KICK] < 0.0:
-                raise Biped9Error(
-                    f"the kick cannot start at t={t_start + t:.3f} s: with the CoP on the toe the "
-                    "heel would be pushed down (the c.o.g. is not ahead of M); raise com_lead"
-                )
-        phase_ankle = ankle_kick
-
-        def acceleration(
-            s: float, q_: np.ndarray, v_: np.ndarray, ak: QuinticSpline | None = phase_ankle
-        ) -> np.ndarray:
-            return dynamics.acceleration(s, q_, v_, ak)
-
-        samples.append((t, q.copy(), v.copy(), acceleration(t, q, v)))
-        q_next, v_next = rk4_step(acceleration, t, q, v, dt)
-        if (
-            ankle_kick is not None
-            and q_next[KICK] > 0.5 * end_kick
-            and dynamics.swing_height(t + dt, q_next, ankle_kick) <= 0.0
-        ):
-            # locate the touchdown inside the step, so the step's end (and the next step's
-            # start) does not jump with the sampling grid
-            def advance(
-                s: float, t0: float = t, q0: np.ndarray = q, v0: np.ndarray = v
-            ) -> tuple[float, np.ndarray, np.ndarray]:
-                return (t0 + s, *rk4_step(acceleration, t0, q0, v0, s))
-
-            def height(
-                state: tuple[float, np.ndarray, np.ndarray], ak: QuinticSpline = ankle_kick
-            ) -> float:
-                return dynamics.swing_height(state[0], state[1], ak)
-
-            _, (t, q, v) = locate_event(advance, height, dt)
-            samples.append((t, q.copy(), v.copy(), acceleration(t, q, v)))
-            break
-        q, v, t = q_next, v_next, t + dt
-    else:
-        raise Biped9Error(
-            f"the swing foot did not reach the ground by t={t_start + t_limit:.2f} s "
-            f"(planned touchdown {t_start + duration:.2f} s)"
-        )
+    samples = _integrate_to_touchdown(
+        dynamics,
+        np.array([start_task[KICK], start_task[ANKLE]]),
+        np.array([rate_task[KICK], rate_task[ANKLE]]),
+        designed.kick_start - t_start,
+        task_from_joints(touchdown_joints),
+        duration,
+        dt,
+        t_start,
+    )
     curves = list(designed.curves)
     for index in (KICK, ANKLE):
         curves[index] = QuinticSpline(
@@ -248,7 +208,108 @@ def synthesize_step(
                 for s, qs, vs, a in samples
             ]
         )
-    return StepReference(support, t_start, float(t), designed.kick_start, tuple(curves))
+    return StepReference(support, t_start, samples[-1][0], designed.kick_start, tuple(curves))
+
+
+#: One sample of the integrated coordinates: (t, (kick, ankle), their rates, accelerations).
+Sample = tuple[float, np.ndarray, np.ndarray, np.ndarray]
+
+
+def _integrate_to_touchdown(
+    dynamics: StepDynamics,
+    q: np.ndarray,
+    v: np.ndarray,
+    t_kick: float,
+    end_task: np.ndarray,
+    duration: float,
+    dt: float,
+    t_start: float,
+) -> list[Sample]:
+    """The free coordinates (kick, ankle) integrated by RK4 from the step's start to touchdown.
+
+    The heel rises at ``t_kick`` (`_start_kick`); the last sample is the touchdown, located
+    inside its step (`integrator.locate_event`) so the step's end does not jump with the grid.
+
+    Raises:
+        Biped9Error: no touchdown within `LATE_TOUCHDOWN_S` of ``duration``, or a kick that
+            cannot start.
+    """
+    samples: list[Sample] = []
+    ankle_kick: QuinticSpline | None = None
+    t, t_limit = 0.0, duration + LATE_TOUCHDOWN_S
+    while t < t_limit:
+        if ankle_kick is None and t >= t_kick - 1e-12:
+            ankle_kick = _start_kick(dynamics, t, q, v, float(end_task[ANKLE]), t_limit, t_start)
+        acceleration = _phase_acceleration(dynamics, ankle_kick)
+        samples.append((t, q.copy(), v.copy(), acceleration(t, q, v)))
+        q_next, v_next = rk4_step(acceleration, t, q, v, dt)
+        if (
+            ankle_kick is not None
+            and q_next[KICK] > 0.5 * end_task[KICK]
+            and dynamics.swing_height(t + dt, q_next, ankle_kick) <= 0.0
+        ):
+            t, q, v = _touchdown(dynamics, acceleration, ankle_kick, t, q, v, dt)
+            samples.append((t, q.copy(), v.copy(), acceleration(t, q, v)))
+            return samples
+        q, v, t = q_next, v_next, t + dt
+    raise Biped9Error(
+        f"the swing foot did not reach the ground by t={t_start + t_limit:.2f} s "
+        f"(planned touchdown {t_start + duration:.2f} s)"
+    )
+
+
+def _phase_acceleration(
+    dynamics: StepDynamics, ankle_kick: QuinticSpline | None
+) -> Callable[[float, np.ndarray, np.ndarray], np.ndarray]:
+    """(t, q, v) -> (kick'', ankle'') in the phase ``ankle_kick`` says (None: foot flat)."""
+
+    def acceleration(t: float, q: np.ndarray, v: np.ndarray) -> np.ndarray:
+        return dynamics.acceleration(t, q, v, ankle_kick)
+
+    return acceleration
+
+
+def _start_kick(
+    dynamics: StepDynamics,
+    t: float,
+    q: np.ndarray,
+    v: np.ndarray,
+    end_ankle: float,
+    t_limit: float,
+    t_start: float,
+) -> QuinticSpline:
+    """The kick's ankle curve from ``t`` (`_ankle_in_kick`), if the heel can rise there.
+
+    Raises:
+        Biped9Error: with the CoP on the toe the heel would be pushed down.
+    """
+    ankle_kick = _ankle_in_kick(dynamics, t, q, v, end_ankle, t_limit)
+    if dynamics.acceleration(t, q, v, ankle_kick)[KICK] < 0.0:
+        raise Biped9Error(
+            f"the kick cannot start at t={t_start + t:.3f} s: with the CoP on the toe the "
+            "heel would be pushed down (the c.o.g. is not ahead of M); raise com_lead"
+        )
+    return ankle_kick
+
+
+def _touchdown(
+    dynamics: StepDynamics,
+    acceleration: Callable[[float, np.ndarray, np.ndarray], np.ndarray],
+    ankle_kick: QuinticSpline,
+    t: float,
+    q: np.ndarray,
+    v: np.ndarray,
+    dt: float,
+) -> tuple[float, np.ndarray, np.ndarray]:
+    """(t, q, v) where the swing sole reaches the ground inside the step from (t, q, v)."""
+
+    def advance(s: float) -> tuple[float, np.ndarray, np.ndarray]:
+        return (t + s, *rk4_step(acceleration, t, q, v, s))
+
+    def height(state: tuple[float, np.ndarray, np.ndarray]) -> float:
+        return dynamics.swing_height(state[0], state[1], ankle_kick)
+
+    return locate_event(advance, height, dt)[1]
 
 
 def _ankle_in_kick(

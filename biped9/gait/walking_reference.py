@@ -162,7 +162,6 @@ def build_walking_reference(
     )
 
 
-@functools.lru_cache(maxsize=8)
 def cached_walking_reference(
     params: RobotParameters,
     pattern: GaitPattern,
@@ -176,6 +175,14 @@ def cached_walking_reference(
     threads), and the disk keeps them for the next process (`biped9.disk_cache.cached_on_disk`:
     keyed by these arguments, biped9's version and source).
     """
+    return _cached_walking_reference(params, pattern, first_support, impact_mode)
+
+
+@functools.lru_cache(maxsize=8)
+def _cached_walking_reference(
+    params: RobotParameters, pattern: GaitPattern, first_support: str, impact_mode: str
+) -> WalkingReference:
+    """`cached_walking_reference` with every argument given (one cache key per reference)."""
     return cached_on_disk(
         "walking-reference",
         (repr(params), repr(pattern), first_support, impact_mode),
