@@ -305,7 +305,7 @@ class _Walk:
                     log.impact(step, impact, state)
                     step.landing, step.t_end = impact, t
                     log.finish_step(step, self.energy(state))
-                    return swing, t, state
+                    return (swing, t, state) if log.ok else None  # its audit may fail
                 state, impact = touch_down(self.plant, state, event.points, self.config.impact)
                 log.impact(step, impact, state)
                 state = settle(self.plant, state, tau, support)

@@ -20,19 +20,21 @@ def test_a_warm_up_of_no_steps_is_refused_in_one_line(capsys: pytest.CaptureFixt
 
 
 @pytest.mark.slow
-def test_a_robot_that_falls_has_no_fixed_point_and_exits_1(
+def test_a_walk_that_fails_has_no_fixed_point_and_exits_1(
     capsys: pytest.CaptureFixture[str],
 ) -> None:
-    """The x3 robot (masses and inertias at 200 %) falls in its second step, on a ground that
-    only pushes (docs/walking.md)."""
-    code = main(["stability", "--errors", "2,2,0,0", "--draw", "upper", "--warmup", "2", "--json"])
+    """On a ground of friction 0.01 the first push-off already needs more (strict contact stops
+    the warm-up there): no section, no fixed point, exit 1, the walk's reason in the report."""
+    args = ["--friction", "0.01", "--contact", "strict", "--errors", "paper", "--draw", "upper"]
+    code = main(["stability", *args, "--warmup", "2", "--json"])
     captured = capsys.readouterr()
     assert code == 1, captured.err
     report = json.loads(captured.out)
     assert report["fixed_point_found"] is False and report["stable"] is False
     assert report["multipliers"] == [] and report["max_abs_multiplier"] is None
     assert report["fixed_point_residual"] is None and report["steps_to_converge"] is None
-    assert "warm-up" in report["reason"] and "fell" in report["reason"]
+    assert "warm-up" in report["reason"] and "infeasible-contact" in report["reason"]
+    assert "friction ratio" in report["reason"]
     assert report["true_robot"]["draw"] == "upper"
 
 

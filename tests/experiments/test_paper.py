@@ -128,15 +128,15 @@ def test_a_failed_write_leaves_nothing(
 
 @pytest.mark.slow
 def test_the_real_walks(tmp_path: Path) -> None:
-    """Two-step walks on threads: the nominal and the seed-0 symmetric draw walk ok; the 45 %
-    upper corner walks both steps, its support heel off the ground for at most a few ticks
-    after its first landing (measured: 1), at the errors `biped9 reproduce` gives."""
+    """Two-step walks on threads (one for the x3 robot): all four walk with status ok, the 45 %
+    upper corner at the errors `biped9 reproduce` gives (its heel and toe kept loaded by the
+    contact filter; before, its heel rose for one tick after the first landing)."""
     chosen = experiments(steps=2, long_steps=1)
     with ThreadPoolExecutor(2) as pool:
         results = run_experiments(chosen, pool)
     status = {name: result.metrics.status for name, result in results.items()}
-    assert status["nominal"] == status["45% uniform"] == "ok"
+    assert set(status.values()) == {"ok"}, status
     upper = results["45% upper"].metrics
-    assert upper.steps_completed == 2 and upper.infeasible_contact_ticks <= 5, upper.reason
+    assert upper.steps_completed == 2 and upper.infeasible_contact_ticks == 0
     assert upper.steps[0].mean_abs_error_rad == pytest.approx(0.00672, rel=0.15)
     assert upper.steps[1].mean_abs_error_rad == pytest.approx(0.00635, rel=0.15)

@@ -159,6 +159,16 @@ def test_contact_modes_that_chatter_end_the_walk(monkeypatch: pytest.MonkeyPatch
     assert m.sim_time_s == 0.0
 
 
+def test_a_landing_whose_energy_audit_fails_ends_the_walk(monkeypatch: pytest.MonkeyPatch) -> None:
+    """The walk stops at the landing whose step does not balance ("inconsistent"), instead of
+    starting a step with a failed log (a 45 % computed-torque robot crashed so, with an
+    IndexError, on a step of no ticks)."""
+    monkeypatch.setattr("biped9.sim.walk_log.ENERGY_TOLERANCE", -1.0)  # every audit fails
+    m = walk(WalkConfig(steps=2, record=False)).metrics
+    assert m.status == "inconsistent" and m.reason.startswith("step 1: the energy balance")
+    assert m.steps_completed == 1 and len(m.steps) == 1
+
+
 def test_without_recording_only_metrics_come_back() -> None:
     result = walk(WalkConfig(steps=1, controller="computed-torque", record=False))
     assert result.trajectory is None
