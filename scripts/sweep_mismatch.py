@@ -23,6 +23,7 @@ from pathlib import Path
 
 import pandas as pd
 
+from biped9.cli import exit_codes
 from biped9.cli.main import main as biped9_main
 from biped9.sweep import load_rows, summarize
 
@@ -97,13 +98,14 @@ def main(argv: Sequence[str] | None = None) -> int:
     common += ["--no-plots"] + ["--no-progress"] * args.no_progress
     if args.workers is not None:
         common += ["--workers", args.workers]
-    summaries = []
+    summaries, worst = [], exit_codes.OK
     for text in args.mismatches.split(","):
         mismatch = float(text)
         out = args.out / f"m{mismatch:g}"
         code = biped9_main(["sweep", "--out", str(out), "--mismatch", text, *common])
-        if code != 0:
+        if code not in (exit_codes.OK, exit_codes.NOT_OK):  # NOT_OK: a case raised
             return code
+        worst = max(worst, code)
         summaries.append(summarize(load_rows(out)).assign(mismatch=mismatch))
     summary = pd.concat(summaries, ignore_index=True)
     summary.to_csv(args.out / "mismatch.csv", index=False)
@@ -125,7 +127,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     (args.out / "mismatch.md").write_text(text)
     print()
     print(text, end="")
-    return 0
+    return worst  # 1 if a case raised: its rows say "error"
 
 
 if __name__ == "__main__":

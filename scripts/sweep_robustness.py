@@ -28,6 +28,7 @@ from pathlib import Path
 
 import pandas as pd
 
+from biped9.cli import exit_codes
 from biped9.cli.main import main as biped9_main
 from biped9.sweep import load_rows, summarize
 
@@ -94,13 +95,14 @@ def main(argv: Sequence[str] | None = None) -> int:
         if value is not None:
             common += [f"--{option.replace('_', '-')}", value]
     common += ["--no-progress"] * args.no_progress + ["--no-plots"] * args.no_plots
-    summaries = []
+    summaries, worst = [], exit_codes.OK
     for filtered, flags in FILTERS.items():
         for level in LEVELS:
             out = args.out / filtered / f"e{level:g}"
             code = biped9_main(["sweep", "--out", str(out), *level_sweep(level), *common, *flags])
-            if code != 0:
+            if code not in (exit_codes.OK, exit_codes.NOT_OK):  # NOT_OK: a case raised
                 return code
+            worst = max(worst, code)
             summary = summarize(load_rows(out))
             summaries.append(summary.assign(level=level, filter=filtered))
     summary = pd.concat(summaries, ignore_index=True)
@@ -117,7 +119,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     (args.out / "robustness.md").write_text(text)
     print()
     print(text, end="")
-    return 0
+    return worst  # 1 if a case raised: its rows say "error"
 
 
 if __name__ == "__main__":
