@@ -33,7 +33,7 @@ from biped9.hybrid.impact import ImpactResult
 from biped9.hybrid.plant import Plant, PlantState
 from biped9.model.parameters import nominal_parameters
 from biped9.model.robot import Robot
-from biped9.model.urdf import other_side
+from biped9.model.urdf import joint_names, other_side
 from biped9.sim.config import WalkConfig
 from biped9.sim.control_tick import ControlTick, phase_slice
 from biped9.sim.metrics import RunMetrics
@@ -48,6 +48,9 @@ TRUNK_LIMIT_RAD = 1.0
 COM_HEIGHT_MIN_M = 0.55
 RATE_LIMIT = 500.0
 FALL_CHECK_S = 0.01
+#: A joint turned further than this has folded its links through each other [rad] (the URDF's
+#: limits; the plant does not enforce them): the walk has diverged.
+JOINT_LIMIT_RAD = np.pi
 #: The swing foot counts as lifted once its lowest point is this high [m]; a touchdown before
 #: that is the foot still leaving the ground, one after it a landing (or a scuff).
 LIFT_HEIGHT_M = 0.005
@@ -369,6 +372,15 @@ class _Walk:
         ):
             self.log.fail(
                 "diverged", f"step {index + 1}: non-finite or runaway state at t={t:.3f} s"
+            )
+            return
+        joints_now = self.plant.to_air(state, "left")[0][3:]
+        if np.abs(joints_now).max() > JOINT_LIMIT_RAD:
+            turned = int(np.argmax(np.abs(joints_now)))
+            self.log.fail(
+                "diverged",
+                f"step {index + 1}: the {joint_names('left')[turned]} joint turned to "
+                f"{joints_now[turned]:+.2f} rad at t={t:.3f} s, beyond +-pi (its links folded)",
             )
             return
         self.log.depth(max(-min(g.heights.values(), default=0.0), self.plant.row_residual(state)))

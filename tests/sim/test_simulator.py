@@ -169,6 +169,20 @@ def test_a_landing_whose_energy_audit_fails_ends_the_walk(monkeypatch: pytest.Mo
     assert m.steps_completed == 1 and len(m.steps) == 1
 
 
+def test_a_foot_that_folds_over_ends_the_walk_diverged() -> None:
+    """PD on a robot of the paper's box spins the light right foot about its metatarsal; past
+    +-pi its segments fold through each other (the plant has no joint limits), and the walk
+    ends "diverged" there, naming the joint (it used to raise PlantStateError at the next
+    touchdown, a sweep's "error" row)."""
+    from biped9.sweep import SweepSpec
+
+    spec = SweepSpec(levels=(1.0,), controllers=("pd",), samples=20, steps=5, box=PAPER_ERRORS)
+    case = {c.case_id: c for c in spec.cases()}["e1-pd-0014"]
+    m = walk(case.walk_config(record=False)).metrics
+    assert m.status == "diverged"
+    assert "the right_mtp joint turned to +3.14 rad at t=0.987 s, beyond +-pi" in m.reason
+
+
 def test_without_recording_only_metrics_come_back() -> None:
     result = walk(WalkConfig(steps=1, controller="computed-torque", record=False))
     assert result.trajectory is None
