@@ -30,7 +30,7 @@ from biped9.hybrid.energy import EnergyAudit, mechanical_energy
 from biped9.hybrid.events import Guards, advance, guards, lift_off, settle, touch_down
 from biped9.hybrid.exchange import exchange, joints
 from biped9.hybrid.impact import ImpactResult
-from biped9.hybrid.plant import Plant, PlantState
+from biped9.hybrid.plant import Plant, PlantState, PlantStateError
 from biped9.model.parameters import nominal_parameters
 from biped9.model.robot import Robot
 from biped9.model.urdf import joint_names, other_side
@@ -172,7 +172,15 @@ class _Walk:
         t, end = 0.0, None
         for index in range(first, first + (self.config.steps if state is not None else 0)):
             assert state is not None
-            outcome = self.run_step(index, self.reference.step(index), support, t, state)
+            try:
+                outcome = self.run_step(index, self.reference.step(index), support, t, state)
+            except (
+                PlantStateError
+            ) as error:  # a bug of the hybrid bookkeeping: say so, do not crash
+                self.log.fail(
+                    "inconsistent", f"step {index + 1}: the plant refused a state: {error}"
+                )
+                outcome = None
             if outcome is None:
                 end = None
                 break

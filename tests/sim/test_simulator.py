@@ -183,6 +183,20 @@ def test_a_foot_that_folds_over_ends_the_walk_diverged() -> None:
     assert "the right_mtp joint turned to +3.14 rad at t=0.987 s, beyond +-pi" in m.reason
 
 
+def test_a_state_the_plant_refuses_is_a_status_not_a_crash() -> None:
+    """A robot 10 % mismatched left to right (seed 15) reaches a touchdown with its support toe
+    0.23 mm below the ground and pitched 2e-3 rad, and the mode after the impact refuses the
+    state (a known gap of the hybrid plant, docs/walking.md): the walk ends "inconsistent" with
+    the plant's words, instead of raising."""
+    from biped9.sweep import SweepSpec
+
+    spec = SweepSpec(levels=(0.0,), samples=20, steps=5, box=PAPER_ERRORS, mismatch=0.1)
+    case = {c.case_id: c for c in spec.cases()}["e0-smc-0015"]
+    m = walk(case.walk_config(record=False)).metrics
+    assert m.status == "inconsistent"
+    assert m.reason.startswith("step 1: the plant refused a state: the left toe is not at rest")
+
+
 def test_without_recording_only_metrics_come_back() -> None:
     result = walk(WalkConfig(steps=1, controller="computed-torque", record=False))
     assert result.trajectory is None
