@@ -278,12 +278,18 @@ def _start_kick(
     t_limit: float,
     t_start: float,
 ) -> QuinticSpline:
-    """The kick's ankle curve from ``t`` (`_ankle_in_kick`), if the heel can rise there.
+    """The kick's ankle curve from ``t``, if the heel can rise there.
+
+    The heel rises: the ankle returns to 90 deg within the pattern's ``ankle_return_time``.
 
     Raises:
         Biped9Error: with the CoP on the toe the heel would be pushed down.
     """
-    ankle_kick = _ankle_in_kick(dynamics, t, q, v, end_ankle, t_limit)
+    a_now = dynamics.acceleration(t, q, v, None)[ANKLE]
+    t_back = t + dynamics.pattern.ankle_return_time
+    ankle_kick = QuinticSpline(
+        [Knot(t, q[ANKLE], v[ANKLE], a_now), Knot(t_back, end_ankle), Knot(t_limit, end_ankle)]
+    )
     if dynamics.acceleration(t, q, v, ankle_kick)[KICK] < 0.0:
         raise Biped9Error(
             f"the kick cannot start at t={t_start + t:.3f} s: with the CoP on the toe the "
@@ -310,19 +316,3 @@ def _touchdown(
         return dynamics.swing_height(state[0], state[1], ankle_kick)
 
     return locate_event(advance, height, dt)[1]
-
-
-def _ankle_in_kick(
-    dynamics: StepDynamics,
-    t: float,
-    q: np.ndarray,
-    v: np.ndarray,
-    end_ankle: float,
-    t_limit: float,
-) -> QuinticSpline:
-    """The heel rises: the ankle returns to 90 deg within the pattern's ankle_return_time."""
-    a_now = dynamics.acceleration(t, q, v, None)[ANKLE]
-    t_back = t + dynamics.pattern.ankle_return_time
-    return QuinticSpline(
-        [Knot(t, q[ANKLE], v[ANKLE], a_now), Knot(t_back, end_ankle), Knot(t_limit, end_ankle)]
-    )
