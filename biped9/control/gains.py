@@ -3,8 +3,10 @@
 from __future__ import annotations
 
 import numpy as np
+import pinocchio as pin
 
 from biped9.errors import ParameterError, ShapeError
+from biped9.model import RigidBodyDynamics
 
 #: A scalar gain, or one value per joint.
 Gain = float | tuple[float, ...]
@@ -70,3 +72,13 @@ def gain_vector(name: str, gain: Gain, nv: int) -> np.ndarray:
         array = np.full(nv, float(gain))
     array.flags.writeable = False
     return array
+
+
+def effective_inertia(model: RigidBodyDynamics, q: np.ndarray) -> np.ndarray:
+    """(nv,) the inertia each joint drives with the others free, m_i = 1 / (D^-1)_ii [kg m^2].
+
+    D_ii would overstate a distal joint's (the light foot's) by up to ~170x: gains set from it
+    make the loop unstable at 2 ms. The diagonal of Pinocchio's D^-1 (its upper triangle is
+    computed; the diagonal is whole).
+    """
+    return 1.0 / np.diag(pin.computeMinverse(model.model, model.data, q))

@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 
 from biped9.control.base import Controller
-from biped9.control.gains import Gain, check_gain, gain_vector
+from biped9.control.gains import Gain, check_gain, effective_inertia, gain_vector
 from biped9.control.per_model import PerModel
 from biped9.control.reference import Reference, check_state
 from biped9.control.settings import ControllerSettings
@@ -69,9 +69,7 @@ class PDController(Controller):
             nv = model.nv
             at = np.zeros(model.nq) if q is None else np.asarray(q, dtype=float)
             lam = gain_vector("lambda", self.lambda_, nv)
-            # the inertia each joint drives with the others free, 1 / (D^-1)_ii: D^_ii would
-            # overstate a distal joint's by up to ~170x at 2 ms and make the loop unstable
-            inertia = 1.0 / np.diag(np.linalg.inv(model.mass_matrix(at)))
+            inertia = effective_inertia(model, at)
             kp = lam**2 * inertia if self.kp is None else gain_vector("kp", self.kp, nv)
             kd = 2.0 * lam * inertia if self.kd is None else gain_vector("kd", self.kd, nv)
             return kp, kd

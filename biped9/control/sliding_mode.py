@@ -6,11 +6,10 @@ from dataclasses import dataclass
 from typing import NamedTuple
 
 import numpy as np
-import pinocchio as pin
 
 from biped9.control.base import Controller, ControllerDiagnostics
 from biped9.control.bounds import ModelErrorBound
-from biped9.control.gains import Gain, gain_vector
+from biped9.control.gains import Gain, effective_inertia, gain_vector
 from biped9.control.per_model import PerModel
 from biped9.control.reference import Reference, check_state
 from biped9.control.settings import ControllerSettings
@@ -173,8 +172,7 @@ class SlidingModeController(Controller):
         K = terms.bound.torque_error_abs(q, np.abs(v), np.abs(qd_r), np.abs(qdd_r)) + terms.eta
         if self.switching == "sat":
             if terms.phi is None:  # balanced: Kbar / Phi = lambda m, with Kbar = K - Phi' ~ K
-                # m_i = 1 / (D^-1)_ii: the diagonal of Pinocchio's (upper-triangular) D^-1
-                inertia = 1.0 / np.diag(pin.computeMinverse(model.model, model.data, q))
+                inertia = effective_inertia(model, q)
                 bandwidth = np.where(inertia < LIGHT_JOINT_INERTIA, terms.light_lambda, lam)
                 # K sat(s / Phi) with Phi = K / (bandwidth m) is clip(bandwidth m s, -K, K),
                 # which stays finite where K = 0 (eta = 0, no uncertainty: Phi = 0)
