@@ -41,8 +41,8 @@ side and M on the other without moving the body, and through the RNEA's metatars
 both f_A and f_B are affine in (tau, tau_1). In foot flat tau_1 is a variable of the QP too,
 nearly free in its cost, with f_A, f_B >= `MIN_POINT_FORCE_N` (the measured heel load corrects
 tau_lock as the measured wrench corrects w). Without it, 11 of 20 robots of the paper's box
-rolled their foot 15-25 ms after their first landing, the CoP well inside [A, B], because the
-sharing's integrator lagged the ankle torque by a tick (docs/walking.md).
+rolled their foot after their first landing (9 within 30 ms), the CoP well inside [A, B],
+because the sharing's integrator lagged the ankle torque by a tick (docs/walking.md).
 
 While the filter acts, the sliding condition (eq. 18) is given up on purpose: the robot
 deviates from the references instead of rolling its foot, and the feedback takes it back when
