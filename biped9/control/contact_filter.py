@@ -29,7 +29,14 @@ otherwise solves the small QP
     min (tau - tau_c)^T D^^-1 (tau - tau_c)   s.t. the five linear conditions on w(tau),
 
 the change of torque that changes the joint accelerations least in the model's kinetic metric,
-with proxsuite's ProxQP. Only the nominal robot is used.
+by quadprog's dual active-set method (Goldfarb-Idnani), exact to rounding. Only the nominal
+robot is used.
+
+Why quadprog, not ProxQP: ProxQP's answer to one problem differed from call to call in one
+process by up to 4.5e-13 N m, with where its work arrays landed in memory, and by up to 5.7e-6
+N m from the exact answer (its tolerance is on residuals, not on the active set). A walk that
+diverges within tens of ms amplified that into failure times that depended on PYTHONHASHSEED
+(0.035 s or 0.026 s, sweep case `e2-computed-torque-0000`), so sweeps were not reproducible.
 
 A flat sole has two segments, and the whole sole's CoP inside [A, B] does not keep both on the
 ground: the heel segment's balance about M does. The support metatarsal's torque tau_1 (the
@@ -54,7 +61,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-import proxsuite
+import quadprog
 
 from biped9.hybrid.ground_reaction import GroundReactionModel
 from biped9.model.parameters import SIDES
@@ -267,22 +274,19 @@ class ContactFilter:
 
     @staticmethod
     def _nearest(A: np.ndarray, b: np.ndarray, H: np.ndarray, x_c: np.ndarray) -> np.ndarray:
-        """x_c if A x_c <= b, else the minimizer of (x - x_c)^T H (x - x_c) s.t. A x <= b."""
+        """x_c if A x_c <= b, else the minimizer of (x - x_c)^T H (x - x_c) s.t. A x <= b.
+
+        When no x satisfies the conditions (quadprog finds them inconsistent), x_c: the sole
+        cannot give what any torque asks, and the plant shows what follows.
+        """
         slack = b - A @ x_c
         if np.all(slack >= 0.0):
             return x_c.copy()
-        # the solver's tolerance is absolute: solve for the change in units of the torque's size
-        scale = max(float(np.abs(x_c).max()), 1.0)
-        results = proxsuite.proxqp.dense.solve(
-            H,
-            np.zeros(len(x_c)),
-            None,
-            None,
-            A,
-            np.full(len(b), -np.inf),
-            slack / scale,
-            eps_abs=1e-10,
-            eps_rel=0.0,
-            max_iter=1000,
-        )
-        return x_c + np.asarray(results.x, dtype=float) * scale
+        # quadprog: min 1/2 y^T G y - a^T y s.t. C^T y >= b, here y = x - x_c
+        try:
+            change = quadprog.solve_qp(H, np.zeros(len(x_c)), -A.T, -slack)[0]
+        except ValueError as error:
+            if "inconsistent" not in str(error):  # "matrix G is not positive definite": a bug
+                raise
+            return x_c.copy()
+        return x_c + change

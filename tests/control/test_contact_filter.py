@@ -72,9 +72,10 @@ def test_the_filtered_wrench_is_feasible_and_a_feasible_one_passes(
 
 @pytest.mark.parametrize("phase", ["foot_flat", "kick"])
 def test_the_filter_moves_the_torques_least_in_the_kinetic_metric(robot: Robot, phase: str) -> None:
-    """The result satisfies the QP's optimality (KKT) conditions: the cost's gradient
+    """The result satisfies the QP's optimality (KKT) conditions to rounding: the cost's gradient
     2 D^-1 (tau - tau_c) is minus a non-negative combination of the active conditions' normals,
-    a certificate of the global minimum of a convex QP."""
+    a certificate of the global minimum of a convex QP. (ProxQP's answer met them to 1e-6 only,
+    and lay off its active conditions by more than 1e-9.)"""
     j, jd, cut = random_state(7, phase)
     model = robot.model("left", phase)
     tau_c = model.nonlinear_effects(j[cut], jd[cut])
@@ -84,10 +85,11 @@ def test_the_filter_moves_the_torques_least_in_the_kinetic_metric(robot: Robot, 
     assert np.any(G @ (S @ tau_c + c) > h)
     result = contact.filter("left", phase, j, jd, cut, tau_c, None)
     A = G @ S
-    active = G @ (S @ result.tau + c) - h > -1e-6 * np.abs(tau_c).max()
+    active = G @ (S @ result.tau + c) - h > -1e-9 * np.abs(tau_c).max()
+    assert active.any()
     gradient = 2 * np.linalg.inv(model.mass_matrix(j[cut])) @ (result.tau - tau_c)
     multipliers, residual = nnls(A[active].T, -gradient)
-    assert residual <= 1e-6 * np.linalg.norm(gradient)
+    assert residual <= 1e-10 * np.linalg.norm(gradient)
     assert multipliers.max() > 0.0
 
 

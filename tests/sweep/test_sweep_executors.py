@@ -6,6 +6,8 @@ from __future__ import annotations
 import os
 import re
 import socket
+import subprocess
+import sys
 import time
 from pathlib import Path
 
@@ -44,15 +46,8 @@ def deterministic(rows: pd.DataFrame) -> pd.DataFrame:
 @pytest.mark.dask
 @pytest.mark.slow
 def test_rows_are_identical_across_executors_and_worker_counts(tmp_path: Path) -> None:
-    """The same cases, and the same rows for every walk that walked, from one local worker and
-    from two Dask workers.
-
-    A walk that diverges within tens of ms is not reproducible at the bit level across worker
-    processes (found 2026-12-16: e2-computed-torque-0000 diverged at t = 0.035 s or 0.027 s by
-    the process's PYTHONHASHSEED, e2-pd-0000 ended infeasible-contact or diverged by what the
-    process ran before; the cause is not found yet, docs/sweeps.md), so only the ok rows are
-    compared whole.
-    """
+    """The same cases and the same rows from one local worker and from two Dask workers,
+    including the walks that diverge within tens of ms (see the hash-seed test below)."""
     with local_pool(1) as pool:
         by_pool = run_sweep(SPEC, pool, tmp_path / "pool", progress=False)
     with dask_local(2) as client:
@@ -61,16 +56,45 @@ def test_rows_are_identical_across_executors_and_worker_counts(tmp_path: Path) -
     assert set(by_pool["status"]) <= set(STATUSES)
     assert by_pool["step0_mean_abs_error_rad"].notna().any()  # the walk ran and was measured
     assert set(by_pool.loc[by_pool["level"] == 2.0, "draw"]) == {"log-uniform"}
-    assert list(by_pool["case_id"]) == list(by_dask["case_id"])
-    walked = (by_pool["status"] == "ok").to_numpy()
-    assert walked.any()
-    pd.testing.assert_frame_equal(deterministic(by_pool[walked]), deterministic(by_dask[walked]))
+    assert (by_pool["status"] == "ok").any() and (by_pool["status"] != "ok").any()
+    pd.testing.assert_frame_equal(deterministic(by_pool), deterministic(by_dask))
     # every case ran in a worker process ("host:pid"), none in this one; the pool has one
     here = str(os.getpid())
     for rows in (by_pool, by_dask):
         assert all(worker.rpartition(":")[2] not in ("", here) for worker in rows["worker"])
     assert by_pool["worker"].nunique() == 1
     assert set(by_dask["worker"]).isdisjoint(by_pool["worker"])
+
+
+_ONE_CASE = """
+from biped9.sweep import SweepSpec
+from biped9.sweep.row import execute_case
+spec = SweepSpec(levels=(2.0,), controllers=("computed-torque",), samples=1, steps=1)
+row = execute_case(spec.cases()[0]).row
+print(row["case_id"], row["status"], repr(row["sim_time_s"]), repr(row["max_abs_error_rad"]))
+"""
+
+
+@pytest.mark.slow
+def test_a_diverging_walk_is_the_same_bit_for_bit_under_any_hash_seed() -> None:
+    """`e2-computed-torque-0000` diverges within 30 ms: it amplifies any difference of rounding.
+
+    Under ProxQP its contact filter's answers differed by up to 4.5e-13 N m with where the
+    solver's arrays landed in memory, and the walk diverged at t = 0.035 s under
+    PYTHONHASHSEED=0 and 0.026 s under 2; quadprog's are the same bits every time.
+    """
+    lines = {
+        subprocess.run(
+            [sys.executable, "-c", _ONE_CASE],
+            env={**os.environ, "PYTHONHASHSEED": seed},
+            capture_output=True,
+            text=True,
+            check=True,
+        ).stdout
+        for seed in ("0", "2")
+    }
+    assert len(lines) == 1
+    assert "e2-computed-torque-0000 diverged" in lines.pop()
 
 
 @pytest.mark.slow
