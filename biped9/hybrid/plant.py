@@ -11,6 +11,10 @@ point keeps its place and velocity (`to_air`, `from_air`).
 
 Contact forces come from one formula in every mode: the air model's inverse dynamics of the
 motion, RNEA(q, v, a) - tau = J_c^T lambda, solved for the contact points' forces.
+
+(Longer than most modules, ~430 lines, on purpose: the modes, their tree coordinates, the
+dynamics, the contact forces and the drift projection all work on the same per-mode tree and
+its anchors; apart, each would need the others' coordinate maps.)
 """
 
 from __future__ import annotations

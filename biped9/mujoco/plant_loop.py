@@ -31,6 +31,9 @@ The stance (`MujocoSettings.stance`): "held" welds the support toe flat on the f
 tick its M and B touch the ground to the next landing (the ideal plant's fixed base, the paper's
 assumption; its loads are the weld's wrench), "free" leaves it on its contacts. The controller
 needs the held toe: on the free floor it rolls the toe within a few ticks (docs/contact.md).
+
+(Longer than most modules, ~410 lines, on purpose: `_FloorWalk.run_step` is one scheduler loop,
+as the ideal plant's `biped9.sim.simulator`; what it reads from MuJoCo is `floor_state`.)
 """
 
 from __future__ import annotations
@@ -46,12 +49,12 @@ from biped9.errors import ParameterError
 from biped9.gait.step_reference import StepReference
 from biped9.gait.walking_reference import cached_walking_reference
 from biped9.hybrid.energy import mechanical_energy
-from biped9.model.coordinates import swap_support
 from biped9.model.parameters import nominal_parameters
 from biped9.model.robot import Robot
 from biped9.model.urdf import other_side
 from biped9.mujoco.floor import Floor, support_reaction
 from biped9.mujoco.floor_log import FloorLog, FloorStep
+from biped9.mujoco.floor_state import FloorState
 from biped9.mujoco.mjcf import MujocoSettings
 from biped9.mujoco.model import MujocoBiped
 from biped9.sim.config import WalkConfig
@@ -175,83 +178,9 @@ class _FloorWalk:
             config = replace(config, settings=replace(config.settings, contact_filter=False))
         self.control = ControlTick(config, nominal, true, controller, LANDING_GRACE_S)
         self.log = FloorLog(config.record)
-        self.held: str | None = None  # the toe the weld holds ("held" stance)
+        self.state = FloorState(self.biped, self.floor, true)
         ticks = np.ceil(IMPACT_TIME_CONSTANTS * settings.solref[0] / config.dt_control - 1e-9)
         self.impact_s = float(ticks) * config.dt_control
-
-    # --- coordinates ---------------------------------------------------------------------------
-    def world(self) -> tuple[np.ndarray, np.ndarray]:
-        """The left-rooted air model's (q, v): MuJoCo's qpos and qvel."""
-        return self.biped.air_state()
-
-    def trunk(self) -> tuple[float, float]:
-        """The trunk's pitch [rad] and pitch rate [rad/s] over the ground (its inertial sensor)."""
-        q, v = self.world()
-        return (
-            self.world_air.frame_pitch(q, "trunk"),
-            float(self.world_air.frame_velocity(q, v, "trunk")[2]),
-        )
-
-    def joints(self, support: str) -> tuple[np.ndarray, np.ndarray]:
-        """(j, j') (8,) each in the chain rooted at ``support``."""
-        q, v = self.world()
-        if support != "left":
-            q, v = swap_support(self.true, "left", q, v)
-        return q[3:], v[3:]
-
-    def toe_pitch(self, support: str) -> float:
-        """Pitch of the support's toe segment off the ground [rad]."""
-        return float(self.world_air.frame_pitch(self.world()[0], f"{support}_toe"))
-
-    def release(self) -> None:
-        """Release both toes' welds ("held" stance): the feet rest on their contacts only."""
-        model, data = self.biped.model, self.biped.data
-        for side in ("left", "right"):
-            data.eq_active[model.equality(f"{side}_stance").id] = False
-            self.floor.enable((f"{side}_M", f"{side}_B"), True)
-        self.held = None
-        self.forward()
-
-    def held_loads(self, side: str) -> np.ndarray:
-        """(f_M, f_B) [N]: the welded toe's wrench as the normal loads of its M and B."""
-        _, F_z, M_y = self.floor.toe_wrench(side)
-        x_B = float(self.floor.point_xz(f"{side}_B")[0] - self.floor.point_xz(f"{side}_M")[0])
-        f_B = -M_y / x_B  # M_y = -x_B f_B about M (`floor.support_reaction`)
-        return np.array([F_z - f_B, f_B])
-
-    def forces(self) -> dict[str, np.ndarray]:
-        """The floor's forces per point (`Floor.forces`), the welded toe's from its weld."""
-        forces = self.floor.forces()
-        if self.held is not None:
-            F_x = self.floor.toe_wrench(self.held)[0]
-            f_M, f_B = self.held_loads(self.held)
-            forces[f"{self.held}_M"] = np.array([F_x, f_M])
-            forces[f"{self.held}_B"] = np.array([0.0, f_B])
-        return forces
-
-    def touching(self) -> set[str]:
-        """The points on the ground (`Floor.touching`), the welded toe's M and B among them."""
-        on = self.floor.touching()
-        return on | {f"{self.held}_M", f"{self.held}_B"} if self.held is not None else on
-
-    def hold(self, support: str) -> None:
-        """Weld the ``support`` toe where it is and release the other ("held" stance)."""
-        model, data = self.biped.model, self.biped.data
-        for side in ("left", "right"):
-            data.eq_active[model.equality(f"{side}_stance").id] = side == support
-        self.floor.enable((f"{support}_M", f"{support}_B"), False)  # the weld carries them
-        self.held = support
-        anchor = model.body(f"{support}_anchor").mocapid[0]
-        toe = model.body(f"{support}_toe").id
-        # held flat on the floor where it landed, as the ideal plant's exchange sets the landed
-        # root's residual height and pitch to zero (`PlantState.snap`)
-        data.mocap_pos[anchor] = (data.xpos[toe][0], 0.0, 0.0)
-        data.mocap_quat[anchor] = (1.0, 0.0, 0.0, 0.0)
-        self.forward()
-
-    def forward(self) -> None:
-        """MuJoCo's forward dynamics at the current state (contacts and forces up to date)."""
-        self.biped._mujoco.mj_forward(self.biped.model, self.biped.data)
 
     # --- the walk ------------------------------------------------------------------------------
     def run(self, started: float) -> WalkResult:
@@ -263,7 +192,7 @@ class _FloorWalk:
         root = np.array([0.0, -START_SINK_M, 0.0])
         self.biped.set_state(np.concatenate((root, j)), np.concatenate((np.zeros(3), jd)))
         self.biped.data.ctrl[:] = 0.0
-        self.forward()
+        self.state.forward()
         t = 0.0
         for index in range(self.config.steps):
             outcome = self.run_step(index, self.reference.step(index), support, t)
@@ -293,8 +222,8 @@ class _FloorWalk:
         toe_tip = float(self.true.foot(support).B[0])
         x_M = float(floor.point_xz(f"{support}_M")[0])
         step = FloorStep(index, support, t0, len(log.recorder), x_M)
-        step.energy_start = mechanical_energy(self.world_air, *self.world())
-        recovery = control.rebase(step_ref, 0.0, t0, *self.joints(support))
+        step.energy_start = mechanical_energy(self.world_air, *self.state.world())
+        recovery = control.rebase(step_ref, 0.0, t0, *self.state.joints(support))
         control.sharing.reset()
         control.leveling.reset(t0)
         phase, flat_seen, lifted = "foot_flat", False, False
@@ -304,25 +233,25 @@ class _FloorWalk:
         # constants on the soft floor; the sole's loads are impact forces until it has settled
         impact_end = t0 + self.impact_s if index > 0 else None
         if self.settings.stance == "held":
-            self.release()  # the old support leaves the weld at the landing, as its contacts
+            self.state.release()  # the old support leaves the weld at the landing, as its contacts
         dt, h = self.config.dt_control, self.settings.timestep_s
         last_fall_check = -np.inf
         for k in range(round((step_ref.duration + LANDING_GRACE_S) / dt)):
             t = t0 + k * dt
             if self.progress is not None:
                 self.progress(t)
-            if self.settings.stance == "held" and not held and self.touching() >= toe_points:
-                self.hold(support)
+            if self.settings.stance == "held" and not held and self.state.touching() >= toe_points:
+                self.state.hold(support)
                 held = True
-            j, jd = self.joints(support)
-            forces = self.forces()  # under the last tick's torques, as the sole sensors
-            on = {p for p in self.touching() if p.startswith(f"{support}_")}
+            j, jd = self.state.joints(support)
+            forces = self.state.forces()  # under the last tick's torques, as the sole sensors
+            on = {p for p in self.state.touching() if p.startswith(f"{support}_")}
             flat = len(on) == 3
             flat_seen = flat_seen or flat
             heel_up = flat_seen and f"{support}_A" not in on
             # the held stance's weld holds the toe segment: a raised heel is the kick model's
             # case at any time of the step (the ideal plant's early heel is a foot that rolls)
-            early = heel_up and self.held is not None
+            early = heel_up and self.state.held is not None
             if phase == "foot_flat" and (
                 early or control.kick_now(step_ref, t - t0, support, j, heel_up)
             ):
@@ -335,13 +264,13 @@ class _FloorWalk:
                 recovery = control.rebase(step_ref, t - t0, t, j, jd)
                 if t >= impact_end - 1e-9:
                     impact_end = None
-            if self.held is not None and min(forces[p][1] for p in toe_points) < 0.0:
+            if self.state.held is not None and min(forces[p][1] for p in toe_points) < 0.0:
                 log.toe_pull_ticks += 1  # the weld holds a toe that a floor would let turn
             sole = None
             if impact_end is None:
                 sole = np.array([forces.get(f"{support}_{p}", (0.0, 0.0)) for p in "AMB"])
-            j_seen, jd_seen = control.view(support, holds, j, jd, self.trunk())
-            swinging = not any(p.startswith(f"{swing}_") for p in self.touching())
+            j_seen, jd_seen = control.view(support, holds, j, jd, self.state.trunk())
+            swinging = not any(p.startswith(f"{swing}_") for p in self.state.touching())
             tau, violations, ref_j, ref_jd = control.torques(
                 t, step_ref, t - t0, recovery, phase, j_seen, jd_seen, sole, holds, swinging
             )
@@ -359,32 +288,32 @@ class _FloorWalk:
             self.biped.data.ctrl[:] = tau if support == "left" else -tau[::-1]
             for sub in range(self.substeps):
                 self.biped._mujoco.mj_step(self.biped.model, self.biped.data)
-                self.forward()
+                self.state.forward()
                 t_sub = t + (sub + 1) * h
                 if not self.watch(index, t_sub):
                     break
                 landed = [p for p in floor.forces() if p.startswith(f"{swing}_")]
                 if lifted and landed:
-                    step.work += float(tau @ (self.joints(support)[0] - j))
+                    step.work += float(tau @ (self.state.joints(support)[0] - j))
                     return self.land(index, step, support, landed, toe_tip, t_sub)
                 lifted = lifted or floor.sole_height(swing) > LIFT_HEIGHT_M
-            step.work += float(tau @ (self.joints(support)[0] - j))
+            step.work += float(tau @ (self.state.joints(support)[0] - j))
             if not log.ok:
                 break
-            if not toe_down and self.touching() >= toe_points:
+            if not toe_down and self.state.touching() >= toe_points:
                 # a landing foot turns until its toe lies on the ground: from then on it can
                 # roll, and its slide is measured from there
                 toe_down, step.x_m_start = True, float(floor.point_xz(f"{support}_M")[0])
             if toe_down:
                 x_M = float(floor.point_xz(f"{support}_M")[0])
-                log.watch_support(step, t + dt, self.toe_pitch(support), x_M)
+                log.watch_support(step, t + dt, self.state.toe_pitch(support), x_M)
             if not log.ok:
                 break
         else:
             t_late = t0 + step_ref.duration + LANDING_GRACE_S
             log.fail("fell", f"step {index + 1}: no touchdown by t={t_late:.3f} s")
         step.t_end = t0 + (k + 1) * dt
-        step.energy_end = mechanical_energy(self.world_air, *self.world())
+        step.energy_end = mechanical_energy(self.world_air, *self.state.world())
         log.finish_step(step, touchdown=False)
         return None
 
@@ -397,7 +326,7 @@ class _FloorWalk:
             - self.floor.point_xz(f"{support}_M")[0]
         )
         step.t_end = t
-        step.energy_end = mechanical_energy(self.world_air, *self.world())
+        step.energy_end = mechanical_energy(self.world_air, *self.state.world())
         step.landing = "+".join(sorted(landed))
         if length <= toe_tip:
             self.log.fail(
@@ -413,7 +342,7 @@ class _FloorWalk:
     # --- what the walk watches and records -----------------------------------------------------
     def watch(self, index: int, t: float) -> bool:
         """Divergence (a non-finite or runaway state) and how deep a sphere went (penetration)."""
-        _, v = self.world()
+        _, v = self.state.world()
         if not np.all(np.isfinite(v)) or np.abs(v).max() > RATE_LIMIT:
             self.log.fail(
                 "diverged", f"step {index + 1}: non-finite or runaway state at t={t:.3f} s"
@@ -424,7 +353,7 @@ class _FloorWalk:
 
     def fallen(self) -> str:
         """Why the robot has fallen ("" if it has not): the trunk's pitch, the c.o.g.'s height."""
-        q = self.world()[0]
+        q = self.state.world()[0]
         trunk = float(self.world_air.frame_pitch(q, "trunk_top"))
         if abs(trunk) > TRUNK_LIMIT_RAD:
             return f"trunk pitched {trunk:+.2f} rad"
@@ -446,7 +375,7 @@ class _FloorWalk:
         holds: bool,
     ) -> None:
         """One control tick into the log, the support's reaction from the floor's forces."""
-        q_world, v_world = self.world()
+        q_world, v_world = self.state.world()
         x_M = self.floor.point_xz(f"{step.support}_M")[0]
         points_x = {
             f"{step.support}_{p}": float(self.floor.point_xz(f"{step.support}_{p}")[0] - x_M)

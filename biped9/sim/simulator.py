@@ -12,6 +12,10 @@ the next step's reference starts there, at the event's time.
 Failure is an answer: a scuff, a fall, a divergence or an energy balance that does not close
 stops the run with that status, where and when; a contact the ground cannot hold is recorded
 and, with contact="strict", stops it (`WalkLog`).
+
+(Longer than most modules, ~400 lines, on purpose: `_Walk` is the scheduler's one loop, the
+tick, the events inside it and the step's end, with the state they share; what it calls is in
+`biped9.hybrid` and `biped9.sim.control_tick`.)
 """
 
 from __future__ import annotations
