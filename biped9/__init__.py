@@ -26,7 +26,7 @@ from biped9.model import (
     save_parameters,
 )
 from biped9.sim.config import WalkConfig
-from biped9.sim.simulator import WalkResult, walk
+from biped9.sim.simulator import WalkResult, walk, walking_reference
 
 __all__ = [
     "PAPER_ERRORS",
@@ -46,4 +46,5 @@ __all__ = [
     "nominal_parameters",
     "save_parameters",
     "walk",
+    "walking_reference",
 ]

@@ -47,7 +47,7 @@ import numpy as np
 from biped9.control.registry import make_controller
 from biped9.errors import ParameterError
 from biped9.gait.step_reference import StepReference
-from biped9.gait.walking_reference import cached_walking_reference
+from biped9.gait.walking_reference import WalkingReference
 from biped9.hybrid.energy import mechanical_energy
 from biped9.model.parameters import nominal_parameters
 from biped9.model.robot import Robot
@@ -67,6 +67,7 @@ from biped9.sim.simulator import (
     RATE_LIMIT,
     TRUNK_LIMIT_RAD,
     WalkResult,
+    checked_reference,
 )
 from biped9.sim.step_start import standing_pose
 
@@ -110,6 +111,8 @@ def walk_mujoco(
     config: WalkConfig | None = None,
     settings: MujocoSettings | None = None,
     progress: Callable[[float], None] | None = None,
+    *,
+    reference: WalkingReference | None = None,
 ) -> WalkResult:
     """Walk the robot under closed-loop control on the MuJoCo plant (a pure function).
 
@@ -120,6 +123,7 @@ def walk_mujoco(
         settings: the floor and integrator (default: `mujoco_settings` of ``config``); its
             timestep must divide the control period.
         progress: called once per control tick with the simulated time so far [s].
+        reference: the nominal references, as for `biped9.sim.simulator.walk`.
 
     Returns:
         the `WalkResult`, the ideal plant's type; its status is "ok" only if the robot walked
@@ -129,7 +133,8 @@ def walk_mujoco(
         impact instants).
 
     Raises:
-        ParameterError: if the timestep does not divide the control period.
+        ParameterError: if the timestep does not divide the control period, or ``reference``
+            does not fit ``config``.
         MissingDependencyError: if mujoco is not installed.
     """
     config = config if config is not None else WalkConfig()
@@ -145,7 +150,8 @@ def walk_mujoco(
         config.nominal_params if config.nominal_params is not None else nominal_parameters()
     )
     true = Robot(config.true_params if config.true_params is not None else nominal.params)
-    loop = _FloorWalk(config, settings, substeps, nominal, true, progress)
+    reference = checked_reference(config, reference)
+    loop = _FloorWalk(config, settings, substeps, nominal, true, reference, progress)
     return loop.run(started)
 
 
@@ -159,13 +165,11 @@ class _FloorWalk:
         substeps: int,
         nominal: Robot,
         true: Robot,
+        reference: WalkingReference,
         progress: Callable[[float], None] | None,
     ) -> None:
         self.config, self.settings, self.substeps = config, settings, substeps
-        self.true, self.progress = true, progress
-        self.reference = cached_walking_reference(
-            nominal.params, config.pattern, "left", config.impact
-        )
+        self.true, self.reference, self.progress = true, reference, progress
         self.biped = MujocoBiped(true.params, settings)
         self.floor = Floor(self.biped)
         self.world_air = true.model("left", "air")

@@ -27,6 +27,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from biped9.control.registry import make_controller
+from biped9.errors import ParameterError
 from biped9.gait.step_reference import StepReference
 from biped9.gait.walking_reference import WalkingReference, cached_walking_reference
 from biped9.hybrid.contacts import ContactSet, point_side, sole_height
@@ -107,8 +108,9 @@ def walk(
     progress: Callable[[float], None] | None = None,
     *,
     start: StepStart | None = None,
+    reference: WalkingReference | None = None,
 ) -> WalkResult:
-    """Walk the robot under closed-loop control (a pure function of ``config`` and ``start``).
+    """Walk the robot under closed-loop control (a pure function of its arguments).
 
     Args:
         config: the walk (default: `WalkConfig()`, 5 steps of the nominal robot under SMC).
@@ -116,10 +118,17 @@ def walk(
             bar); it does not change the walk.
         start: walk ``config.steps`` steps from this post-touchdown state, at time 0 (a return
             map's step, `biped9.stability`), instead of from standing upright.
+        reference: the nominal references to track, prepared once for many walks
+            (`walking_reference`); default: `walking_reference` of ``config``, from the
+            process's cache.
 
     Returns:
         the `WalkResult`; its ``metrics.status`` is "ok" only if the robot walked every step
         with contacts the ground can hold and an energy balance that closes.
+
+    Raises:
+        ParameterError: if ``reference`` has another walking pattern than ``config`` or does
+            not start on the left foot.
     """
     config = config if config is not None else WalkConfig()
     started = time.perf_counter()
@@ -127,8 +136,36 @@ def walk(
         config.nominal_params if config.nominal_params is not None else nominal_parameters()
     )
     true = Robot(config.true_params if config.true_params is not None else nominal.params)
-    reference = cached_walking_reference(nominal.params, config.pattern, "left", config.impact)
+    reference = checked_reference(config, reference)
     return _Walk(config, nominal, true, reference, progress).run(started, start)
+
+
+def walking_reference(config: WalkConfig) -> WalkingReference:
+    """The nominal references a walk of ``config`` tracks (`cached_walking_reference`).
+
+    Those of its controller's robot, walking pattern and impact map, first support left.
+    """
+    nominal = config.nominal_params if config.nominal_params is not None else nominal_parameters()
+    return cached_walking_reference(nominal, config.pattern, "left", config.impact)
+
+
+def checked_reference(config: WalkConfig, reference: WalkingReference | None) -> WalkingReference:
+    """``reference`` if it fits ``config`` (its pattern, first support left), else an error.
+
+    None gives `walking_reference` of ``config``.
+    """
+    if reference is None:
+        return walking_reference(config)
+    if reference.pattern != config.pattern:
+        raise ParameterError(
+            f"the references were built for another walking pattern ({reference.pattern}) "
+            f"than the walk's ({config.pattern})"
+        )
+    if reference.first.support != "left":
+        raise ParameterError(
+            f"a walk starts on the left foot; the references start on {reference.first.support}"
+        )
+    return reference
 
 
 class _Walk:

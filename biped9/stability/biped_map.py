@@ -15,12 +15,11 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
-from biped9.gait.walking_reference import cached_walking_reference
 from biped9.hybrid.plant import Plant
 from biped9.model.parameters import SIDES, RobotParameters, nominal_parameters
 from biped9.model.robot import Robot
 from biped9.sim.config import WalkConfig
-from biped9.sim.simulator import StepStart, walk
+from biped9.sim.simulator import StepStart, walk, walking_reference
 from biped9.stability.biped_section import BipedSection, full_coordinates, mirrored
 from biped9.stability.errors import ReturnMapFailedError, check_count
 
@@ -106,10 +105,9 @@ def biped_return_map(
             f"{warmup.metrics.status}: {warmup.metrics.reason}"
         )
     true = config.true_params if config.true_params is not None else nominal_parameters()
-    nominal = config.nominal_params if config.nominal_params is not None else nominal_parameters()
     plant = Plant(Robot(true))
     section = BipedSection.through(plant, warmup.end.support, warmup.end.state)
-    steady = len(cached_walking_reference(nominal, config.pattern, "left", config.impact).steps)
+    steady = len(walking_reference(config).steps)
     index = warmup.end.index
     while index < steady:  # two steps on: the same support foot
         index += 2

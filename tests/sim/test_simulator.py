@@ -264,3 +264,29 @@ def test_walks_in_threads_are_the_walks_run_alone() -> None:
         together = list(pool.map(figures, configs))
     assert together == alone
     assert alone[0] != alone[1]
+
+
+def test_a_prepared_reference_gives_the_walk_the_cache_gives() -> None:
+    """References prepared once (`walking_reference`) and passed in walk a drawn robot exactly
+    as the default does; references of another pattern, or that start on the right foot, are
+    refused before the walk."""
+    from dataclasses import replace
+
+    from drawn_robots import drawn_robot
+
+    from biped9.errors import ParameterError
+    from biped9.gait.pattern import GaitPattern
+    from biped9.gait.walking_reference import build_walking_reference
+    from biped9.sim.simulator import walking_reference
+
+    config = WalkConfig(steps=1, record=False, true_params=drawn_robot(3, symmetric=True).params)
+    prepared = walking_reference(config)
+    by_default = replace(walk(config).metrics, wall_time_s=0.0)
+    assert replace(walk(config, reference=prepared).metrics, wall_time_s=0.0) == by_default
+    other = replace(config, pattern=replace(config.pattern, step_duration=1.9))
+    assert other.pattern != GaitPattern()
+    with pytest.raises(ParameterError, match="another walking pattern"):
+        walk(other, reference=prepared)
+    right_first = build_walking_reference(Robot(), config.pattern, "right", max_steps=1)
+    with pytest.raises(ParameterError, match="start on right"):
+        walk(config, reference=right_first)
