@@ -3,8 +3,10 @@
 The robot, controller and plant are walk's options. The walk warms up from standing, then the
 step-to-step map on the section just after touchdown is analysed: its fixed point by Newton, the
 multipliers (eigenvalues of DP, central differences at two steps) and the steps the warm-up's
-landing takes to converge. Each evaluation of the map is one step walked (about 5 s), and the
-analysis takes about 2 (m + 1) per Newton iteration plus 4 m for the multipliers, m = 14.
+landing takes to converge; with ``--basin N``, the basin along N random changes of the joint
+rates (`biped9.stability.biped_basin`). Each evaluation of the map is one step walked (about 5 s),
+and the analysis takes about 2 (m + 1) per Newton iteration plus 4 m for the multipliers, m = 14;
+the basin about log2(max / tol) starts of a few steps per direction.
 """
 
 from __future__ import annotations
@@ -26,6 +28,7 @@ from biped9.cli.walk_options import (
     parse_fraction,
 )
 from biped9.stability.biped_analysis import BipedStability, analyze_biped
+from biped9.stability.biped_basin import BasinSettings
 from biped9.stability.biped_map import BIPED_MULTIPLIER_STEPS, WARMUP_STEPS
 from biped9.stability.settings import StabilitySettings
 
@@ -80,6 +83,24 @@ def add_parser(subparsers: argparse._SubParsersAction) -> argparse.ArgumentParse
         f"{steps}: the landing grazes the section, its other sole points a few um up, and a "
         "step of 1e-4 puts them into the ground)",
     )
+    basin = BasinSettings()
+    parser.add_argument(
+        "--basin",
+        type=int,
+        default=0,
+        metavar="N",
+        help="also estimate the basin: the largest change of the joint rates just after "
+        "touchdown, along N seeded random directions, from which the walk returns to the fixed "
+        "point (default 0: not estimated; costs several times the analysis)",
+    )
+    parser.add_argument(
+        "--basin-max",
+        type=float,
+        default=basin.max_radius,
+        metavar="R",
+        help=f"the largest change tried [rad/s] (default {basin.max_radius:g}); the bisection "
+        f"stops at {basin.radius_tol:g} rad/s",
+    )
     parser.add_argument("--json", action="store_true", help="print the analysis as one JSON object")
     parser.add_argument(
         "--no-progress", action="store_true", help="no progress bar (stderr; none with --json)"
@@ -110,6 +131,13 @@ def format_stability(stability: BipedStability) -> str:
         f"landing: {converge if converge is not None else '-'}",
         f"steps walked: {stability.warmup_steps} warm-up + {result.map_evaluations}",
     ]
+    if stability.basin is not None:
+        basin = stability.basin
+        capped = int(basin.capped.sum())
+        lines.append(
+            f"basin: {basin.minimum:.3g} rad/s (smallest of {len(basin.radii)} directions; "
+            f"{capped} converged at the largest change tried, {basin.max_radius:g} rad/s)"
+        )
     if result.reason:
         lines.append(f"note: {result.reason}")
     return "\n".join(lines)
@@ -135,6 +163,10 @@ def run(args: argparse.Namespace) -> int:
         newton_step=args.newton_step,
         multiplier_steps=parse_steps("--multiplier-steps", args.multiplier_steps),
     )
+    basin = None
+    if args.basin:
+        seed = args.seed if args.seed is not None else 0
+        basin = BasinSettings(directions=args.basin, seed=seed, max_radius=args.basin_max)
     # the map's evaluations: about 2 (m + 1) per Newton step and 4 m for the multipliers
     with tqdm(
         desc="stability: steps walked",
@@ -144,7 +176,9 @@ def run(args: argparse.Namespace) -> int:
         leave=False,
         delay=0.5,  # bad input is refused before: no bar for it
     ) as bar:
-        stability = analyze_biped(config, settings, args.warmup, lambda n: bar.update(1))
+        stability = analyze_biped(
+            config, settings, args.warmup, lambda n: bar.update(1), basin=basin
+        )
     if args.json:
         print(json.dumps({**stability.to_dict(), "true_robot": drawn}))
     else:

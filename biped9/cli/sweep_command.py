@@ -119,6 +119,20 @@ def add_parser(subparsers: argparse._SubParsersAction) -> argparse.ArgumentParse
         "from there on)",
     )
     grid.add_argument("--seed", default="0", help="the sweep's seed (default 0)")
+    margin = parser.add_argument_group("stability margin (opt-in: ~120 more steps per robot)")
+    margin.add_argument(
+        "--stability",
+        action="store_true",
+        help="also analyse the gait of every walk that is ok (biped9 stability): columns "
+        "max_abs_multiplier, stable, fixed_point_residual, ..., a margin table and figure",
+    )
+    margin.add_argument(
+        "--basin",
+        default="0",
+        metavar="N",
+        help="with --stability, also estimate the basin along N directions of the joint rates "
+        "(column basin_rad_s; several times the analysis' cost; default 0: not)",
+    )
     add_controller_options(parser)
     where = parser.add_argument_group("where it runs (one of)")
     where.add_argument(
@@ -193,6 +207,8 @@ def spec_from_args(args: argparse.Namespace) -> SweepSpec:
         symmetric=not args.independent_links,
         mismatch=_number("--mismatch", args.mismatch),
         dt_control=args.dt_control,
+        stability=args.stability,
+        basin_directions=_integer("--basin", args.basin),
     )
 
 

@@ -1,4 +1,4 @@
-"""Figures of an uncertainty sweep: success rate and tracking error against the error level.
+"""Figures of an uncertainty sweep: success rate, tracking error and stability margin vs level.
 
 Both take the table of `biped9.sweep.summarize` (one line per level x controller). The
 worst case's joint errors over time (the paper's Fig. 10) are `biped9.plots.walk.plot_errors`
@@ -107,6 +107,36 @@ def plot_error_vs_level(summary: pd.DataFrame, ax: Axes | None = None) -> Axes:
         ax.set_yscale("log")
     ax.set_ylabel("mean |q - qr| over the run [rad]")
     ax.set_title("Tracking error vs parameter error")
+    _level_axis(ax)
+    ax.legend(fontsize=7)
+    return ax
+
+
+def plot_margin_vs_level(summary: pd.DataFrame, ax: Axes | None = None) -> Axes:
+    """The stability margin vs level: median and worst max |multiplier| of the robots analysed.
+
+    A stability sweep's summary (`biped9.sweep.summarize` of rows with the stability columns);
+    the dotted line is |multiplier| = 1, beyond which the gait is unstable. Log scale.
+
+    Args:
+        summary: `biped9.sweep.summarize` of a stability sweep's rows.
+        ax: the axes to draw in; a new figure when omitted.
+
+    Returns:
+        the axes.
+    """
+    ax = _axes(ax)
+    for controller, lines in _by_controller(summary):
+        x = 100.0 * lines["level"].to_numpy()
+        median = lines["max_abs_multiplier_median"].to_numpy(dtype=float)
+        worst = lines["max_abs_multiplier_max"].to_numpy(dtype=float)
+        color = CONTROLLER_COLORS.get(controller)
+        ax.plot(x, median, marker="o", color=color, label=f"{controller} median")
+        ax.plot(x, worst, ls="--", marker="v", lw=1.0, color=color, label=f"{controller} worst")
+    ax.axhline(1.0, color="0.3", ls=":", lw=1.0)
+    ax.set_yscale("log")
+    ax.set_ylabel("max |Floquet multiplier| of the robots that walked")
+    ax.set_title("Stability margin vs parameter error")
     _level_axis(ax)
     ax.legend(fontsize=7)
     return ax

@@ -80,6 +80,24 @@ def check_walk_options(
     WalkConfig(steps=steps, controller=controller, settings=settings, dt_control=dt_control)
 
 
+def check_stability_options(stability: object, basin_directions: object) -> None:
+    """A sweep's stability options: a bool, and a count >= 0 of basin directions that needs it.
+
+    Raises:
+        SweepError: naming the bad option.
+    """
+    if not isinstance(stability, bool):
+        raise SweepError(f"stability must be True or False, got {stability!r}")
+    if (
+        isinstance(basin_directions, bool)
+        or not isinstance(basin_directions, int)
+        or basin_directions < 0
+    ):
+        raise SweepError(f"basin directions must be an integer >= 0, got {basin_directions!r}")
+    if basin_directions and not stability:
+        raise SweepError("a basin estimate needs the stability analysis (--stability)")
+
+
 @dataclass(frozen=True)
 class SweepCase:
     """One closed-loop walk of a sweep.
@@ -100,6 +118,10 @@ class SweepCase:
         mismatch: the largest relative left/right difference drawn on top (not scaled by the
             level; see `biped9.model.UncertaintyModel`).
         dt_control: control period [s].
+        stability: also analyse the gait of a walk that is ok (`biped9.sweep.stability_columns`:
+            the fixed point and multipliers, about 120 more steps walked).
+        basin_directions: also estimate the basin along this many directions (0: not; needs
+            ``stability``).
 
     Raises:
         SweepError, ParameterError, UnknownNameError: for an invalid field, naming it.
@@ -117,8 +139,11 @@ class SweepCase:
     symmetric: bool = True
     mismatch: float = 0.0
     dt_control: float = 0.002
+    stability: bool = False
+    basin_directions: int = 0
 
     def __post_init__(self) -> None:
+        check_stability_options(self.stability, self.basin_directions)
         if not isinstance(self.case_id, str) or not _CASE_ID.match(self.case_id):
             raise SweepError(
                 f"case id must be letters, digits, '.', '_' or '-' (it names a file), "

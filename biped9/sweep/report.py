@@ -84,12 +84,16 @@ def write_summary(
     if plots:
         folder = out_dir / PLOTS
         folder.mkdir(exist_ok=True)
-        from biped9.plots.sweep import plot_error_vs_level, plot_success_rate
+        from biped9.plots.sweep import (
+            plot_error_vs_level,
+            plot_margin_vs_level,
+            plot_success_rate,
+        )
 
-        for name, plot in (
-            ("success_rate", plot_success_rate),
-            ("error_vs_level", plot_error_vs_level),
-        ):
+        figures = [("success_rate", plot_success_rate), ("error_vs_level", plot_error_vs_level)]
+        if "max_abs_multiplier_median" in summary:
+            figures.append(("margin_vs_level", plot_margin_vs_level))
+        for name, plot in figures:
             fig, ax = _new_axes()
             plot(summary, ax)
             written[name] = _save(fig, folder / f"{name}.png")

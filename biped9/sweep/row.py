@@ -5,9 +5,10 @@ drawn (the errors ``mass_error`` ... ``com_error`` of the box at this level, ``d
 ``symmetric``, ``mismatch``, and the drawn ``factors`` as JSON), every true parameter
 (``left_shin.mass``, ...), the run's status and reason, run-wide figures, the
 figures of every step as ``step<i>_<figure>`` (``step0_mean_abs_error_rad``; empty for steps not
-reached), the wall time and the worker. Every row of a case with ``steps`` steps has the same
-columns with the same types (`row_schema`), whatever the run did, so the rows of a sweep stack
-into one table.
+reached), with ``stability`` the gait's analysis (`biped9.sweep.stability_columns`), the wall
+time and the worker. Every row of a case with ``steps`` steps (and the same ``stability``) has
+the same columns with the same types (`row_schema`), whatever the run did, so the rows of a sweep
+stack into one table.
 
 A case that raises (a bug, a NaN turned exception) gives a row with status "error" and the
 exception in ``reason``; the sweep goes on.
@@ -35,6 +36,7 @@ from biped9.sim.metrics import RunMetrics, StepMetrics
 from biped9.sim.simulator import walk
 from biped9.sim.trajectory import Trajectory
 from biped9.sweep.case import SweepCase
+from biped9.sweep.stability_columns import STABILITY_TYPES, stability_columns
 
 #: Columns whose values differ between runs of the same case (left out of comparisons).
 NONDETERMINISTIC_COLUMNS = ("wall_time_s", "worker")
@@ -105,8 +107,11 @@ def parameter_columns() -> list[str]:
     ]
 
 
-def row_schema(steps: int) -> pa.Schema:
-    """The Arrow schema of the rows of cases with ``steps`` steps (one row per case)."""
+def row_schema(steps: int, stability: bool = False) -> pa.Schema:
+    """The Arrow schema of the rows of cases with ``steps`` steps (one row per case).
+
+    With ``stability``, the columns of `STABILITY_TYPES` come after the steps'.
+    """
     columns: list[tuple[str, pa.DataType]] = list(_CASE_TYPES.items())
     run = _scalar_fields(RunMetrics, _RUN_SKIP)
     columns += [("status", run.pop("status")), ("reason", run.pop("reason"))]
@@ -116,6 +121,8 @@ def row_schema(steps: int) -> pa.Schema:
     per_step = _scalar_fields(StepMetrics, ("index",))
     for i in range(steps):
         columns += [(f"step{i}_{name}", kind) for name, kind in per_step.items()]
+    if stability:
+        columns += list(STABILITY_TYPES.items())
     columns += [(name, pa.float64()) for name in parameter_columns()]
     columns += [("wall_time_s", pa.float64()), ("worker", pa.string()), ("trajectory", pa.string())]
     return pa.schema(columns)
@@ -225,6 +232,11 @@ def execute_case(case: SweepCase, record: bool = False) -> CaseOutcome:
         trajectory = result.trajectory
     except Exception as error:  # a crashing case is an answer, stored as "error"
         row = {**row, **failed_row(case, error)}
+    if case.stability and row["status"] != "error":
+        try:
+            row.update(stability_columns(config, row["status"], case.basin_directions, case.seed))
+        except Exception as error:  # the walk's row stands; the analysis' crash is its note
+            row["stability_reason"] = f"error: {type(error).__name__}: {error}"
     row["wall_time_s"] = time.perf_counter() - started
     row["worker"] = _worker()
     return CaseOutcome(row, trajectory)

@@ -86,7 +86,7 @@ def _store(store: SweepStore, case: SweepCase, outcome: CaseOutcome) -> str:
     if outcome.trajectory is not None:
         store.write_trajectory(case.case_id, outcome.trajectory)
         row["trajectory"] = f"{TRAJECTORIES}/{case.case_id}.npz"
-    store.write_row(row, case.steps)
+    store.write_row(row, case.steps, case.stability)
     return str(row["status"])
 
 

@@ -40,6 +40,7 @@ from biped9.sweep.case import (
     SweepCase,
     check_box,
     check_level,
+    check_stability_options,
     check_uncertainty,
     check_walk_options,
 )
@@ -92,6 +93,8 @@ class SweepSpec:
         symmetric: the left and right links share their factors (default True).
         mismatch: the largest relative left/right difference, at every level (default 0).
         dt_control: control period [s].
+        stability: also analyse the gait of every walk that is ok (`SweepCase.stability`).
+        basin_directions: also estimate its basin along this many directions (0: not).
 
     Raises:
         SweepError, UnknownNameError: for an invalid field, naming it and the valid choices.
@@ -108,8 +111,11 @@ class SweepSpec:
     symmetric: bool = True
     mismatch: float = 0.0
     dt_control: float = 0.002
+    stability: bool = False
+    basin_directions: int = 0
 
     def __post_init__(self) -> None:
+        check_stability_options(self.stability, self.basin_directions)
         levels = tuple(check_level(level) for level in self.levels)
         if not levels:
             raise SweepError("levels: expected at least one level, got none")
@@ -173,6 +179,8 @@ class SweepSpec:
                             symmetric=self.symmetric,
                             mismatch=self.mismatch,
                             dt_control=self.dt_control,
+                            stability=self.stability,
+                            basin_directions=self.basin_directions,
                         )
                     )
         return tuple(cases)
@@ -204,6 +212,9 @@ class SweepSpec:
                 symmetric=data["symmetric"],
                 mismatch=data["mismatch"],
                 dt_control=data["dt_control"],
+                # sweeps stored before the stability columns have neither
+                stability=data.get("stability", False),
+                basin_directions=data.get("basin_directions", 0),
             )
         except (KeyError, TypeError, ParameterError) as error:
             raise SweepError(f"not a sweep definition: {error}") from None

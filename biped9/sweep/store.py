@@ -76,7 +76,7 @@ class SweepStore:
         self.state = state
         self._lock = lock
         self.rows_dir = out_dir / ROWS
-        self._schemas: dict[int, pa.Schema] = {}
+        self._schemas: dict[tuple[int, bool], pa.Schema] = {}
 
     # --- reading ---------------------------------------------------------------------------------
     def stored_ids(self) -> set[str]:
@@ -89,13 +89,13 @@ class SweepStore:
         return [case for case in cases if case.case_id not in done]
 
     # --- writing ---------------------------------------------------------------------------------
-    def write_row(self, row: Mapping[str, Any], steps: int) -> Path:
-        """Store one case's row atomically as ``rows/<case_id>.parquet``.
+    def write_row(self, row: Mapping[str, Any], steps: int, stability: bool = False) -> Path:
+        """Store one case's row atomically as ``rows/<case_id>.parquet`` (`row_schema`).
 
         Raises:
             OutputError: if it cannot be written (a full disk: the rows stored so far stay).
         """
-        schema = self._schemas.setdefault(steps, row_schema(steps))
+        schema = self._schemas.setdefault((steps, stability), row_schema(steps, stability))
         table = row_table(dict(row), schema)
         return write_atomic(
             self.rows_dir / f"{row['case_id']}.parquet", lambda tmp: pq.write_table(table, tmp)

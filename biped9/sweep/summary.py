@@ -47,6 +47,23 @@ def _column(group: pd.DataFrame, name: str) -> pd.Series:
     return group[name] if name in group else pd.Series(dtype=float)
 
 
+def _margin(group: pd.DataFrame) -> dict[str, object]:
+    """The stability margin of a level x controller.
+
+    The robots analysed (their walk was ok), how many are stable, the median and worst max
+    |multiplier|, and the median basin.
+    """
+    analysed = group[group["max_abs_multiplier"].notna()]
+    multiplier = _stats(analysed["max_abs_multiplier"])
+    return {
+        "analysed": len(analysed),
+        "stable_cases": int(analysed["stable"].fillna(False).astype(bool).sum()),
+        "max_abs_multiplier_median": multiplier["median"],
+        "max_abs_multiplier_max": multiplier["max"],
+        "basin_median_rad_s": _stats(_column(analysed, "basin_rad_s"))["median"],
+    }
+
+
 def summarize(rows: pd.DataFrame) -> pd.DataFrame:
     """One line per (level, controller): cases, success rate, statuses, error statistics.
 
@@ -57,7 +74,8 @@ def summarize(rows: pd.DataFrame) -> pd.DataFrame:
         columns level, controller, cases, ok, success_rate, success_ci_low/high (Wilson 95 %),
         one count per status, steps_completed_mean, mean_error_{mean,median,p90,max}_rad (of the
         run's mean |error|), mean_error_ok_median_rad, max_error_max_rad, step0/step1 median of
-        the step's mean error, peak_torque_median_nm, sliding_violation_ticks_mean.
+        the step's mean error, peak_torque_median_nm, sliding_violation_ticks_mean; for a sweep
+        with the stability columns also `_margin`'s.
 
     Raises:
         SweepError: for a table without the sweep's columns.
@@ -97,6 +115,8 @@ def summarize(rows: pd.DataFrame) -> pd.DataFrame:
         line["sliding_violation_ticks_mean"] = float(
             _column(group, "sliding_violation_ticks").mean()
         )
+        if "max_abs_multiplier" in group:
+            line.update(_margin(group))
         lines.append(line)
     table = pd.DataFrame(lines)
     table["_order"] = table["controller"].map(order.index)
@@ -127,6 +147,23 @@ def summary_markdown(summary: pd.DataFrame) -> str:
             f"| {_fmt(line['step0_mean_error_median_rad'])} / "
             f"{_fmt(line['step1_mean_error_median_rad'])} |"
         )
+    if "max_abs_multiplier_median" in summary:
+        lines += [
+            "",
+            "Stability margin of the robots that walked (`biped9 stability` on each):",
+            "",
+            "| level | controller | ok | analysed | stable | max \\|multiplier\\| median "
+            "| worst | basin median [rad/s] |",
+            "|" + "---|" * 8,
+        ]
+        for line in summary.to_dict("records"):
+            lines.append(
+                f"| {line['level']:g} | {line['controller']} | {line['ok']} "
+                f"| {line['analysed']} | {line['stable_cases']} "
+                f"| {_fmt(line['max_abs_multiplier_median'], 3)} "
+                f"| {_fmt(line['max_abs_multiplier_max'], 3)} "
+                f"| {_fmt(line['basin_median_rad_s'], 3)} |"
+            )
     return "\n".join(lines) + "\n"
 
 

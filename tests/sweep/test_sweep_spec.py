@@ -80,7 +80,10 @@ def test_to_dict_is_json_and_complete() -> None:
         "symmetric",
         "mismatch",
         "dt_control",
+        "stability",
+        "basin_directions",
     }
+    assert SweepSpec.from_dict(data) == SweepSpec()
 
 
 @pytest.mark.parametrize(
