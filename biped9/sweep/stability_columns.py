@@ -1,8 +1,10 @@
 """A sweep's stability margin per robot: the columns of a case's gait analysis (opt-in).
 
 With ``SweepSpec(stability=True)`` (``biped9 sweep --stability``), every case whose walk is ok
-gets the analysis of ``biped9 stability`` with its defaults (`analyze_biped`: 3 warm-up steps,
-Newton, the multipliers at the steps 1e-6 and 1e-5): ``max_abs_multiplier`` is the robot's
+gets the analysis of ``biped9 stability --newton-step 1e-6`` (`analyze_biped`: 3 warm-up
+steps, Newton, the multipliers at the steps 1e-6 and 1e-5; Newton's step is 1e-6 because at
+1e-5 computed torque's nominal landing puts the heel 0.0135 um into the ground, docs/stability.md):
+``max_abs_multiplier`` is the robot's
 stability margin (1 minus it is how much of a perturbation a step removes at worst). With
 ``basin_directions`` > 0 it also gets ``basin_rad_s``, the smallest change of the joint rates
 just after touchdown, over that many directions seeded by the case's seed, from which the walk
@@ -36,8 +38,8 @@ STABILITY_TYPES: dict[str, pa.DataType] = {
     "stability_reason": pa.string(),
 }
 
-#: The analysis a sweep runs: `biped9 stability`'s defaults.
-SWEEP_STABILITY = StabilitySettings(multiplier_steps=BIPED_MULTIPLIER_STEPS)
+#: The analysis a sweep runs (module doc).
+SWEEP_STABILITY = StabilitySettings(newton_step=1e-6, multiplier_steps=BIPED_MULTIPLIER_STEPS)
 
 
 def stability_columns(
