@@ -20,6 +20,8 @@ from biped9.control import (
     model_error,
     premise_violations,
 )
+from biped9.control.gains import effective_inertia
+from biped9.control.sliding_mode import LIGHT_JOINT_INERTIA, LIGHT_JOINT_LAYER_FACTOR
 from biped9.errors import ShapeError, UnknownNameError
 from biped9.model import PAPER_ERRORS, ParameterErrors, RigidBodyDynamics
 
@@ -144,6 +146,72 @@ def test_sliding_condition(
             assert V_dot <= -eta * np.abs(s).sum() + slack
         elif (np.abs(s) >= phi).all():
             assert V_dot <= (phi - eta) * np.abs(s).sum() + slack
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("name", ["double_pendulum", "kick"])
+@settings(max_examples=40, deadline=None)
+@given(data=st.data())
+def test_sliding_condition_with_the_balanced_layer(
+    chains: dict[str, RigidBodyDynamics],
+    perturb: Callable[..., RigidBodyDynamics],
+    name: str,
+    data: st.DataObject,
+) -> None:
+    """The default layer (phi="balanced", Phi_i = K_i / (lambda_i m_i), 3 lambda on the light
+    joints): outside it on every joint the switching term is K sgn(s), so eq. (19) holds for any
+    plant in the box, d/dt (1/2 s^T D s) <= -sum eta |s|; inside, the term is bounded by K.
+
+    The state is drawn at rest with q~ = 0 and q_r'' = 0, so that K is the gravity's error bound
+    plus eta and does not grow with s, and |s| of 20-60 rad/s puts every joint outside."""
+    nominal = chains[name]
+    n = nominal.nv
+    b = PAPER_ERRORS
+    unit = st.lists(st.floats(-1, 1), min_size=n, max_size=n).map(np.array)
+    true = perturb(
+        nominal.model,
+        mass=1 + b.mass * data.draw(unit),
+        inertia=1 + b.inertia * data.draw(unit),
+        length=1 + b.length * data.draw(unit),
+        com=1 + b.com * data.draw(unit),
+    )
+    q, v = data.draw(unit) * np.pi, np.zeros(n)
+    lam, eta = 20.0, 0.05
+    smc = SlidingModeController(ControllerSettings(lambda_=lam, eta=eta, bounds=b))
+    assert smc.phi == "balanced"
+    inertia = effective_inertia(nominal, q)
+    bandwidth = np.where(inertia < LIGHT_JOINT_INERTIA, LIGHT_JOINT_LAYER_FACTOR * lam, lam)
+
+    def call(s: np.ndarray) -> np.ndarray:
+        # s = q~' + lam q~ with q~ = 0, and q_r'' = q_d'' - lam q~' = 0
+        return smc.torque(0.0, nominal, q, v, Reference(q.copy(), v - s, lam * s))
+
+    sign = np.where(data.draw(unit) >= 0.0, 1.0, -1.0)
+    inside = sign * 1e-3 * (1.5 + data.draw(unit))
+    tau = call(inside)
+    state = smc.state
+    assert state is not None
+    np.testing.assert_allclose(state.qdd_r, 0.0, atol=1e-9)
+    layer = state.K / (bandwidth * inertia)  # Phi: K does not depend on s at rest
+    # inside the layer the term is the linear feedback, bounded by K
+    switching = state.tau_hat - tau
+    in_layer = np.abs(inside) < layer
+    np.testing.assert_allclose(
+        switching[in_layer], (bandwidth * inertia * inside)[in_layer], rtol=1e-9
+    )
+    assert np.all(np.abs(switching) <= state.K * (1 + 1e-12))
+    # out of it on every joint: the sgn law, and eq. (19)
+    K = state.K
+    tau = call(sign * layer * (1.5 + 0.5 * data.draw(unit)))
+    state = smc.state
+    assert state is not None
+    np.testing.assert_allclose(state.K, K, rtol=1e-12)
+    switching = state.tau_hat - tau
+    np.testing.assert_allclose(switching, state.K * np.sign(state.s), rtol=1e-12)
+    s_dot = true.forward_dynamics(q, v, tau) - state.qdd_r
+    V_dot = state.s @ true.mass_matrix(q) @ s_dot + state.s @ true.coriolis_matrix(q, v) @ state.s
+    slack = 1e-9 * (1 + np.abs(tau).max()) * (1 + np.abs(state.s).max())
+    assert V_dot <= -eta * np.abs(state.s).sum() + slack
 
 
 # --- derivatives by finite differences ---------------------------------------------------------
