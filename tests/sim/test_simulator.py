@@ -290,3 +290,45 @@ def test_a_prepared_reference_gives_the_walk_the_cache_gives() -> None:
     right_first = build_walking_reference(Robot(), config.pattern, "right", max_steps=1)
     with pytest.raises(ParameterError, match="start on right"):
         walk(config, reference=right_first)
+
+
+@pytest.mark.parametrize(
+    ("limit", "value", "reason"),
+    [
+        ("TRUNK_LIMIT_RAD", 0.0, r"step 1: trunk pitched [+-]0\.\d\d rad at t=0\.010 s"),
+        ("COM_HEIGHT_MIN_M", 2.0, r"step 1: c\.o\.g\. down to 1\.0\d m at t=0\.000 s"),
+    ],
+)
+def test_a_robot_past_the_fall_limits_has_fallen(
+    monkeypatch: pytest.MonkeyPatch, limit: str, value: float, reason: str
+) -> None:
+    """The fall checks (every FALL_CHECK_S): a trunk pitched past TRUNK_LIMIT_RAD, or the c.o.g.
+    below COM_HEIGHT_MIN_M, end the walk "fell" at the first check that sees it."""
+    monkeypatch.setattr(simulator, limit, value)
+    m = walk(WalkConfig(steps=1, record=False)).metrics
+    assert m.status == "fell"
+    assert re.fullmatch(reason, m.reason), m.reason
+
+
+def test_a_swing_foot_that_does_not_land_in_time_has_fallen(
+    monkeypatch: pytest.MonkeyPatch,
+) -> None:
+    """A step gets its reference's duration plus LANDING_GRACE_S to land (2.056 s + 1 s for the
+    first); with the grace at -1.5 s the first step's deadline, 0.556 s, comes before any
+    touchdown."""
+    monkeypatch.setattr(simulator, "LANDING_GRACE_S", -1.5)
+    m = walk(WalkConfig(steps=1, record=False)).metrics
+    assert m.status == "fell"
+    assert re.fullmatch(r"step 1: no touchdown by t=0\.55\d s", m.reason), m.reason
+
+
+def test_a_runaway_state_is_diverged() -> None:
+    """A 200 % robot under computed torque (sweep case e2-computed-torque-0000): its torques
+    reach 2.8e5 N m and its rates pass RATE_LIMIT at t = 0.026 s (measured; the same bits under
+    any hash seed, tests/sweep/test_sweep_executors.py)."""
+    from biped9.sweep import SweepSpec
+
+    case = SweepSpec(levels=(2.0,), controllers=("computed-torque",), samples=1, steps=1).cases()[0]
+    m = walk(case.walk_config()).metrics
+    assert m.status == "diverged"
+    assert m.reason == "step 1: non-finite or runaway state at t=0.027 s"
