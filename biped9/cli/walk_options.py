@@ -82,6 +82,7 @@ def add_controller_options(parser: argparse.ArgumentParser) -> None:
     group.add_argument(
         "--lambda",
         dest="lambda_",
+        metavar="LAMBDA",
         type=float,
         default=defaults.lambda_,
         help=f"control bandwidth lambda [rad/s] (eq. 10; default {defaults.lambda_})",

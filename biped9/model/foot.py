@@ -17,7 +17,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from biped9.model.parameters import RobotParameters
+from biped9.model.parameters import RobotParameters, heel_side_am
 
 
 @dataclass(frozen=True)
@@ -62,7 +62,7 @@ def foot_geometry(params: RobotParameters, side: str) -> FootGeometry:
     toe = params.link(f"{side}_toe")
     shape = params.heel
     km = heel.length
-    am = km * math.sin(shape.alpha + shape.delta) / math.sin(shape.alpha)
+    am = heel_side_am(shape.alpha, shape.delta, km)
     K = np.array([-km * math.cos(shape.delta), km * math.sin(shape.delta)])
     A = np.array([-am, 0.0])
     # The c.o.g. lies d from M in the direction fixed on load (angle com_angle above M->A).

@@ -214,7 +214,7 @@ def validate(params: RobotParameters) -> RobotParameters:
     return params
 
 
-def _heel_side_am(alpha: float, delta: float, heel_length: float) -> float:
+def heel_side_am(alpha: float, delta: float, heel_length: float) -> float:
     """|AM|, the heel triangle's side on the sole, by the law of sines [m]."""
     return heel_length * math.sin(alpha + delta) / math.sin(alpha)
 
@@ -226,7 +226,7 @@ def _heel_com_angle(heel: dict[str, float], link: LinkParameters) -> float:
             "heel, fields 'alpha' and 'delta': their sum must be < pi, "
             f"got {heel['alpha'] + heel['delta']!r}"
         )
-    am = _heel_side_am(heel["alpha"], heel["delta"], link.length)
+    am = heel_side_am(heel["alpha"], heel["delta"], link.length)
     d_m, d_a = link.com, heel["com_from_heel_point"]
     cos_beta = (d_m**2 + am**2 - d_a**2) / (2.0 * d_m * am)
     if not -1.0 < cos_beta < 1.0:
@@ -242,7 +242,7 @@ def heel_com_from_heel_point(heel: HeelShape, left_heel: LinkParameters) -> floa
 
     The inverse of the loader's law of cosines, for a left heel whose d or length changed.
     """
-    am = _heel_side_am(heel.alpha, heel.delta, left_heel.length)
+    am = heel_side_am(heel.alpha, heel.delta, left_heel.length)
     d = left_heel.com
     return math.sqrt(d**2 + am**2 - 2.0 * d * am * math.cos(heel.com_angle))
 

@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from biped9.errors import ParameterError
 from biped9.sim.simulator import WalkResult
 from biped9.sim.trajectory import Trajectory
 
@@ -36,12 +37,12 @@ def first_step_agreement(ideal: WalkResult, other: WalkResult) -> dict[str, floa
         tracking errors) and ``penetration_m`` (other's deepest point below the ground).
 
     Raises:
-        ValueError: if a walk has no trajectory or no step.
+        ParameterError: if a walk has no trajectory or no step.
     """
     if ideal.trajectory is None or other.trajectory is None:
-        raise ValueError("both walks must be recorded (WalkConfig(record=True))")
+        raise ParameterError("both walks must be recorded (WalkConfig(record=True))")
     if not ideal.metrics.steps or not other.metrics.steps:
-        raise ValueError("both walks must have run a step")
+        raise ParameterError("both walks must have run a step")
     s_ideal, s_other = ideal.metrics.steps[0], other.metrics.steps[0]
     return {
         "max_joint_difference_rad": joint_difference(ideal.trajectory, other.trajectory),

@@ -74,5 +74,5 @@ def test_nominal_robot_walks_five_steps_on_mujoco() -> None:
 def test_agreement_needs_recorded_walks(one_step: tuple) -> None:
     ideal, mujoco = one_step
     unrecorded = dataclasses.replace(mujoco, trajectory=None)
-    with pytest.raises(ValueError, match="must be recorded"):
+    with pytest.raises(ParameterError, match="must be recorded"):
         first_step_agreement(ideal, unrecorded)
