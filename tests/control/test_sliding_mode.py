@@ -104,6 +104,33 @@ def test_k_bar_is_clamped_at_zero(double_pendulum: RigidBodyDynamics) -> None:
 
 
 # --- the sliding condition (eqs. 19, 20) holds for any plant in the box --------------------------
+def _plant_in_the_box(
+    nominal: RigidBodyDynamics,
+    perturb: Callable[..., RigidBodyDynamics],
+    data: st.DataObject,
+    unit: st.SearchStrategy[np.ndarray],
+) -> RigidBodyDynamics:
+    """A true plant with every link's mass, inertia, length and c.o.g. drawn in the paper's box."""
+    b = PAPER_ERRORS
+    return perturb(
+        nominal.model,
+        mass=1 + b.mass * data.draw(unit),
+        inertia=1 + b.inertia * data.draw(unit),
+        length=1 + b.length * data.draw(unit),
+        com=1 + b.com * data.draw(unit),
+    )
+
+
+def _lyapunov_rate(
+    true: RigidBodyDynamics, q: np.ndarray, v: np.ndarray, tau: np.ndarray, state: SlidingModeState
+) -> tuple[float, float]:
+    """d/dt (1/2 s^T D s) = s^T D s' + s^T C s on the true plant (D, C true), and its rounding."""
+    s = state.s
+    s_dot = true.forward_dynamics(q, v, tau) - state.qdd_r  # s = q' - q_r'
+    V_dot = s @ true.mass_matrix(q) @ s_dot + s @ true.coriolis_matrix(q, v) @ s
+    return float(V_dot), 1e-9 * (1 + np.abs(tau).max()) * (1 + np.abs(s).max())
+
+
 @pytest.mark.slow
 @pytest.mark.parametrize("name", ["double_pendulum", "kick"])
 @settings(max_examples=40, deadline=None)
@@ -120,13 +147,7 @@ def test_sliding_condition(
     n = nominal.nv
     b = PAPER_ERRORS
     unit = st.lists(st.floats(-1, 1), min_size=n, max_size=n).map(np.array)
-    true = perturb(
-        nominal.model,
-        mass=1 + b.mass * data.draw(unit),
-        inertia=1 + b.inertia * data.draw(unit),
-        length=1 + b.length * data.draw(unit),
-        com=1 + b.com * data.draw(unit),
-    )
+    true = _plant_in_the_box(nominal, perturb, data, unit)
     q = data.draw(unit) * np.pi
     v = data.draw(unit) * 3
     ref = Reference(q - 0.2 * data.draw(unit), v - data.draw(unit), 5 * data.draw(unit))
@@ -139,9 +160,7 @@ def test_sliding_condition(
         state = smc.state
         assert state is not None
         s = state.s
-        s_dot = true.forward_dynamics(q, v, tau) - state.qdd_r  # s = q' - q_r'
-        V_dot = s @ true.mass_matrix(q) @ s_dot + s @ true.coriolis_matrix(q, v) @ s
-        slack = 1e-9 * (1 + np.abs(tau).max()) * (1 + np.abs(s).max())
+        V_dot, slack = _lyapunov_rate(true, q, v, tau, state)
         if switching == "sign":
             assert V_dot <= -eta * np.abs(s).sum() + slack
         elif (np.abs(s) >= phi).all():
@@ -168,13 +187,7 @@ def test_sliding_condition_with_the_balanced_layer(
     n = nominal.nv
     b = PAPER_ERRORS
     unit = st.lists(st.floats(-1, 1), min_size=n, max_size=n).map(np.array)
-    true = perturb(
-        nominal.model,
-        mass=1 + b.mass * data.draw(unit),
-        inertia=1 + b.inertia * data.draw(unit),
-        length=1 + b.length * data.draw(unit),
-        com=1 + b.com * data.draw(unit),
-    )
+    true = _plant_in_the_box(nominal, perturb, data, unit)
     q, v = data.draw(unit) * np.pi, np.zeros(n)
     lam, eta = 20.0, 0.05
     smc = SlidingModeController(ControllerSettings(lambda_=lam, eta=eta, bounds=b))
@@ -208,9 +221,7 @@ def test_sliding_condition_with_the_balanced_layer(
     np.testing.assert_allclose(state.K, K, rtol=1e-12)
     switching = state.tau_hat - tau
     np.testing.assert_allclose(switching, state.K * np.sign(state.s), rtol=1e-12)
-    s_dot = true.forward_dynamics(q, v, tau) - state.qdd_r
-    V_dot = state.s @ true.mass_matrix(q) @ s_dot + state.s @ true.coriolis_matrix(q, v) @ state.s
-    slack = 1e-9 * (1 + np.abs(tau).max()) * (1 + np.abs(state.s).max())
+    V_dot, slack = _lyapunov_rate(true, q, v, tau, state)
     assert V_dot <= -eta * np.abs(state.s).sum() + slack
 
 
