@@ -1,14 +1,15 @@
 """A sweep's stability margin per robot: the columns of a case's gait analysis (opt-in).
 
 With ``SweepSpec(stability=True)`` (``biped9 sweep --stability``), every case whose walk is ok
-gets the analysis of ``biped9 stability --newton-step 1e-6`` (`analyze_biped`: 3 warm-up
-steps, Newton, the multipliers at the steps 1e-6 and 1e-5; Newton's step is 1e-6 because at
-1e-5 computed torque's nominal landing puts the heel 0.0135 um into the ground, docs/stability.md):
-``max_abs_multiplier`` is the robot's
-stability margin (1 minus it is how much of a perturbation a step removes at worst). With
-``basin_directions`` > 0 it also gets ``basin_rad_s``, the smallest change of the joint rates
-just after touchdown, over that many directions seeded by the case's seed, from which the walk
-does not return (`biped_basin`). A case that is not ok is not analysed (its columns are empty,
+gets the analysis of ``biped9 stability --newton-step 1e-6 --multiplier-steps 1e-6,1e-7``
+(`analyze_biped`: 3 warm-up steps, Newton, the multipliers at two steps). The steps are smaller
+than the command's defaults because the landing grazes the section: at 1e-5 computed torque's
+nominal landing puts its heel 0.0138 um into the ground (measured, docs/stability.md).
+``max_abs_multiplier`` is the robot's stability margin: near the cycle a perturbation keeps at
+most that fraction of itself per step (below 1: stable). With ``basin_directions`` > 0 the case
+also gets ``basin_rad_s``: the smallest change of the joint rates just after touchdown, over
+that many directions seeded by the case's seed, from which the walk does not return
+(`biped_basin`). A case that is not ok is not analysed (its columns are empty,
 ``stability_reason`` says why): its gait has no cycle to analyse.
 
 Each analysis walks about 120 steps (20 minutes of a core for the 45 % upper corner), so these
@@ -24,7 +25,6 @@ import pyarrow as pa
 from biped9.sim.config import WalkConfig
 from biped9.stability.biped_analysis import analyze_biped
 from biped9.stability.biped_basin import BasinSettings
-from biped9.stability.biped_map import BIPED_MULTIPLIER_STEPS
 from biped9.stability.settings import StabilitySettings
 
 #: The columns a stability sweep adds, with their Arrow types.
@@ -39,7 +39,7 @@ STABILITY_TYPES: dict[str, pa.DataType] = {
 }
 
 #: The analysis a sweep runs (module doc).
-SWEEP_STABILITY = StabilitySettings(newton_step=1e-6, multiplier_steps=BIPED_MULTIPLIER_STEPS)
+SWEEP_STABILITY = StabilitySettings(newton_step=1e-6, multiplier_steps=(1e-6, 1e-7))
 
 
 def stability_columns(
