@@ -40,12 +40,16 @@ class WalkingReference:
         touchdown: the solved touchdown pose.
         pattern: the walking pattern.
         converged: whether the last two steps' touchdown rates agree within the tolerance.
+        params: the nominal robot they were built for (None: not recorded).
+        impact_mode: the impact map they anticipate.
     """
 
     steps: tuple[StepReference, ...]
     touchdown: TouchdownPose
     pattern: GaitPattern
     converged: bool = True
+    params: RobotParameters | None = None
+    impact_mode: str = "flat"
 
     @property
     def first(self) -> StepReference:
@@ -158,7 +162,12 @@ def build_walking_reference(
             stacklevel=2,
         )
     return WalkingReference(
-        steps=tuple(steps), touchdown=touchdown, pattern=pattern, converged=converged
+        steps=tuple(steps),
+        touchdown=touchdown,
+        pattern=pattern,
+        converged=converged,
+        params=robot.params,
+        impact_mode=impact_mode,
     )
 
 

@@ -127,8 +127,8 @@ def walk(
         with contacts the ground can hold and an energy balance that closes.
 
     Raises:
-        ParameterError: if ``reference`` has another walking pattern than ``config`` or does
-            not start on the left foot.
+        ParameterError: if ``reference`` was built for another walking pattern, nominal robot
+            or impact map than ``config``'s, or does not start on the left foot.
     """
     config = config if config is not None else WalkConfig()
     started = time.perf_counter()
@@ -150,7 +150,7 @@ def walking_reference(config: WalkConfig) -> WalkingReference:
 
 
 def checked_reference(config: WalkConfig, reference: WalkingReference | None) -> WalkingReference:
-    """``reference`` if it fits ``config`` (its pattern, first support left), else an error.
+    """``reference`` if it fits ``config`` (pattern, robot, impact map, left first), else an error.
 
     None gives `walking_reference` of ``config``.
     """
@@ -164,6 +164,17 @@ def checked_reference(config: WalkConfig, reference: WalkingReference | None) ->
     if reference.first.support != "left":
         raise ParameterError(
             f"a walk starts on the left foot; the references start on {reference.first.support}"
+        )
+    nominal = config.nominal_params if config.nominal_params is not None else nominal_parameters()
+    if reference.params is not None and reference.params != nominal:
+        raise ParameterError(
+            "the references were built for another nominal robot than the walk's controller's "
+            "(config.nominal_params)"
+        )
+    if reference.impact_mode != config.impact:
+        raise ParameterError(
+            f"the references anticipate the {reference.impact_mode!r} impact map; the walk's "
+            f"is {config.impact!r}"
         )
     return reference
 

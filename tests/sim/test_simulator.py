@@ -268,8 +268,8 @@ def test_walks_in_threads_are_the_walks_run_alone() -> None:
 
 def test_a_prepared_reference_gives_the_walk_the_cache_gives() -> None:
     """References prepared once (`walking_reference`) and passed in walk a drawn robot exactly
-    as the default does; references of another pattern, or that start on the right foot, are
-    refused before the walk."""
+    as the default does; references of another pattern, nominal robot or impact map, or that
+    start on the right foot, are refused before the walk."""
     from dataclasses import replace
 
     from drawn_robots import drawn_robot
@@ -290,6 +290,10 @@ def test_a_prepared_reference_gives_the_walk_the_cache_gives() -> None:
     right_first = build_walking_reference(Robot(), config.pattern, "right", max_steps=1)
     with pytest.raises(ParameterError, match="start on right"):
         walk(config, reference=right_first)
+    with pytest.raises(ParameterError, match="another nominal robot"):
+        walk(replace(config, nominal_params=config.true_params), reference=prepared)
+    with pytest.raises(ParameterError, match="anticipate the 'flat' impact map"):
+        walk(replace(config, impact="paper"), reference=prepared)
 
 
 @pytest.mark.parametrize(
