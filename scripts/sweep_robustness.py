@@ -14,7 +14,14 @@ them). One sweep per level and filter, in ``DIR/<filter>/e<level>``.
 It prints, and writes to ``DIR/robustness.md``, a line per level: per controller and filter the
 success rate (walked every step, status ok) and the median mean tracking error.
 
+With ``--stability`` every walk that is ok also gets the analysis of ``biped9 stability``
+(`biped9.sweep.stability_columns`: its largest |Floquet multiplier|), and ``DIR/margin.md``,
+``margin.csv`` and ``margin.png`` give the stability margin against the level. An analysis walks
+about 120 steps, so that is for a few robots: e.g. ``--samples 3 --controllers smc --filters
+filtered --stability``, 10 cases and about an hour of a core.
+
 Usage: ``python scripts/sweep_robustness.py --out DIR [--samples 20] [--steps 5]
+[--controllers smc,computed-torque,pd] [--filters filtered,unfiltered] [--stability]
 [--workers W | --scheduler ADDRESS | --dask-local N]``; the default, 20 samples, makes
 2 x (3 + 3 x 3 x 20) = 366 cases. Interrupted, the same command resumes.
 """
@@ -76,27 +83,84 @@ def robustness_table(summary: pd.DataFrame) -> str:
     return "\n".join(lines) + "\n"
 
 
+def _figure(value: float) -> str:
+    return "–" if math.isnan(value) else f"{value:.2g}"
+
+
+def margin_table(summary: pd.DataFrame) -> str:
+    """Markdown: per level, controller and filter, the robots, ok, analysed, stable, and the
+    median and worst max |multiplier| (``summary`` as for `robustness_table`, of sweeps with
+    the stability columns)."""
+    lines = [
+        "| mass, inertia error | controller | filter | robots | ok | analysed | stable "
+        "| max \\|multiplier\\| median | worst |",
+        "|---|---|---|---|---|---|---|---|---|",
+    ]
+    for line in summary.sort_values(["level", "controller", "filter"]).to_dict("records"):
+        lines.append(
+            f"| {100 * line['level']:g} % | {line['controller']} | {line['filter']} "
+            f"| {line['cases']} | {line['ok']} | {line['analysed']} | {line['stable_cases']} "
+            f"| {_figure(line['max_abs_multiplier_median'])} "
+            f"| {_figure(line['max_abs_multiplier_max'])} |"
+        )
+    return "\n".join(lines) + "\n"
+
+
+def write_margin(out: Path, summary: pd.DataFrame) -> str:
+    """``out/margin.csv``, ``margin.md`` and ``margin.png`` of stability sweeps; the text."""
+    summary.to_csv(out / "margin.csv", index=False)
+    text = (
+        "# The gait's stability margin against the uncertainty level\n\n"
+        "Each walk that is ok, analysed by `biped9 stability`: its largest |Floquet multiplier| "
+        "(below 1, a stable limit cycle; a perturbation keeps at most that fraction of itself "
+        "per step near the cycle).\n\n" + margin_table(summary)
+    )
+    (out / "margin.md").write_text(text)
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from biped9.plots.sweep import plot_margin_vs_level
+
+    fig, ax = plt.subplots(figsize=(6.4, 4.0))
+    for filtered, lines in summary.groupby("filter"):
+        plot_margin_vs_level(lines.assign(controller=lines["controller"] + f", {filtered}"), ax)
+    fig.tight_layout()
+    fig.savefig(out / "margin.png", dpi=120)
+    plt.close(fig)
+    return text
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("--out", type=Path, default=Path("sweep-robustness"), metavar="DIR")
     parser.add_argument("--samples", default="20")
     parser.add_argument("--steps", default="5")
     parser.add_argument("--seed", default="0")
+    parser.add_argument("--controllers", default=",".join(CONTROLLERS))
+    parser.add_argument("--filters", default=",".join(FILTERS))
+    parser.add_argument("--stability", action="store_true")
     parser.add_argument("--workers", default=None)
     parser.add_argument("--scheduler", default=None)
     parser.add_argument("--dask-local", default=None)
     parser.add_argument("--no-progress", action="store_true")
     parser.add_argument("--no-plots", action="store_true")
     args = parser.parse_args(argv)
+    filters = [name.strip() for name in args.filters.split(",") if name.strip()]
+    unknown = sorted(set(filters) - set(FILTERS))
+    if unknown or not filters:
+        parser.error(f"--filters: choose from {', '.join(FILTERS)}, got {args.filters!r}")
     common = ["--samples", args.samples, "--steps", args.steps, "--seed", args.seed]
-    common += ["--controllers", ",".join(CONTROLLERS)]
+    common += ["--controllers", args.controllers] + ["--stability"] * args.stability
     for option in ("workers", "scheduler", "dask_local"):
         value = getattr(args, option)
         if value is not None:
             common += [f"--{option.replace('_', '-')}", value]
     common += ["--no-progress"] * args.no_progress + ["--no-plots"] * args.no_plots
     summaries, worst = [], exit_codes.OK
-    for filtered, flags in FILTERS.items():
+    for filtered in filters:
+        flags = FILTERS[filtered]
         for level in LEVELS:
             out = args.out / filtered / f"e{level:g}"
             code = biped9_main(["sweep", "--out", str(out), *level_sweep(level), *common, *flags])
@@ -117,6 +181,8 @@ def main(argv: Sequence[str] | None = None) -> int:
         "\n\n" + robustness_table(summary)
     )
     (args.out / "robustness.md").write_text(text)
+    if args.stability:
+        text += "\n" + write_margin(args.out, summary)
     print()
     print(text, end="")
     return worst  # 1 if a case raised: its rows say "error"

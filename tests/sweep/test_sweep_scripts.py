@@ -91,3 +91,29 @@ def test_bench_sweep_reports_rates_and_speedup(
     assert "6 cases: smc, level 0, 1 steps" in out
     assert "speed-up 1 -> 2 workers: steady" in out
     assert "target: 1000 cases in <= 3 min = 333 cases/min" in out
+
+
+@pytest.mark.slow
+def test_sweep_robustness_with_stability_writes_the_margin(
+    tmp_path: Path, cli_on_threads, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """``--stability --controllers smc --filters filtered``: one sweep per level, of SMC with
+    the filter, whose ok walks are analysed (here by `FakeAnalysis`), and the margin table."""
+    from test_sweep_stability import FakeAnalysis
+
+    fake = FakeAnalysis()
+    monkeypatch.setattr("biped9.sweep.stability_columns.analyze_biped", fake)
+    out = tmp_path / "margin"
+    args = ["--out", str(out), "--samples", "2", "--steps", "1", "--controllers", "smc"]
+    args += ["--filters", "filtered", "--stability", "--no-progress", "--no-plots"]
+    assert load("sweep_robustness.py")["main"](args) == 0
+    assert sorted(p.name for p in (out / "filtered").iterdir()) == ["e0", "e0.45", "e1", "e2"]
+    assert not (out / "unfiltered").exists()
+    assert len(fake.basins) == 1 + 3 * 2  # every walk of the stand-in is ok
+    summary = pd.read_csv(out / "margin.csv")
+    assert summary["analysed"].tolist() == [1, 2, 2, 2]
+    text = (out / "margin.md").read_text()
+    assert "| 200 % | smc | filtered | 2 | 2 | 2 |" in text
+    assert (out / "margin.png").stat().st_size > 10_000
+    with pytest.raises(SystemExit):
+        load("sweep_robustness.py")["main"](["--out", str(out), "--filters", "wet"])
