@@ -23,6 +23,7 @@ import numpy as np
 import scipy.linalg
 
 from biped9.hybrid.contacts import CONTACT_POINTS, ContactSet, constraint_rows, point_side
+from biped9.hybrid.events import TOUCHDOWN_DEPTH_M
 from biped9.hybrid.plant import Plant, PlantState
 from biped9.model.urdf import other_side
 from biped9.stability.errors import ReturnMapFailedError
@@ -112,14 +113,17 @@ class BipedSection:
 
         Raises:
             ReturnMapFailedError: no state of the chart there, or one with a point that is not
-                resting on the ground below it (a landing grazes the section: its other sole
-                points are a few um up, so a large perturbation puts them into the ground).
+                resting on the ground deeper than `TOUCHDOWN_DEPTH_M` below it (a landing grazes
+                the section: its other sole points are a few um up, so a large perturbation puts
+                them into the ground).
         """
         q_air, v_air = air_coordinates(self.point(y))
         air = self.plant.robot.model(self.support, "air")
         for point in CONTACT_POINTS:
             height = air.frame_position(q_air, point)[1]
-            if point not in self.contacts and height < 0.0:
+            # as deep as the walk lets a point in the air be before it touches down (a landing
+            # state had its M 1.7e-12 m down)
+            if point not in self.contacts and height < -TOUCHDOWN_DEPTH_M:
                 raise ReturnMapFailedError(
                     f"{point} is {-height * 1e6:.3g} um below the ground at |y| = "
                     f"{np.linalg.norm(y):.3g}"
