@@ -61,7 +61,8 @@ def robustness_table(summary: pd.DataFrame) -> str:
     ``summary`` is `summarize`'s table with ``level`` the mass and inertia error and a
     ``filter`` column.
     """
-    columns = [(c, f) for c in CONTROLLERS for f in FILTERS if c in set(summary["controller"])]
+    present = set(summary["controller"]), set(summary["filter"])
+    columns = [(c, f) for c in CONTROLLERS for f in FILTERS if c in present[0] and f in present[1]]
     lines = [
         "| mass, inertia error | " + " | ".join(f"{c}, {f}" for c, f in columns) + " |",
         "|---|" + "---|" * len(columns),
