@@ -39,17 +39,17 @@ class WalkingReference:
             touchdown until the steps converged; the last is reused from then on.
         touchdown: the solved touchdown pose.
         pattern: the walking pattern.
-        converged: whether the last two steps' touchdown rates agree within the tolerance.
-        params: the nominal robot they were built for (None: not recorded).
+        params: the nominal robot they were built for.
         impact_mode: the impact map they anticipate.
+        converged: whether the last two steps' touchdown rates agree within the tolerance.
     """
 
     steps: tuple[StepReference, ...]
     touchdown: TouchdownPose
     pattern: GaitPattern
+    params: RobotParameters
+    impact_mode: str
     converged: bool = True
-    params: RobotParameters | None = None
-    impact_mode: str = "flat"
 
     @property
     def first(self) -> StepReference:

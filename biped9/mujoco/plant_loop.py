@@ -49,7 +49,6 @@ from biped9.errors import ParameterError
 from biped9.gait.step_reference import StepReference
 from biped9.gait.walking_reference import WalkingReference
 from biped9.hybrid.energy import mechanical_energy
-from biped9.model.parameters import nominal_parameters
 from biped9.model.robot import Robot
 from biped9.model.urdf import other_side
 from biped9.mujoco.floor import Floor, support_reaction
@@ -146,10 +145,7 @@ def walk_mujoco(
             f"{config.dt_control} s"
         )
     started = time.perf_counter()
-    nominal = Robot(
-        config.nominal_params if config.nominal_params is not None else nominal_parameters()
-    )
-    true = Robot(config.true_params if config.true_params is not None else nominal.params)
+    nominal, true = Robot(config.controller_params), Robot(config.plant_params)
     reference = checked_reference(config, reference)
     loop = _FloorWalk(config, settings, substeps, nominal, true, reference, progress)
     return loop.run(started)

@@ -10,7 +10,7 @@ from biped9.control.settings import ControllerSettings
 from biped9.errors import ParameterError, UnknownNameError
 from biped9.gait.pattern import GaitPattern
 from biped9.hybrid.impact import IMPACT_MODES
-from biped9.model.parameters import RobotParameters
+from biped9.model.parameters import RobotParameters, nominal_parameters
 
 CONTACT_MODES = ("report", "strict")
 KICK_TRIGGERS = ("reference", "swing-ahead")
@@ -53,6 +53,16 @@ class WalkConfig:
     friction: float = 0.8
     kick_trigger: str = "reference"
     record: bool = True
+
+    @property
+    def controller_params(self) -> RobotParameters:
+        """The controller's robot: ``nominal_params``, or Table I."""
+        return self.nominal_params if self.nominal_params is not None else nominal_parameters()
+
+    @property
+    def plant_params(self) -> RobotParameters:
+        """The plant's robot: ``true_params``, or the controller's."""
+        return self.true_params if self.true_params is not None else self.controller_params
 
     def __post_init__(self) -> None:
         for name in ("steps", "substeps"):

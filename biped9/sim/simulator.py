@@ -36,7 +36,6 @@ from biped9.hybrid.events import Guards, advance, guards, lift_off, settle, touc
 from biped9.hybrid.exchange import exchange, joints
 from biped9.hybrid.impact import ImpactResult
 from biped9.hybrid.plant import Plant, PlantState, PlantStateError
-from biped9.model.parameters import nominal_parameters
 from biped9.model.robot import Robot
 from biped9.model.urdf import joint_names, other_side
 from biped9.sim.config import WalkConfig
@@ -132,10 +131,7 @@ def walk(
     """
     config = config if config is not None else WalkConfig()
     started = time.perf_counter()
-    nominal = Robot(
-        config.nominal_params if config.nominal_params is not None else nominal_parameters()
-    )
-    true = Robot(config.true_params if config.true_params is not None else nominal.params)
+    nominal, true = Robot(config.controller_params), Robot(config.plant_params)
     reference = checked_reference(config, reference)
     return _Walk(config, nominal, true, reference, progress).run(started, start)
 
@@ -145,8 +141,7 @@ def walking_reference(config: WalkConfig) -> WalkingReference:
 
     Those of its controller's robot, walking pattern and impact map, first support left.
     """
-    nominal = config.nominal_params if config.nominal_params is not None else nominal_parameters()
-    return cached_walking_reference(nominal, config.pattern, "left", config.impact)
+    return cached_walking_reference(config.controller_params, config.pattern, "left", config.impact)
 
 
 def checked_reference(config: WalkConfig, reference: WalkingReference | None) -> WalkingReference:
@@ -165,8 +160,7 @@ def checked_reference(config: WalkConfig, reference: WalkingReference | None) ->
         raise ParameterError(
             f"a walk starts on the left foot; the references start on {reference.first.support}"
         )
-    nominal = config.nominal_params if config.nominal_params is not None else nominal_parameters()
-    if reference.params is not None and reference.params != nominal:
+    if reference.params != config.controller_params:
         raise ParameterError(
             "the references were built for another nominal robot than the walk's controller's "
             "(config.nominal_params)"

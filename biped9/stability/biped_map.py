@@ -16,7 +16,7 @@ from dataclasses import dataclass, replace
 import numpy as np
 
 from biped9.hybrid.plant import Plant
-from biped9.model.parameters import SIDES, RobotParameters, nominal_parameters
+from biped9.model.parameters import SIDES, RobotParameters
 from biped9.model.robot import Robot
 from biped9.sim.config import WalkConfig
 from biped9.sim.simulator import StepStart, walk, walking_reference
@@ -104,7 +104,7 @@ def biped_return_map(
             f"the walk failed before the section, in its {warmup_steps} warm-up steps: "
             f"{warmup.metrics.status}: {warmup.metrics.reason}"
         )
-    true = config.true_params if config.true_params is not None else nominal_parameters()
+    true = config.plant_params
     plant = Plant(Robot(true))
     section = BipedSection.through(plant, warmup.end.support, warmup.end.state)
     steady = len(walking_reference(config).steps)
