@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from biped9.hybrid.energy import mechanical_energy
 from biped9.model.coordinates import swap_support
 from biped9.model.robot import Robot
 from biped9.mujoco.floor import Floor
@@ -35,6 +36,10 @@ class FloorState:
     def world(self) -> tuple[np.ndarray, np.ndarray]:
         """The left-rooted air model's (q, v): MuJoCo's qpos and qvel."""
         return self.biped.air_state()
+
+    def energy(self) -> float:
+        """The robot's kinetic plus potential energy [J] (`mechanical_energy`)."""
+        return mechanical_energy(self.world_air, *self.world())
 
     def trunk(self) -> tuple[float, float]:
         """The trunk's pitch [rad] and pitch rate [rad/s] over the ground (its inertial sensor)."""

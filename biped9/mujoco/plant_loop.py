@@ -48,7 +48,6 @@ from biped9.control.registry import make_controller
 from biped9.errors import ParameterError
 from biped9.gait.step_reference import StepReference
 from biped9.gait.walking_reference import WalkingReference
-from biped9.hybrid.energy import mechanical_energy
 from biped9.model.robot import Robot
 from biped9.model.urdf import other_side
 from biped9.mujoco.floor import Floor, support_reaction
@@ -168,7 +167,6 @@ class _FloorWalk:
         self.true, self.reference, self.progress = true, reference, progress
         self.biped = MujocoBiped(true.params, settings)
         self.floor = Floor(self.biped)
-        self.world_air = true.model("left", "air")
         controller = make_controller(config.controller, config.settings)
         if settings.stance == "held":
             # the weld holds any wrench, as the paper's fixed base: the contact filter (which
@@ -222,7 +220,7 @@ class _FloorWalk:
         toe_tip = float(self.true.foot(support).B[0])
         x_M = float(floor.point_xz(f"{support}_M")[0])
         step = FloorStep(index, support, t0, len(log.recorder), x_M)
-        step.energy_start = mechanical_energy(self.world_air, *self.state.world())
+        step.energy_start = self.state.energy()
         recovery = control.rebase(step_ref, 0.0, t0, *self.state.joints(support))
         control.sharing.reset()
         control.leveling.reset(t0)
@@ -313,7 +311,7 @@ class _FloorWalk:
             t_late = t0 + step_ref.duration + LANDING_GRACE_S
             log.fail("fell", f"step {index + 1}: no touchdown by t={t_late:.3f} s")
         step.t_end = t0 + (k + 1) * dt
-        step.energy_end = mechanical_energy(self.world_air, *self.state.world())
+        step.energy_end = self.state.energy()
         log.finish_step(step, touchdown=False)
         return None
 
@@ -326,7 +324,7 @@ class _FloorWalk:
             - self.floor.point_xz(f"{support}_M")[0]
         )
         step.t_end = t
-        step.energy_end = mechanical_energy(self.world_air, *self.state.world())
+        step.energy_end = self.state.energy()
         step.landing = "+".join(sorted(landed))
         if length <= toe_tip:
             self.log.fail(
@@ -354,10 +352,10 @@ class _FloorWalk:
     def fallen(self) -> str:
         """Why the robot has fallen ("" if it has not): the trunk's pitch, the c.o.g.'s height."""
         q = self.state.world()[0]
-        trunk = float(self.world_air.frame_pitch(q, "trunk_top"))
+        trunk = float(self.state.world_air.frame_pitch(q, "trunk_top"))
         if abs(trunk) > TRUNK_LIMIT_RAD:
             return f"trunk pitched {trunk:+.2f} rad"
-        com_z = self.world_air.center_of_mass(q)[1]
+        com_z = self.state.world_air.center_of_mass(q)[1]
         if com_z < COM_HEIGHT_MIN_M:
             return f"c.o.g. down to {com_z:.2f} m"
         return ""
