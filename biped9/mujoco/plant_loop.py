@@ -72,10 +72,14 @@ from biped9.sim.step_start import standing_pose
 #: How long a landing lasts on the soft floor, in the contacts' time constants (solref[0]),
 #: rounded up to whole control ticks: while it lasts, the controller re-bases its reference on
 #: the measured state every tick and the flat foot's load sharing waits (its loads are impact
-#: forces). One time constant (2 ticks at the default 4 ms) is the shortest that walks: with
-#: one tick the second step diverges, and 4 time constants let the heel rise while the load
-#: sharing waits, with 2-3x the tracking error (docs/contact.md).
-IMPACT_TIME_CONSTANTS = 1.0
+#: forces). A critically damped contact (solref's damping ratio 1) keeps (1 + x) e^-x of its
+#: transient x time constants after the touchdown: 0.74 after 1, below 1e-4 after 12. Measured
+#: on the nominal walk (`python scripts/mujoco_landing.py`, docs/contact.md): with 1 the
+#: landing heel rises 8 ms after the touchdown and the mean errors of steps 2-5 are 4.6-13x the
+#: ideal plant's; from 2 to 10 some steps walk and others do not (4 and 6 diverge); 12, 16 and
+#: 24 give the same errors, 0.8-1.2x the ideal plant's in the mean, and 12 gives 0.9-1.0x and
+#: 0.9-1.5x at contact time constants of 2 and 8 ms.
+IMPACT_TIME_CONSTANTS = 12
 #: How far the soles start below the floor's surface [m] (`_FloorWalk.run`).
 START_SINK_M = 1e-9
 
@@ -111,6 +115,7 @@ def walk_mujoco(
     progress: Callable[[float], None] | None = None,
     *,
     reference: WalkingReference | None = None,
+    landing_time_constants: float = IMPACT_TIME_CONSTANTS,
 ) -> WalkResult:
     """Walk the robot under closed-loop control on the MuJoCo plant (a pure function).
 
@@ -122,6 +127,8 @@ def walk_mujoco(
             timestep must divide the control period.
         progress: called once per control tick with the simulated time so far [s].
         reference: the nominal references, as for `biped9.sim.simulator.walk`.
+        landing_time_constants: how long a landing lasts for the controller, in the contacts'
+            time constants (`IMPACT_TIME_CONSTANTS`, which says why 12).
 
     Returns:
         the `WalkResult`, the ideal plant's type; its status is "ok" only if the robot walked
@@ -131,8 +138,8 @@ def walk_mujoco(
         impact instants).
 
     Raises:
-        ParameterError: if the timestep does not divide the control period, or ``reference``
-            does not fit ``config``.
+        ParameterError: if the timestep does not divide the control period, ``reference``
+            does not fit ``config``, or ``landing_time_constants`` is not a number >= 0.
         MissingDependencyError: if mujoco is not installed.
     """
     config = config if config is not None else WalkConfig()
@@ -143,10 +150,16 @@ def walk_mujoco(
             f"the MuJoCo timestep {settings.timestep_s} s must divide the control period "
             f"{config.dt_control} s"
         )
+    if not (isinstance(landing_time_constants, int | float) and landing_time_constants >= 0.0):
+        raise ParameterError(
+            f"landing_time_constants must be a number >= 0, got {landing_time_constants!r}"
+        )
     started = time.perf_counter()
     nominal, true = Robot(config.controller_params), Robot(config.plant_params)
     reference = checked_reference(config, reference)
-    loop = _FloorWalk(config, settings, substeps, nominal, true, reference, progress)
+    ticks = np.ceil(landing_time_constants * settings.solref[0] / config.dt_control - 1e-9)
+    landing_s = float(ticks) * config.dt_control
+    loop = _FloorWalk(config, settings, substeps, nominal, true, reference, progress, landing_s)
     return loop.run(started)
 
 
@@ -162,6 +175,7 @@ class _FloorWalk:
         true: Robot,
         reference: WalkingReference,
         progress: Callable[[float], None] | None,
+        impact_s: float,
     ) -> None:
         self.config, self.settings, self.substeps = config, settings, substeps
         self.true, self.reference, self.progress = true, reference, progress
@@ -177,8 +191,7 @@ class _FloorWalk:
         self.control = ControlTick(config, nominal, true, controller, LANDING_GRACE_S)
         self.log = FloorLog(config.record)
         self.state = FloorState(self.biped, self.floor, true)
-        ticks = np.ceil(IMPACT_TIME_CONSTANTS * settings.solref[0] / config.dt_control - 1e-9)
-        self.impact_s = float(ticks) * config.dt_control
+        self.impact_s = impact_s  # how long a landing lasts for the controller [s]
 
     # --- the walk ------------------------------------------------------------------------------
     def run(self, started: float) -> WalkResult:
@@ -205,6 +218,7 @@ class _FloorWalk:
                 "solimp": list(self.settings.solimp),
                 "timestep_s": self.settings.timestep_s,
                 "integrator": self.settings.integrator,
+                "landing_s": self.impact_s,
             },
         }
         distance = float(self.floor.point_xz(f"{support}_M")[0])  # as the ideal plant's
