@@ -101,7 +101,11 @@ class StandInWalk:
     lock: threading.Lock = dataclasses.field(default_factory=threading.Lock)
 
     def __call__(
-        self, config: WalkConfig, progress: Callable[[float], None] | None = None
+        self,
+        config: WalkConfig,
+        progress: Callable[[float], None] | None = None,
+        *,
+        reference: object = None,
     ) -> WalkResult:
         with self.lock:  # walks may run in threads
             self.calls += 1

@@ -21,6 +21,7 @@ from biped9.cli import exit_codes
 from biped9.cli.walk_options import (
     ERRORS_METAVAR,
     add_controller_options,
+    add_floor_options,
     controller_settings,
     errors_text,
     parse_errors,
@@ -134,6 +135,7 @@ def add_parser(subparsers: argparse._SubParsersAction) -> argparse.ArgumentParse
         "(column basin_rad_s; several times the analysis' cost; default 0: not)",
     )
     add_controller_options(parser)
+    add_floor_options(parser, stance=False)
     where = parser.add_argument_group("where it runs (one of)")
     where.add_argument(
         "--workers",
@@ -209,6 +211,7 @@ def spec_from_args(args: argparse.Namespace) -> SweepSpec:
         dt_control=args.dt_control,
         stability=args.stability,
         basin_directions=_integer("--basin", args.basin),
+        plant=args.plant,
     )
 
 
@@ -284,6 +287,10 @@ def run(args: argparse.Namespace) -> int:
     """Run (or resume) the sweep, write the summary, print the summary table."""
     spec = spec_from_args(args)
     kind, value = executor_choice(args)
+    if spec.plant == "mujoco":  # refused here, not once per case in the workers
+        from biped9.mujoco._deps import import_mujoco
+
+        import_mujoco()
     cases = spec.cases()
     definition = spec.to_dict()
     progress = not args.no_progress

@@ -33,7 +33,8 @@ from biped9.cli.walk_options import (
 from biped9.model.parameters import RobotParameters, parameters_toml
 from biped9.outputs import Writer, check_output_dir, png_writer, write_files
 from biped9.sim.config import WalkConfig
-from biped9.sim.simulator import WalkResult, walk
+from biped9.sim.plants import walk_on
+from biped9.sim.simulator import WalkResult
 from biped9.sim.table import format_table
 
 
@@ -210,12 +211,7 @@ def run(args: argparse.Namespace) -> int:
     check_before_walking(args)
     show = not (args.json or args.no_progress)
     with progress_bar(expected_sim_time(config), show) as progress:
-        if args.plant == "mujoco":
-            from biped9.mujoco.plant_loop import mujoco_settings, walk_mujoco
-
-            result = walk_mujoco(config, mujoco_settings(config, args.stance), progress)
-        else:
-            result = walk(config, progress)
+        result = walk_on(args.plant, config, progress, stance=args.stance)
     metrics = dataclasses.replace(
         result.metrics, extra={**result.metrics.extra, "true_robot": drawn}
     )

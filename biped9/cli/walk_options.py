@@ -21,6 +21,7 @@ from biped9.model.parameters import RobotParameters, load_parameters
 from biped9.model.perturb import draw_factors, scale_parameters
 from biped9.model.uncertainty import DRAWS, PAPER_ERRORS, ParameterErrors, UncertaintyModel
 from biped9.sim.config import CONTACT_MODES, KICK_TRIGGERS
+from biped9.sim.plants import PLANTS
 
 #: The fields of `ParameterErrors`, in the order an errors option lists them.
 ERROR_FIELDS = tuple(f.name for f in dataclasses.fields(ParameterErrors))
@@ -245,12 +246,8 @@ def true_robot(
     return scale_parameters(nominal, factors), record
 
 
-#: The plants a walk can run on: biped9's exact hybrid plant, or MuJoCo's floor.
-PLANTS = ("ideal", "mujoco")
-
-
-def add_floor_options(parser: argparse.ArgumentParser) -> None:
-    """--plant and --stance (how MuJoCo's floor holds the support toe)."""
+def add_floor_options(parser: argparse.ArgumentParser, stance: bool = True) -> None:
+    """--plant and, with ``stance``, --stance (how MuJoCo's floor holds the support toe)."""
     from biped9.mujoco.mjcf import STANCES
 
     group = parser.add_argument_group("plant")
@@ -259,15 +256,16 @@ def add_floor_options(parser: argparse.ArgumentParser) -> None:
         choices=PLANTS,
         default="ideal",
         help="the plant: biped9's exact hybrid model (ideal, default) or MuJoCo's contact "
-        "floor (mujoco: needs the mujoco extra)",
+        "floor with the support toe held where it lands (mujoco: needs the mujoco extra)",
     )
-    group.add_argument(
-        "--stance",
-        choices=STANCES,
-        default="held",
-        help="on the MuJoCo plant: the support toe welded where it lands, as the ideal "
-        "plant's fixed base (held, default), or resting on the floor's contacts only (free)",
-    )
+    if stance:
+        group.add_argument(
+            "--stance",
+            choices=STANCES,
+            default="held",
+            help="on the MuJoCo plant: the support toe welded where it lands, as the ideal "
+            "plant's fixed base (held, default), or resting on the floor's contacts only (free)",
+        )
 
 
 def add_common_walk_options(parser: argparse.ArgumentParser) -> None:

@@ -7,8 +7,19 @@ from typing import Any
 
 import numpy as np
 
-#: Statuses of a run; only "ok" means it walked, physically.
-STATUSES = ("ok", "fell", "scuffed", "diverged", "infeasible-contact", "inconsistent", "error")
+#: Statuses of a run; only "ok" means it walked, physically. "foot-rolled" and "slipped" are
+#: the MuJoCo floor's (`biped9.mujoco.floor_log`): the ideal plant's support cannot roll or slide.
+STATUSES = (
+    "ok",
+    "fell",
+    "scuffed",
+    "diverged",
+    "infeasible-contact",
+    "inconsistent",
+    "foot-rolled",
+    "slipped",
+    "error",
+)
 
 
 @dataclass(frozen=True)

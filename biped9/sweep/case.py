@@ -22,6 +22,7 @@ from biped9.model.parameters import RobotParameters, nominal_parameters
 from biped9.model.perturb import draw_factors, scale_parameters
 from biped9.model.uncertainty import ParameterErrors, UncertaintyModel
 from biped9.sim.config import WalkConfig
+from biped9.sim.plants import check_plant
 from biped9.sweep.errors import SweepError
 
 #: The default box of a sweep: every group at the level, so a level is the relative error of
@@ -80,8 +81,11 @@ def check_walk_options(
     WalkConfig(steps=steps, controller=controller, settings=settings, dt_control=dt_control)
 
 
-def check_stability_options(stability: object, basin_directions: object) -> None:
+def check_stability_options(stability: object, basin_directions: object, plant: str) -> None:
     """A sweep's stability options: a bool, and a count >= 0 of basin directions that needs it.
+
+    The analysis is the ideal plant's (its return map is built on the exact hybrid model), so
+    it is refused on the MuJoCo plant.
 
     Raises:
         SweepError: naming the bad option.
@@ -96,6 +100,11 @@ def check_stability_options(stability: object, basin_directions: object) -> None
         raise SweepError(f"basin directions must be an integer >= 0, got {basin_directions!r}")
     if basin_directions and not stability:
         raise SweepError("a basin estimate needs the stability analysis (--stability)")
+    if stability and plant != "ideal":
+        raise SweepError(
+            f"the stability analysis runs on the ideal plant only, not on {plant} (drop "
+            "--stability, or sweep the ideal plant)"
+        )
 
 
 @dataclass(frozen=True)
@@ -122,6 +131,8 @@ class SweepCase:
             the fixed point and multipliers, about 120 more steps walked).
         basin_directions: also estimate the basin along this many directions (0: not; needs
             ``stability``).
+        plant: "ideal" or "mujoco" (`biped9.sim.plants`; the MuJoCo floor holds the support
+            toe, its default stance).
 
     Raises:
         SweepError, ParameterError, UnknownNameError: for an invalid field, naming it.
@@ -141,9 +152,11 @@ class SweepCase:
     dt_control: float = 0.002
     stability: bool = False
     basin_directions: int = 0
+    plant: str = "ideal"
 
     def __post_init__(self) -> None:
-        check_stability_options(self.stability, self.basin_directions)
+        check_plant(self.plant)
+        check_stability_options(self.stability, self.basin_directions, self.plant)
         if not isinstance(self.case_id, str) or not _CASE_ID.match(self.case_id):
             raise SweepError(
                 f"case id must be letters, digits, '.', '_' or '-' (it names a file), "

@@ -33,7 +33,7 @@ import pyarrow as pa
 
 from biped9.model.parameters import LINK_FIELDS, LINK_NAMES, RobotParameters
 from biped9.sim.metrics import RunMetrics, StepMetrics
-from biped9.sim.simulator import walk
+from biped9.sim.plants import walk_on
 from biped9.sim.trajectory import Trajectory
 from biped9.sweep.case import SweepCase
 from biped9.sweep.stability_columns import STABILITY_TYPES, stability_columns
@@ -95,9 +95,20 @@ _CASE_TYPES: dict[str, pa.DataType] = {
     "assumed_length_error": pa.float64(),
     "assumed_com_error": pa.float64(),
     "settings": pa.string(),
+    "plant": pa.string(),
 }
 #: Their names.
 CASE_COLUMNS = tuple(_CASE_TYPES)
+#: Case columns that rows stored by older versions lack, and the value they stood for.
+LEGACY_CASE_VALUES = {"plant": "ideal"}
+#: What the MuJoCo floor measures over the walk (`biped9.mujoco.floor_log`; nan on the ideal
+#: plant, whose support is held by its model): the support toe's largest pitch off the ground,
+#: its largest slide, and the ticks its held toe needed the floor to pull.
+_FLOOR_TYPES: dict[str, pa.DataType] = {
+    "max_foot_rotation_rad": pa.float64(),
+    "max_slip_m": pa.float64(),
+    "toe_pull_ticks": pa.float64(),
+}
 
 
 def parameter_columns() -> list[str]:
@@ -117,6 +128,7 @@ def row_schema(steps: int, stability: bool = False) -> pa.Schema:
     columns += [("status", run.pop("status")), ("reason", run.pop("reason"))]
     columns += list(run.items())
     columns += [(name, pa.float64()) for name in _STEP_AGGREGATES]
+    columns += list(_FLOOR_TYPES.items())
     columns += [("extra", pa.string())]
     per_step = _scalar_fields(StepMetrics, ("index",))
     for i in range(steps):
@@ -162,6 +174,7 @@ def case_columns(case: SweepCase) -> dict[str, Any]:
         "assumed_length_error": s.bounds.length,
         "assumed_com_error": s.bounds.com,
         "settings": json.dumps(dataclasses.asdict(s), sort_keys=True),
+        "plant": case.plant,
     }
 
 
@@ -194,11 +207,23 @@ def metrics_columns(metrics: RunMetrics) -> dict[str, Any]:
         row["peak_torque_nm"] = float(figure("peak_torque_nm").max())
         row["rms_torque_nm"] = float(np.sqrt(weight @ figure("rms_torque_nm") ** 2))
         row["chattering_nm_per_s"] = float(weight @ figure("chattering_nm_per_s"))
+    row.update(floor_columns(metrics.extra))
     row["extra"] = json.dumps(metrics.to_dict()["extra"], sort_keys=True)
     for step in steps:
         for name in _scalar_fields(StepMetrics, ("index",)):
             row[f"step{step.index}_{name}"] = getattr(step, name)
     return row
+
+
+def floor_columns(extra: dict[str, Any]) -> dict[str, float]:
+    """The floor's columns of a run's ``metrics.extra`` (nan where it has no floor)."""
+    floor = extra.get("floor", {})
+    rotation, slip = floor.get("foot_rotation_rad", []), floor.get("slip_m", [])
+    return {
+        "max_foot_rotation_rad": float(max(rotation)) if rotation else math.nan,
+        "max_slip_m": float(max(slip)) if slip else math.nan,
+        "toe_pull_ticks": float(floor.get("toe_pull_ticks", math.nan)),
+    }
 
 
 @dataclass(frozen=True)
@@ -227,7 +252,8 @@ def execute_case(case: SweepCase, record: bool = False) -> CaseOutcome:
         config = case.walk_config(record)  # draws the true parameters
         assert config.true_params is not None
         row.update(parameter_values(config.true_params))
-        result = walk(config)  # pure: threaded workers (Dask's default) run walks side by side
+        # pure: threaded workers (Dask's default) run walks side by side
+        result = walk_on(case.plant, config)
         row.update(metrics_columns(result.metrics))
         trajectory = result.trajectory
     except Exception as error:  # a crashing case is an answer, stored as "error"

@@ -35,6 +35,7 @@ from biped9.control.registry import CONTROLLER_NAMES
 from biped9.control.settings import ControllerSettings
 from biped9.errors import ParameterError, UnknownNameError
 from biped9.model.uncertainty import ParameterErrors, UncertaintyModel
+from biped9.sim.plants import check_plant
 from biped9.sweep.case import (
     EVERY_GROUP,
     SweepCase,
@@ -95,6 +96,7 @@ class SweepSpec:
         dt_control: control period [s].
         stability: also analyse the gait of every walk that is ok (`SweepCase.stability`).
         basin_directions: also estimate its basin along this many directions (0: not).
+        plant: the plant every case walks on, "ideal" (default) or "mujoco".
 
     Raises:
         SweepError, UnknownNameError: for an invalid field, naming it and the valid choices.
@@ -113,9 +115,11 @@ class SweepSpec:
     dt_control: float = 0.002
     stability: bool = False
     basin_directions: int = 0
+    plant: str = "ideal"
 
     def __post_init__(self) -> None:
-        check_stability_options(self.stability, self.basin_directions)
+        check_plant(self.plant)
+        check_stability_options(self.stability, self.basin_directions, self.plant)
         levels = tuple(check_level(level) for level in self.levels)
         if not levels:
             raise SweepError("levels: expected at least one level, got none")
@@ -181,6 +185,7 @@ class SweepSpec:
                             dt_control=self.dt_control,
                             stability=self.stability,
                             basin_directions=self.basin_directions,
+                            plant=self.plant,
                         )
                     )
         return tuple(cases)
@@ -215,6 +220,7 @@ class SweepSpec:
                 # sweeps stored before the stability columns have neither
                 stability=data.get("stability", False),
                 basin_directions=data.get("basin_directions", 0),
+                plant=data.get("plant", "ideal"),  # sweeps stored before the MuJoCo plant
             )
         except (KeyError, TypeError, ParameterError) as error:
             raise SweepError(f"not a sweep definition: {error}") from None

@@ -3,9 +3,9 @@
 A row file is verified when it is read: it must parse as Parquet, hold one row with the case's
 columns and a status, be named after its ``case_id``, and describe the very case of this sweep
 with that id (level, controller, sample, seed, box, draw, symmetric, mismatch, factors, steps,
-dt_control, settings). A file that fails the first checks is damaged (`DamagedRow`: a sweep
-re-runs its case); a whole row of another case, e.g. of another sweep whose manifest was
-swapped in, is refused
+dt_control, settings, plant; a row stored before the ``plant`` column was on the ideal plant). A
+file that fails the first checks is damaged (`DamagedRow`: a sweep re-runs its case); a whole
+row of another case, e.g. of another sweep whose manifest was swapped in, is refused
 (`ForeignSweepError`), never mixed.
 
 ``results.parquet`` is a copy of the verified rows, never trusted over them: it records the
@@ -34,7 +34,7 @@ from biped9.outputs import TMP_PREFIX, write_atomic
 from biped9.sweep.case import SweepCase
 from biped9.sweep.errors import ForeignSweepError, SweepError
 from biped9.sweep.manifest import read_manifest
-from biped9.sweep.row import CASE_COLUMNS, case_columns
+from biped9.sweep.row import CASE_COLUMNS, LEGACY_CASE_VALUES, case_columns
 from biped9.sweep.spec import SweepSpec
 
 ROWS = "rows"
@@ -44,7 +44,7 @@ RESULTS = "results.parquet"
 _DIGESTS = b"biped9.row_digests"
 _FINGERPRINT = b"biped9.fingerprint"
 #: What every row holds whatever the version that wrote it: its case and its status.
-_REQUIRED = (*CASE_COLUMNS, "status")
+_REQUIRED = (*(c for c in CASE_COLUMNS if c not in LEGACY_CASE_VALUES), "status")
 
 
 @dataclass(frozen=True)
@@ -123,6 +123,7 @@ def read_row(path: Path, case: SweepCase | None = None) -> pa.Table:
         raise damaged(f"not a sweep row: no {', '.join(missing)}")
     if case is not None:
         expected = case_columns(case)
+        row = {**LEGACY_CASE_VALUES, **row}
         differ = [k for k, value in expected.items() if not _same(row[k], value)]
         if differ:
             what = ", ".join(f"{k} {row[k]!r} there, {expected[k]!r} here" for k in differ[:3])

@@ -15,7 +15,7 @@ from walk_fakes import StandInWalk
 def stand_in_walk(monkeypatch: pytest.MonkeyPatch) -> StandInWalk:
     """``biped9 walk`` runs a `StandInWalk` (this process only)."""
     fake = StandInWalk()
-    monkeypatch.setattr("biped9.cli.walk_command.walk", fake)
+    monkeypatch.setattr("biped9.sim.plants.walk", fake)
     return fake
 
 

@@ -21,7 +21,12 @@ class StandInMujocoWalk:
         self.settings: list[MujocoSettings] = []
 
     def __call__(
-        self, config: WalkConfig, settings: MujocoSettings, progress: object = None
+        self,
+        config: WalkConfig,
+        settings: MujocoSettings,
+        progress: object = None,
+        *,
+        reference: object = None,
     ) -> WalkResult:
         self.settings.append(settings)
         return fake_result(config)

@@ -16,7 +16,7 @@ from biped9.sweep import SweepSpec
 def fake_walk(monkeypatch: pytest.MonkeyPatch) -> FakeWalk:
     """Replace the walk that `biped9.sweep.row` runs by a `FakeWalk` (this process only)."""
     fake = FakeWalk()
-    monkeypatch.setattr("biped9.sweep.row.walk", fake)
+    monkeypatch.setattr("biped9.sweep.row.walk_on", fake)
     return fake
 
 

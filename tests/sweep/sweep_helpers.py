@@ -20,17 +20,22 @@ from biped9.sim.simulator import WalkResult
 
 @dataclass
 class FakeWalk:
-    """The stand-in walk: counts its calls and the most that ran at once; can be told to fail."""
+    """The stand-in walk: counts its calls and the most that ran at once; can be told to fail.
+
+    Called as `biped9.sim.plants.walk_on` is, with the plant first; ``plants`` counts them.
+    """
 
     fail: Callable[[WalkConfig], BaseException | None] = lambda config: None
     calls: int = 0
+    plants: dict[str, int] = field(default_factory=dict)
     running: int = 0
     most_running: int = 0
     lock: threading.Lock = field(default_factory=threading.Lock)
 
-    def __call__(self, config: WalkConfig) -> WalkResult:
+    def __call__(self, plant: str, config: WalkConfig) -> WalkResult:
         with self.lock:
             self.calls += 1
+            self.plants[plant] = self.plants.get(plant, 0) + 1
             self.running += 1
             self.most_running = max(self.most_running, self.running)
         try:

@@ -148,6 +148,10 @@ def free_port() -> int:
         (["--workers", "0"], "--workers must be at least 1 worker, got 0"),
         (["--workers", "2", "--dask-local", "2"], "give one of --workers, --scheduler"),
         (["--steps", "0"], "steps must be a positive integer, got 0"),
+        (
+            ["--plant", "mujoco", "--stability"],
+            "the stability analysis runs on the ideal plant only, not on mujoco",
+        ),
         (["--out", "{file}"], "it is a file, not a directory"),
         pytest.param(
             ["--scheduler", "tcp://127.0.0.1:{port}", "--connect-timeout", "1"],

@@ -82,6 +82,7 @@ def test_to_dict_is_json_and_complete() -> None:
         "dt_control",
         "stability",
         "basin_directions",
+        "plant",
     }
     assert SweepSpec.from_dict(data) == SweepSpec()
 
