@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 import os
 from collections.abc import Iterator
 
@@ -58,6 +59,18 @@ def stand_in_experiments(monkeypatch: pytest.MonkeyPatch) -> StandInWalk:
     from concurrent.futures import ThreadPoolExecutor
 
     fake = StandInWalk(ticks=50)
-    monkeypatch.setattr("biped9.experiments.paper.walk", fake)
+    monkeypatch.setattr("biped9.sim.plants.walk", fake)
+
+    def on_mujoco(config, settings, progress=None, *, reference=None):  # type: ignore[no-untyped-def]
+        fake.plants.append("mujoco")
+        result = fake(config, progress)
+        if fake.mujoco_status is None:
+            return result
+        status = fake.mujoco_status(config)
+        return dataclasses.replace(
+            result, metrics=dataclasses.replace(result.metrics, status=status)
+        )
+
+    monkeypatch.setattr("biped9.mujoco.plant_loop.walk_mujoco", on_mujoco)
     monkeypatch.setattr("biped9.experiments.paper.ProcessPoolExecutor", ThreadPoolExecutor)
     return fake

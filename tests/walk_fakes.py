@@ -98,6 +98,10 @@ class StandInWalk:
     ticks: int = 3
     error: BaseException | None = None
     calls: int = 0
+    #: "mujoco" once per call that stood in for the MuJoCo walk (`tests/conftest.py`), and the
+    #: status those calls return instead of ``status`` (None: the same)
+    plants: list[str] = dataclasses.field(default_factory=list)
+    mujoco_status: Callable[[WalkConfig], str] | None = None
     lock: threading.Lock = dataclasses.field(default_factory=threading.Lock)
 
     def __call__(

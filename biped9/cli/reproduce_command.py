@@ -1,8 +1,9 @@
 """``biped9 reproduce --out DIR``: the paper's experiments, its table beside ours, the figures.
 
-The table goes to stdout; a progress bar of the four walks and the list of files written go
-to stderr. Bad options and an output directory that cannot be written are refused before the
-walks; the files are written whole or not at all.
+The table goes to stdout; a progress bar of the walks (four per plant) and the list of files
+written go to stderr. ``--plant both`` runs every walk on the ideal plant and on MuJoCo's floor,
+one row each in the table. Bad options and an output directory that cannot be written are
+refused before the walks; the files are written whole or not at all.
 """
 
 from __future__ import annotations
@@ -14,6 +15,13 @@ from pathlib import Path
 from tqdm import tqdm
 
 from biped9.cli import exit_codes
+from biped9.experiments.paper import (
+    PLANT_CHOICES,
+    experiments,
+    markdown_table,
+    plants_of,
+    reproduce,
+)
 from biped9.outputs import check_output_dir
 
 
@@ -29,8 +37,8 @@ def add_parser(subparsers: argparse._SubParsersAction) -> argparse.ArgumentParse
         epilog=exit_codes.epilog(
             "every walk ran and every file is written; the statuses of the perturbed robots "
             "are the findings, in the table (a fall there is an answer, not a failure)",
-            "it ran, but the nominal robot did not walk: the reference point of the table is "
-            "missing (files written all the same)",
+            "it ran, but the nominal robot did not walk (on a plant it ran on): the reference "
+            "point of the table is missing (files written all the same)",
         ),
     )
     parser.add_argument(
@@ -45,6 +53,13 @@ def add_parser(subparsers: argparse._SubParsersAction) -> argparse.ArgumentParse
         "--long-steps", type=int, default=10, help="steps of the 200 %% walk (default 10)"
     )
     parser.add_argument("--seed", type=int, default=0, help="seed of the uniform draw (default 0)")
+    parser.add_argument(
+        "--plant",
+        choices=PLANT_CHOICES,
+        default="ideal",
+        help="where the robots walk: biped9's exact hybrid model (ideal, default), MuJoCo's "
+        "floor with the support toe held (mujoco: needs the mujoco extra), or both side by side",
+    )
     parser.add_argument("--no-animation", action="store_true", help="skip animation.html")
     parser.add_argument("--no-progress", action="store_true", help="no progress bar (stderr)")
     parser.set_defaults(run=run)
@@ -52,14 +67,13 @@ def add_parser(subparsers: argparse._SubParsersAction) -> argparse.ArgumentParse
 
 
 def run(args: argparse.Namespace) -> int:
-    """Reproduce, print the table; 0 when the nominal robot walked, 1 when it did not."""
-    from biped9.experiments.paper import experiments, markdown_table, reproduce
-
+    """Reproduce, print the table; 0 when the nominal robot walked on every plant, else 1."""
+    plants = plants_of(args.plant)
     # refuse bad options and an output directory in the way before the bar shows
-    total = len(experiments(args.steps, args.long_steps, args.seed))
+    chosen = experiments(args.steps, args.long_steps, args.seed, plants)
     check_output_dir(args.out)
     with tqdm(
-        total=total,
+        total=len(chosen),
         desc="reproduce",
         unit="walk",
         file=sys.stderr,
@@ -76,6 +90,7 @@ def run(args: argparse.Namespace) -> int:
             args.steps,
             args.long_steps,
             args.seed,
+            plants=plants,
             animation=not args.no_animation,
             progress=done,
         )
@@ -85,5 +100,5 @@ def run(args: argparse.Namespace) -> int:
         + ("" if args.no_animation else ", animation.html"),
         file=sys.stderr,
     )
-    nominal = results["nominal"].metrics
-    return exit_codes.OK if nominal.status == "ok" else exit_codes.NOT_OK
+    nominal = [results[e.key].metrics.status for e in chosen if e.name == "nominal"]
+    return exit_codes.OK if set(nominal) == {"ok"} else exit_codes.NOT_OK

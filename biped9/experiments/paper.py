@@ -7,7 +7,9 @@
 2. 200 % mass and inertia error (Fig. 10): the true masses and inertias are x3 while the
    controller still assumes 45 %; the paper says it still walks.
 
-The nominal robot is run too, as the reference point.
+The nominal robot is run too, as the reference point. Each walk runs on the ideal plant
+(biped9's exact hybrid model, the paper's), on MuJoCo's floor, or on both side by side
+(`biped9.sim.plants`).
 """
 
 from __future__ import annotations
@@ -16,7 +18,7 @@ import csv
 import io
 from collections.abc import Callable
 from concurrent.futures import Executor, ProcessPoolExecutor, as_completed
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import Any
 
@@ -27,15 +29,29 @@ from biped9.model.uncertainty import PAPER_ERRORS, ParameterErrors, UncertaintyM
 from biped9.outputs import Writer, check_output_dir, png_writer, write_files
 from biped9.sim.config import WalkConfig
 from biped9.sim.metrics import StepMetrics
-from biped9.sim.simulator import WalkResult, walk
+from biped9.sim.plants import PLANTS, check_plant, walk_on
+from biped9.sim.simulator import WalkResult
 
 #: The paper's mean tracking errors under 45 % uncertainty [rad], steps 1 and 2 (Section 5).
 PAPER_STEP_ERRORS_RAD = (0.017, 0.062)
 
 
+#: The ``--plant`` choices of `reproduce`: one plant, or both side by side.
+PLANT_CHOICES = (*PLANTS, "both")
+
+
+def plants_of(choice: str) -> tuple[str, ...]:
+    """The plants a `PLANT_CHOICES` entry stands for ("both": every plant, the ideal first).
+
+    Raises:
+        UnknownNameError: for another choice.
+    """
+    return PLANTS if choice == "both" else (check_plant(choice),)
+
+
 @dataclass(frozen=True)
 class Experiment:
-    """One closed-loop walk of the reproduction: a name, what the paper says, the true robot."""
+    """One walk of the reproduction: a name, what the paper says, the true robot, the plant."""
 
     name: str
     description: str
@@ -43,35 +59,46 @@ class Experiment:
     uncertainty: UncertaintyModel
     seed: int
     steps: int
+    plant: str = "ideal"
 
     def __post_init__(self) -> None:
+        check_plant(self.plant)
         if isinstance(self.seed, bool) or not isinstance(self.seed, int) or self.seed < 0:
             raise ParameterError(f"seed must be an integer >= 0, got {self.seed!r}")
         if self.steps < 1:
             raise ParameterError(f"{self.name}: a walk needs at least one step, got {self.steps}")
+
+    @property
+    def key(self) -> str:
+        """The walk's key in `run_experiments`' results: its name, and the plant if not ideal."""
+        return self.name if self.plant == "ideal" else f"{self.name} on {self.plant}"
 
     def true_parameters(self, nominal: RobotParameters) -> RobotParameters:
         """The plant of this experiment."""
         return draw_parameters(nominal, self.uncertainty, self.seed)
 
 
-def experiments(steps: int = 5, long_steps: int = 10, seed: int = 0) -> tuple[Experiment, ...]:
-    """The walks `reproduce` runs.
+def experiments(
+    steps: int = 5, long_steps: int = 10, seed: int = 0, plants: tuple[str, ...] = ("ideal",)
+) -> tuple[Experiment, ...]:
+    """The walks `reproduce` runs: each of the paper's on each of ``plants``, side by side.
 
     Args:
         steps: steps of the nominal and 45 % walks (>= 2: the table compares steps 1 and 2).
         long_steps: steps of the 200 % walk (>= 1).
         seed: seed of the uniform draw (>= 0).
+        plants: the plants (`biped9.sim.plants.PLANTS`; `plants_of` reads ``--plant``).
 
     Raises:
         ParameterError: for fewer steps or a negative seed.
+        UnknownNameError: for an unknown plant.
     """
     if steps < 2:
         raise ParameterError(
             f"the 45 % walks need >= 2 steps (the table compares steps 1 and 2), got {steps}"
         )
     step_errors = f"{PAPER_STEP_ERRORS_RAD[0]} / {PAPER_STEP_ERRORS_RAD[1]} rad"
-    return (
+    walks = (
         Experiment(
             "nominal",
             "true robot = Table I",
@@ -105,6 +132,9 @@ def experiments(steps: int = 5, long_steps: int = 10, seed: int = 0) -> tuple[Ex
             long_steps,
         ),
     )
+    if not plants:
+        raise ParameterError("expected at least one plant, got none")
+    return tuple(replace(walk, plant=plant) for walk in walks for plant in plants)
 
 
 def run_experiment(experiment: Experiment) -> WalkResult:
@@ -116,16 +146,16 @@ def run_experiment(experiment: Experiment) -> WalkResult:
         true_params=experiment.true_parameters(nominal),
         nominal_params=nominal,
     )
-    return walk(config)
+    return walk_on(experiment.plant, config)
 
 
 def table_rows(
     results: dict[str, WalkResult], chosen: tuple[Experiment, ...]
 ) -> list[dict[str, str]]:
-    """One row per experiment: status, steps, per-step mean/max errors next to the paper's."""
+    """One row per walk: plant, status, steps, per-step mean/max errors next to the paper's."""
     rows = []
     for experiment in chosen:
-        metrics = results[experiment.name].metrics
+        metrics = results[experiment.key].metrics
         steps = metrics.steps
 
         def step_error(index: int, kind: str, steps: tuple[StepMetrics, ...] = steps) -> str:
@@ -136,6 +166,7 @@ def table_rows(
         rows.append(
             {
                 "experiment": experiment.name,
+                "plant": experiment.plant,
                 "true robot": experiment.description,
                 "status": metrics.status,
                 "steps walked": f"{metrics.steps_completed}/{experiment.steps}",
@@ -169,15 +200,15 @@ def run_experiments(
     Args:
         chosen: the experiments (`experiments`).
         executor: where to run the walks.
-        progress: called with an experiment's name when its walk is done.
+        progress: called with a walk's `Experiment.key` when it is done.
 
     Returns:
-        the walk results by experiment name, in the order of ``chosen``.
+        the walk results by `Experiment.key`, in the order of ``chosen``.
     """
     own = executor is None
     pool = ProcessPoolExecutor() if executor is None else executor
     try:
-        futures = {pool.submit(run_experiment, e): e.name for e in chosen}
+        futures = {pool.submit(run_experiment, e): e.key for e in chosen}
         done = {}
         for future in as_completed(futures):
             done[futures[future]] = future.result()
@@ -186,7 +217,7 @@ def run_experiments(
     finally:
         if own:
             pool.shutdown(cancel_futures=True)
-    return {e.name: done[e.name] for e in chosen}
+    return {e.key: done[e.key] for e in chosen}
 
 
 def reproduce(
@@ -196,6 +227,7 @@ def reproduce(
     seed: int = 0,
     executor: Executor | None = None,
     *,
+    plants: tuple[str, ...] = ("ideal",),
     animation: bool = True,
     progress: Callable[[str], None] | None = None,
 ) -> tuple[list[dict[str, str]], dict[str, WalkResult]]:
@@ -210,20 +242,28 @@ def reproduce(
         long_steps: steps of the 200 % walk.
         seed: seed of the uniform draw.
         executor: where to run the walks (default: a process pool over the cores).
+        plants: the plants every walk runs on (the MuJoCo plant's figures and animation are
+            written with the suffix ``_mujoco``).
         animation: also write animation.html (the 45 % upper-corner walk; needs meshcat).
-        progress: called with an experiment's name when its walk is done.
+        progress: called with a walk's `Experiment.key` when it is done.
 
     Returns:
-        (the table rows, the walk results by experiment name).
+        (the table rows, the walk results by `Experiment.key`).
 
     Raises:
         ParameterError: for fewer steps or a negative seed (before anything runs).
+        UnknownNameError: for an unknown plant (before anything runs).
         OutputError: for an output directory that cannot be written (checked before the walks)
             or a file that cannot be written (``out_dir`` is then as it was).
-        MissingDependencyError: with ``animation`` and no meshcat (before the walks).
+        MissingDependencyError: with ``animation`` and no meshcat, or the MuJoCo plant and no
+            mujoco (before the walks).
     """
-    chosen = experiments(steps, long_steps, seed)
+    chosen = experiments(steps, long_steps, seed, plants)
     check_output_dir(out_dir)
+    if "mujoco" in plants:
+        from biped9.mujoco._deps import import_mujoco
+
+        import_mujoco()  # before the walks, not in each worker
     if animation:
         from biped9.viz._deps import require
 
@@ -250,8 +290,25 @@ def result_writers(
 ) -> dict[str, Writer]:
     """What `reproduce` writes, by file name: table.md, table.csv, the figures, animation.html.
 
-    Figs. 6-9 are of the 45 % upper-corner walk, Fig. 10 of the 200 % walk.
+    Figs. 6-9 are of the 45 % upper-corner walk, Fig. 10 of the 200 % walk; those of a plant
+    other than the ideal one carry its name (``fig6_angles_mujoco.png``, ...).
     """
+    table, table_csv = markdown_table(rows) + "\n", _csv(rows)
+    writers: dict[str, Writer] = {
+        "table.md": lambda path: path.write_text(table),
+        "table.csv": lambda path: path.write_text(table_csv),
+    }
+    for plant in dict.fromkeys(e.plant for e in chosen):
+        walks = {e.name: e for e in chosen if e.plant == plant}
+        suffix = "" if plant == "ideal" else f"_{plant}"
+        writers.update(_plant_writers(walks, results, suffix, animation))
+    return writers
+
+
+def _plant_writers(
+    walks: dict[str, Experiment], results: dict[str, WalkResult], suffix: str, animation: bool
+) -> dict[str, Writer]:
+    """The figures (and the animation) of one plant's walks, by experiment name."""
     from biped9.model.robot import Robot
     from biped9.plots.walk import (
         plot_angles,
@@ -263,40 +320,37 @@ def result_writers(
 
     nominal = nominal_parameters()
     coords = nominal.paper_coordinates
-    by_name = {e.name: e for e in chosen}
-    main, heavy = results["45% upper"].trajectory, results["200% mass+inertia"].trajectory
+    upper_walk = walks["45% upper"]
+    main = results[upper_walk.key].trajectory
+    heavy = results[walks["200% mass+inertia"].key].trajectory
     assert main is not None and heavy is not None
-    upper = Robot(by_name["45% upper"].true_parameters(nominal))
-    table, table_csv = markdown_table(rows) + "\n", _csv(rows)
+    upper = Robot(upper_walk.true_parameters(nominal))
+    on = "" if not suffix else f", on {upper_walk.plant}"
     figures: dict[str, Callable[[], Any]] = {
-        "fig6_angles.png": lambda: plot_angles(
-            main, coords, "Joint angles and references, 45 % upper corner (cf. Fig. 6)"
+        "fig6_angles": lambda: plot_angles(
+            main, coords, f"Joint angles and references, 45 % upper corner{on} (cf. Fig. 6)"
         ),
-        "fig7_errors.png": lambda: plot_errors(
-            main, coords, "Tracking errors, 45 % upper corner (cf. Fig. 7)"
+        "fig7_errors": lambda: plot_errors(
+            main, coords, f"Tracking errors, 45 % upper corner{on} (cf. Fig. 7)"
         ),
-        "fig8_torques.png": lambda: plot_torques(
-            main, coords, "Driving torques, 45 % upper corner (cf. Fig. 8)"
+        "fig8_torques": lambda: plot_torques(
+            main, coords, f"Driving torques, 45 % upper corner{on} (cf. Fig. 8)"
         ),
-        "fig9_stick.png": lambda: plot_stick(
-            main, upper, title="Stick diagram, 45 % upper corner (cf. Fig. 9)"
+        "fig9_stick": lambda: plot_stick(
+            main, upper, title=f"Stick diagram, 45 % upper corner{on} (cf. Fig. 9)"
         ),
-        "fig10_errors_200.png": lambda: plot_errors(
-            heavy, coords, "Tracking errors, masses and inertias x3 (cf. Fig. 10)"
+        "fig10_errors_200": lambda: plot_errors(
+            heavy, coords, f"Tracking errors, masses and inertias x3{on} (cf. Fig. 10)"
         ),
-        "ground_reaction_45.png": lambda: plot_ground_reaction(
-            main, "Ground reaction, 45 % upper corner"
+        "ground_reaction_45": lambda: plot_ground_reaction(
+            main, f"Ground reaction, 45 % upper corner{on}"
         ),
     }
-    writers: dict[str, Writer] = {
-        "table.md": lambda path: path.write_text(table),
-        "table.csv": lambda path: path.write_text(table_csv),
-        **{name: png_writer(figure) for name, figure in figures.items()},
-    }
+    writers = {f"{name}{suffix}.png": png_writer(figure) for name, figure in figures.items()}
     if animation:
         from biped9.viz import animation_html
 
-        writers["animation.html"] = lambda path: path.write_text(
+        writers[f"animation{suffix}.html"] = lambda path: path.write_text(
             animation_html(upper, main.t, main.q_world, main.support)
         )
     return writers

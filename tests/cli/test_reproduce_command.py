@@ -40,7 +40,7 @@ def test_the_table_on_stdout_the_progress_on_stderr(
 ) -> None:
     assert reproduce(tmp_path / "out", "--no-animation") == 0
     captured = capsys.readouterr()
-    assert captured.out.startswith("| experiment | true robot |")
+    assert captured.out.startswith("| experiment | plant | true robot |")
     assert captured.out.count("\n") == 2 + 4
     assert "reproduce: 100%" in captured.err and "4/4" in captured.err
     assert f"wrote {tmp_path / 'out'}" in captured.err
@@ -64,3 +64,31 @@ def test_exit_1_when_the_nominal_robot_does_not_walk(
     )
     assert reproduce(tmp_path / "out", "--no-animation", "--no-progress") == 0
     assert "| scuffed |" in capsys.readouterr().out
+
+
+@pytest.mark.slow
+def test_plant_both_runs_eight_walks_and_needs_every_nominal_walk(
+    tmp_path: Path, stand_in_experiments: StandInWalk, capsys: pytest.CaptureFixture[str]
+) -> None:
+    args = ("--no-animation", "--no-progress", "--plant", "both")
+    assert reproduce(tmp_path / "out", *args) == 0
+    out = capsys.readouterr().out
+    assert out.count("| mujoco |") == 4 and out.count("| ideal |") == 4
+    assert stand_in_experiments.calls == 8
+    # the nominal robot falls on MuJoCo only: the reference point is missing there, exit 1
+    nominal = nominal_parameters()
+    stand_in_experiments.mujoco_status = lambda config: (
+        "fell" if config.true_params == nominal else "ok"
+    )
+    assert reproduce(tmp_path / "again", *args) == 1
+    assert "| nominal | mujoco | true robot = Table I | fell |" in capsys.readouterr().out
+
+
+def test_a_bad_plant_is_one_line(
+    tmp_path: Path, stand_in_experiments: StandInWalk, capsys: pytest.CaptureFixture[str]
+) -> None:
+    with pytest.raises(SystemExit) as exit_:
+        reproduce(tmp_path / "out", "--plant", "rubber")
+    assert exit_.value.code == 2
+    assert "invalid choice: 'rubber'" in capsys.readouterr().err
+    assert stand_in_experiments.calls == 0 and not (tmp_path / "out").exists()

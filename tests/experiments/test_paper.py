@@ -11,11 +11,12 @@ from pathlib import Path
 import pytest
 from walk_fakes import StandInWalk
 
-from biped9.errors import OutputError, ParameterError
+from biped9.errors import OutputError, ParameterError, UnknownNameError
 from biped9.experiments.paper import (
     PAPER_STEP_ERRORS_RAD,
     experiments,
     markdown_table,
+    plants_of,
     reproduce,
     run_experiments,
     table_rows,
@@ -85,7 +86,7 @@ def test_the_table_puts_our_errors_beside_the_paper_s(stand_in_experiments: Stan
     assert heavy["status"] == "scuffed" and heavy["why not ok"] == "it fell"
     assert heavy["step 2 mean err [rad]"] == "-"  # a one-step walk has no step 2
     table = markdown_table(rows).splitlines()
-    assert table[0].startswith("| experiment | true robot | status |")
+    assert table[0].startswith("| experiment | plant | true robot | status |")
     assert len(table) == 2 + len(rows)
 
 
@@ -124,6 +125,32 @@ def test_a_failed_write_leaves_nothing(
     with pytest.raises(OutputError, match=r"fig6_angles\.png: No space left on device"):
         reproduce(tmp_path / "out", steps=2, long_steps=1, animation=False)
     assert not (tmp_path / "out").exists()
+
+
+def test_both_plants_run_every_walk_side_by_side(stand_in_experiments: StandInWalk) -> None:
+    chosen = experiments(steps=2, long_steps=1, plants=plants_of("both"))
+    assert [(e.name, e.plant) for e in chosen[:2]] == [("nominal", "ideal"), ("nominal", "mujoco")]
+    assert [e.key for e in chosen[2:4]] == ["45% uniform", "45% uniform on mujoco"]
+    with ThreadPoolExecutor(2) as pool:
+        results = run_experiments(chosen, pool)
+    assert list(results) == [e.key for e in chosen] and len(results) == 8
+    assert stand_in_experiments.plants == ["mujoco"] * 4  # the other four on the ideal plant
+    rows = table_rows(results, chosen)
+    assert [row["plant"] for row in rows] == ["ideal", "mujoco"] * 4
+    with pytest.raises(UnknownNameError, match="unknown plant 'rubber'"):
+        experiments(plants=("rubber",))
+    with pytest.raises(UnknownNameError, match="unknown plant 'rubber'"):
+        plants_of("rubber")
+
+
+@pytest.mark.slow
+def test_reproduce_on_both_plants_writes_each_plant_s_figures(
+    tmp_path: Path, stand_in_experiments: StandInWalk
+) -> None:
+    rows, _ = reproduce(tmp_path / "out", steps=2, long_steps=1, plants=("ideal", "mujoco"))
+    mujoco = {name.replace(".", "_mujoco.", 1) for name in FILES if not name.startswith("table")}
+    assert {p.name for p in (tmp_path / "out").iterdir()} == FILES | mujoco
+    assert len(rows) == 8
 
 
 @pytest.mark.slow
