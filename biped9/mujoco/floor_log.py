@@ -1,6 +1,6 @@
 """What a walk on the MuJoCo floor writes down: the ticks, the steps' figures and the status.
 
-The same record as the ideal plant's (`biped9.sim.recorder.Recorder`, `Trajectory`,
+The same record as the ideal plant's (`biped9.sim.run_log.RunLog`: `Trajectory`,
 `StepMetrics`, `RunMetrics`), read from MuJoCo's contact forces, plus what only a floor shows:
 how far the support sole turned off the ground (foot rotation) and how far its metatarsal point
 M slid (slip), per step. Those two stop the walk as ``foot-rolled`` and ``slipped`` beyond
@@ -11,15 +11,11 @@ took, reported as the step's impact loss; there is no residual to close.
 
 from __future__ import annotations
 
-import time
-from dataclasses import dataclass, field, replace
+from dataclasses import dataclass, replace
 from typing import Any
 
-import numpy as np
-
-from biped9.hybrid.contacts import CONTACT_POINTS
-from biped9.sim.metrics import RunMetrics, StepMetrics
-from biped9.sim.recorder import Recorder
+from biped9.sim.metrics import RunMetrics
+from biped9.sim.run_log import RunLog
 from biped9.sim.trajectory import Trajectory
 
 #: The support sole's toe segment (M-B) may pitch this far off the ground before the walk
@@ -47,49 +43,17 @@ class FloorStep:
     slip: float = 0.0
 
 
-@dataclass
-class FloorLog:
+class FloorLog(RunLog):
     """The record of one walk on the MuJoCo floor (module doc).
 
     Args:
         record: keep the world pose and velocity of each tick (for a `Trajectory`).
     """
 
-    record: bool
-    recorder: Recorder = field(default_factory=Recorder)
-    steps: list[StepMetrics] = field(default_factory=list)
-    floor_steps: list[FloorStep] = field(default_factory=list)
-    status: str = "ok"
-    reason: str = ""
-    max_penetration: float = 0.0
-    toe_pull_ticks: int = 0
-
-    @property
-    def ok(self) -> bool:
-        """Whether nothing has failed yet."""
-        return self.status == "ok"
-
-    def fail(self, status: str, reason: str) -> None:
-        """Set the status (the first failure only)."""
-        if self.status == "ok":
-            self.status, self.reason = status, reason
-
-    def tick(self, step: FloorStep, forces: dict[str, np.ndarray], **row: Any) -> None:
-        """Record one control tick: ``row`` has every `Trajectory` field but the contacts'."""
-        contact_force = np.zeros((len(CONTACT_POINTS), 2))
-        for i, point in enumerate(CONTACT_POINTS):
-            if point in forces:
-                contact_force[i] = forces[point]
-        if not self.record:
-            row["q_world"] = row["v_world"] = None
-        self.recorder.add(
-            step=step.index,
-            support=step.support,
-            contact=np.array([p in forces for p in CONTACT_POINTS]),
-            contact_force=contact_force,
-            regular=True,
-            **row,
-        )
+    def __init__(self, record: bool) -> None:
+        super().__init__(record)
+        self.floor_steps: list[FloorStep] = []
+        self.toe_pull_ticks = 0
 
     def watch_support(self, step: FloorStep, t: float, toe_pitch: float, x_M: float) -> None:
         """The support sole's rotation off the ground and its M's slide; stop beyond the limits."""
@@ -130,9 +94,6 @@ class FloorLog:
         self, started: float, distance: float, extra: dict[str, Any]
     ) -> tuple[RunMetrics, Trajectory | None]:
         """The run's `RunMetrics` (``extra["floor"]``: rotation, slip per step) and trajectory."""
-        rows = self.recorder.arrays()
-        n = len(rows["t"])
-        last = self.steps[-1] if self.steps else None
         floor = {
             "foot_rotation_rad": [s.foot_rotation for s in self.floor_steps],
             "slip_m": [s.slip for s in self.floor_steps],
@@ -140,23 +101,12 @@ class FloorLog:
             "foot_roll_limit_rad": FOOT_ROLL_RAD,
             "slip_limit_m": SLIP_M,
         }
-        metrics = RunMetrics(
-            status=self.status,
-            reason=self.reason,
-            steps=tuple(self.steps),
-            steps_completed=sum(1 for s in self.steps if s.touchdown),
-            distance_m=distance,
-            sim_time_s=float(last.t_start + last.duration) if last else 0.0,
-            wall_time_s=time.perf_counter() - started,
-            min_normal_force_n=min((s.min_normal_force_n for s in self.steps), default=np.nan),
-            max_friction_ratio=max((s.max_friction_ratio for s in self.steps), default=np.nan),
-            min_cop_margin_m=min((s.min_cop_margin_m for s in self.steps), default=np.nan),
+        return self.run_result(
+            started,
+            distance,
+            self.status,
+            self.reason,
             contact_violation="",
             infeasible_contact_ticks=0,
-            sliding_violation_ticks=int(np.count_nonzero(rows["sliding_violations"])) if n else 0,
-            control_ticks=n,
-            filter_active_ticks=int(np.count_nonzero(rows["filter_change"])) if n else 0,
-            max_penetration_m=self.max_penetration,
             extra={**extra, "floor": floor},
         )
-        return metrics, Trajectory(**rows) if self.record else None

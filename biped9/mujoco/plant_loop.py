@@ -373,33 +373,17 @@ class _FloorWalk:
         holds: bool,
     ) -> None:
         """One control tick into the log, the support's reaction from the floor's forces."""
-        q_world, v_world = self.state.world()
         x_M = self.floor.point_xz(f"{step.support}_M")[0]
         points_x = {
             f"{step.support}_{p}": float(self.floor.point_xz(f"{step.support}_{p}")[0] - x_M)
             for p in "AMB"
         }
-        wrench, cop, margin, ratio = support_reaction(forces, points_x, step.support)
+        reaction = support_reaction(forces, points_x, step.support)
         tracked = np.zeros(8, dtype=bool)
         tracked[phase_slice(phase)] = True
         tracked[:2] &= holds  # a support foot the floor does not hold is not tracked
-        self.log.tick(
-            step,
-            forces,
-            t=t,
-            phase=phase,
-            joints=measured[0].copy(),
-            rates=measured[1].copy(),
-            joints_ref=reference[0],
-            rates_ref=reference[1],
-            torque=tau.copy(),
-            tracked=tracked,
-            wrench=wrench,
-            cop=cop,
-            cop_margin=margin,
-            friction_ratio=ratio,
-            q_world=q_world,
-            v_world=v_world,
-            sliding_violations=violations,
-            filter_change=self.control.filter_change,
-        )
+        # the points on the ground are those the floor pushes
+        self.log.record_tick(
+            t, step, phase, measured, reference, tau, tracked, reaction, self.state.world(),
+            forces, forces, violations, self.control.filter_change,
+        )  # fmt: skip

@@ -1,6 +1,6 @@
 """What a walk writes down as it goes: the ticks, the steps' figures, the status and its reason.
 
-`WalkLog` keeps the tick-by-tick record (`Recorder`), judges the contacts (can the ground hold
+`WalkLog` keeps the tick-by-tick record (a `RunLog`), judges the contacts (can the ground hold
 what the robot leans on: friction within mu, the support foot not rolled off the points its
 phase stands on), closes each step's energy audit and turns it all into `RunMetrics` and a
 `Trajectory`. The first failure sets the status; later ones are not recorded.
@@ -8,19 +8,17 @@ phase stands on), closes each step's energy audit and turns it all into `RunMetr
 
 from __future__ import annotations
 
-import time
 from dataclasses import dataclass, field, replace
 
 import numpy as np
 
-from biped9.hybrid.contacts import CONTACT_POINTS
 from biped9.hybrid.energy import EnergyAudit
 from biped9.hybrid.events import Guards
 from biped9.hybrid.impact import ImpactResult
 from biped9.hybrid.plant import PlantState
 from biped9.model.phase_model import PhaseModel
-from biped9.sim.metrics import RunMetrics, StepMetrics
-from biped9.sim.recorder import Recorder
+from biped9.sim.metrics import RunMetrics
+from biped9.sim.run_log import RunLog
 from biped9.sim.trajectory import Trajectory
 
 #: A step's energy balance must close to this fraction of its energy (else "inconsistent").
@@ -41,7 +39,7 @@ class StepLog:
     t_end: float = float("nan")
 
 
-class WalkLog:
+class WalkLog(RunLog):
     """The record of one walk (module doc).
 
     Args:
@@ -52,31 +50,14 @@ class WalkLog:
     """
 
     def __init__(self, world_air: PhaseModel, friction: float, strict: bool, record: bool) -> None:
-        self.world_air, self.friction, self.strict, self.record_world = (
-            world_air,
-            friction,
-            strict,
-            record,
-        )
-        self.recorder = Recorder()
+        super().__init__(record)
+        self.world_air, self.friction, self.strict = world_air, friction, strict
         self.impacts: list[ImpactResult] = []
         self.events: list[tuple[float, str, tuple[str, ...]]] = []
-        self.steps: list[StepMetrics] = []
-        self.status, self.reason, self.contact_violation = "ok", "", ""
+        self.contact_violation = ""
         self.infeasible_ticks = 0
-        self.max_penetration = 0.0
         self.max_snap = 0.0
         self.max_energy_residual = 0.0
-
-    @property
-    def ok(self) -> bool:
-        """Whether nothing has failed yet."""
-        return self.status == "ok"
-
-    def fail(self, status: str, reason: str) -> None:
-        """Set the status (the first failure only)."""
-        if self.status == "ok":
-            self.status, self.reason = status, reason
 
     def impact(self, step: StepLog, impact: ImpactResult, state: PlantState) -> None:
         """Note an impact and the state it left (its coordinates' snap)."""
@@ -110,36 +91,12 @@ class WalkLog:
         filter_change: float,
         energy: float,
     ) -> None:
-        """Record one control tick (its fields: `Trajectory`)."""
-        q_world, v_world = world
-        forces = np.zeros((len(CONTACT_POINTS), 2))
-        for i, point in enumerate(CONTACT_POINTS):
-            if point in guards.forces:
-                forces[i] = guards.forces[point]
-        wrench, cop, margin, ratio = self.support_reaction(state, step.support, guards, q_world)
-        self.recorder.add(
-            t=t,
-            step=step.index,
-            support=step.support,
-            phase=phase,
-            joints=measured[0].copy(),
-            rates=measured[1].copy(),
-            joints_ref=reference[0],
-            rates_ref=reference[1],
-            torque=tau.copy(),
-            tracked=tracked,
-            wrench=wrench,
-            cop=cop,
-            cop_margin=margin,
-            friction_ratio=ratio,
-            q_world=q_world if self.record_world else None,
-            v_world=v_world if self.record_world else None,
-            contact=np.array([p in state.mode.contacts for p in CONTACT_POINTS]),
-            contact_force=forces,
-            sliding_violations=violations,
-            filter_change=filter_change,
-            regular=True,
-        )
+        """Record one control tick (its fields: `Trajectory`; `RunLog.record_tick`)."""
+        reaction = self.support_reaction(state, step.support, guards, world[0])
+        self.record_tick(
+            t, step, phase, measured, reference, tau, tracked, reaction, world,
+            state.mode.contacts, guards.forces, violations, filter_change,
+        )  # fmt: skip
         step.audit.see(energy)
 
     def cut_short(self) -> None:
@@ -227,34 +184,20 @@ class WalkLog:
 
     def result(self, started: float, distance: float) -> tuple[RunMetrics, Trajectory | None]:
         """The run's `RunMetrics` and, when the world was recorded, its `Trajectory`."""
-        rows = self.recorder.arrays()
-        n = len(rows["t"])
         status, reason = self.status, self.reason
         if status == "ok" and self.contact_violation:
             status = "infeasible-contact"
             reason = (
-                f"{self.infeasible_ticks} of {n} ticks need a contact the ground cannot hold; "
-                f"first: {self.contact_violation}"
+                f"{self.infeasible_ticks} of {len(self.recorder)} ticks need a contact the "
+                f"ground cannot hold; first: {self.contact_violation}"
             )
-        last = self.steps[-1] if self.steps else None
-        metrics = RunMetrics(
-            status=status,
-            reason=reason,
-            steps=tuple(self.steps),
-            steps_completed=sum(1 for s in self.steps if s.touchdown),
-            distance_m=distance,
-            sim_time_s=float(last.t_start + last.duration) if last else 0.0,
-            wall_time_s=time.perf_counter() - started,
-            min_normal_force_n=min((s.min_normal_force_n for s in self.steps), default=np.nan),
-            max_friction_ratio=max((s.max_friction_ratio for s in self.steps), default=np.nan),
-            min_cop_margin_m=min((s.min_cop_margin_m for s in self.steps), default=np.nan),
+        return self.run_result(
+            started,
+            distance,
+            status,
+            reason,
             contact_violation=self.contact_violation,
             infeasible_contact_ticks=self.infeasible_ticks,
-            sliding_violation_ticks=int(np.count_nonzero(rows["sliding_violations"])) if n else 0,
-            filter_active_ticks=int(np.count_nonzero(rows["filter_change"])) if n else 0,
-            control_ticks=n,
             max_energy_residual_rel=self.max_energy_residual,
-            max_penetration_m=self.max_penetration,
             max_relabel_jump_m=self.max_snap,
         )
-        return metrics, Trajectory(**rows) if self.record_world else None
