@@ -3,9 +3,8 @@
 from __future__ import annotations
 
 import argparse
-from pathlib import Path
 
-from biped9.cli.options import add_params_option, robot_from_args
+from biped9.cli.options import add_out_dir_option, add_params_option, robot_from_args
 from biped9.cli.walk_options import add_plant_options, true_robot
 from biped9.errors import Biped9Error
 from biped9.mujoco.mjcf import MJCF_FILENAME, write_mjcf
@@ -23,13 +22,7 @@ def add_parser(subparsers: argparse._SubParsersAction) -> argparse.ArgumentParse
     )
     add_params_option(parser)
     add_plant_options(parser)
-    parser.add_argument(
-        "--out",
-        metavar="DIR",
-        type=Path,
-        default=Path("mjcf"),
-        help="directory to write into, created if missing (default: ./mjcf)",
-    )
+    add_out_dir_option(parser, "mjcf")
     parser.set_defaults(run=run)
     return parser
 

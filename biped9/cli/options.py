@@ -1,4 +1,4 @@
-"""Options shared by several subcommands (``--params FILE``)."""
+"""Options shared by several subcommands (``--params FILE``, ``--out DIR``)."""
 
 from __future__ import annotations
 
@@ -17,6 +17,17 @@ def add_params_option(parser: argparse.ArgumentParser) -> None:
         default=None,
         help="TOML parameter file laid out like biped9/data/table1.toml "
         "(default: the paper's Table I)",
+    )
+
+
+def add_out_dir_option(parser: argparse.ArgumentParser, default: str) -> None:
+    """Add ``--out DIR``: the directory a command writes its files into (default: ``default``)."""
+    parser.add_argument(
+        "--out",
+        metavar="DIR",
+        type=Path,
+        default=Path(default),
+        help=f"directory to write into, created if missing (default: ./{default})",
     )
 
 

@@ -3,9 +3,8 @@
 from __future__ import annotations
 
 import argparse
-from pathlib import Path
 
-from biped9.cli.options import add_params_option, robot_from_args
+from biped9.cli.options import add_out_dir_option, add_params_option, robot_from_args
 from biped9.errors import Biped9Error
 from biped9.model.urdf import write_urdfs
 
@@ -19,13 +18,7 @@ def add_parser(subparsers: argparse._SubParsersAction) -> argparse.ArgumentParse
         "from a parameter file and write them into a directory.",
     )
     add_params_option(parser)
-    parser.add_argument(
-        "--out",
-        metavar="DIR",
-        type=Path,
-        default=Path("urdf"),
-        help="directory to write into, created if missing (default: ./urdf)",
-    )
+    add_out_dir_option(parser, "urdf")
     parser.set_defaults(run=run)
     return parser
 

@@ -2,11 +2,10 @@
 
 from __future__ import annotations
 
-import subprocess
-import sys
 from pathlib import Path
 
 import pytest
+from cli_helpers import run_cli
 
 from biped9.cli.main import main
 from biped9.model import (
@@ -48,13 +47,7 @@ def test_info_with_a_parameter_file(tmp_path: Path, capsys: pytest.CaptureFixtur
 
 @pytest.mark.slow
 def test_info_in_a_subprocess() -> None:
-    result = subprocess.run(
-        [sys.executable, "-m", "biped9.cli.main", "info"],
-        capture_output=True,
-        text=True,
-        timeout=120,
-        check=False,
-    )
+    result = run_cli("info")
     assert result.returncode == 0, result.stderr
     assert "total mass: 75.76 kg" in result.stdout
     assert result.stderr == ""

@@ -8,20 +8,10 @@ import sys
 from pathlib import Path
 
 import pytest
+from cli_helpers import run_cli
 
 from biped9.cli import main as cli_main
 from biped9.cli.main import COMMANDS, build_parser, main
-
-
-def run_cli(*args: str, cwd: Path | None = None) -> subprocess.CompletedProcess[str]:
-    return subprocess.run(
-        [sys.executable, "-m", "biped9.cli.main", *args],
-        capture_output=True,
-        text=True,
-        cwd=cwd,
-        timeout=120,
-        check=False,
-    )
 
 
 def test_every_command_module_registers_itself() -> None:

@@ -8,6 +8,7 @@ from pathlib import Path
 
 import mujoco
 import pytest
+from cli_helpers import run_cli
 
 from biped9.cli.main import main
 from biped9.model import (
@@ -53,14 +54,7 @@ def test_the_true_robot_of_walks_options(tmp_path: Path) -> None:
 
 
 def test_default_out_dir_is_mjcf(tmp_path: Path) -> None:
-    result = subprocess.run(
-        [sys.executable, "-m", "biped9.cli.main", "mjcf"],
-        capture_output=True,
-        text=True,
-        cwd=tmp_path,
-        timeout=120,
-        check=False,
-    )
+    result = run_cli("mjcf", cwd=tmp_path)
     assert result.returncode == 0, result.stderr
     assert result.stdout == "mjcf/biped9.xml\n"
 

@@ -2,11 +2,10 @@
 
 from __future__ import annotations
 
-import subprocess
-import sys
 from pathlib import Path
 
 import pytest
+from cli_helpers import run_cli
 
 from biped9.cli.main import main
 from biped9.model import (
@@ -35,14 +34,7 @@ def test_writes_both_urdfs_and_prints_the_paths(
 
 @pytest.mark.slow
 def test_default_out_dir_is_urdf(tmp_path: Path) -> None:
-    result = subprocess.run(
-        [sys.executable, "-m", "biped9.cli.main", "urdf"],
-        capture_output=True,
-        text=True,
-        cwd=tmp_path,
-        timeout=120,
-        check=False,
-    )
+    result = run_cli("urdf", cwd=tmp_path)
     assert result.returncode == 0, result.stderr
     assert result.stdout.split() == [
         "urdf/biped9_left_support.urdf",
