@@ -151,12 +151,8 @@ class ContactFilter:
     ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
         """The wrench's affine map and the conditions on it, at the measured state.
 
-        Args:
-            support: the support foot.
-            phase: "foot_flat" or "kick".
-            j: (8,) joint angles in the support chain [rad].
-            jd: (8,) joint rates [rad/s].
-            cut: the joints the phase's model drives.
+        The arguments are the first five of `filter` (the support foot, the phase, the measured
+        joints and rates, the joints the phase's model drives).
 
         Returns:
             (S, c, G, h): w(tau) = S tau + c for tau (n,) on the driven joints (S (3, n),

@@ -24,7 +24,7 @@ import numpy as np
 import pinocchio as pin
 
 from biped9.errors import UnknownNameError, check_shape
-from biped9.hybrid.contacts import ContactSet, X, constraint_rows, point_side
+from biped9.hybrid.contacts import ContactSet, Row, X, constraint_rows, point_side
 from biped9.hybrid.lcp import solve_contact_rows
 from biped9.model.phase_model import PhaseModel
 
@@ -123,11 +123,7 @@ def plastic_impact(
     kept, impulse = solve_contact_rows(rows, J @ Dinv_JT, J @ v)
     index = [rows.index(row) for row in kept]
     v_post = v + Dinv_JT[:, index] @ impulse
-    impulses = {p: np.zeros(2) for p in points}
-    for (point, axis), value in zip(kept, impulse, strict=True):
-        impulses[point][0 if axis == X else 1] += value
-    kinetic = (float(0.5 * v @ D @ v), float(0.5 * v_post @ D @ v_post))
-    return v_post, ImpactStage(touching.points, impulses, kinetic)
+    return v_post, _stage(touching.points, points, kept, impulse, D, (v, v_post))
 
 
 def resting(air: PhaseModel, q: np.ndarray, v: np.ndarray, candidates: ContactSet) -> ContactSet:
@@ -203,8 +199,30 @@ def _settle(
     Dinv_JT = np.linalg.solve(D, J.T)
     impulse = np.linalg.solve(J @ Dinv_JT, -J @ v)
     v_post = v + Dinv_JT @ impulse
-    impulses = {p: np.zeros(2) for p in ground.points}
+    return v_post, _stage((), ground.points, rows, impulse, D, (v, v_post))
+
+
+def _stage(
+    touching: tuple[str, ...],
+    points: tuple[str, ...],
+    rows: list[Row],
+    impulse: np.ndarray,
+    D: np.ndarray,
+    velocities: tuple[np.ndarray, np.ndarray],
+) -> ImpactStage:
+    """The `ImpactStage` of ``impulse`` on the contact ``rows`` of ``points``.
+
+    Args:
+        touching: the points that reached the ground in this stage.
+        points: every point the stage holds (each gets an impulse, zero if it has no row).
+        rows: the (point, axis) of each entry of ``impulse``.
+        impulse: the impulse of each row [N s].
+        D: (11, 11) the mass matrix.
+        velocities: (v_pre, v_post), (11,) each, for the kinetic energies before and after.
+    """
+    impulses = {p: np.zeros(2) for p in points}
     for (point, axis), value in zip(rows, impulse, strict=True):
         impulses[point][0 if axis == X else 1] += value
+    v, v_post = velocities
     kinetic = (float(0.5 * v @ D @ v), float(0.5 * v_post @ D @ v_post))
-    return v_post, ImpactStage((), impulses, kinetic)
+    return ImpactStage(touching, impulses, kinetic)

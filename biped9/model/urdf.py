@@ -19,7 +19,7 @@ import numpy as np
 
 from biped9.disk_cache import cached_on_disk
 from biped9.errors import UnknownNameError
-from biped9.model.foot import foot_geometry
+from biped9.model.foot import FootGeometry, foot_geometry
 from biped9.model.parameters import SIDES, RobotParameters
 
 if TYPE_CHECKING:  # yourdfpy (and trimesh) take seconds to import: only to build a URDF
@@ -93,14 +93,7 @@ def link_chain(params: RobotParameters, support: str) -> list[LinkSpec]:
     link = params.link
     zero = np.zeros(2)
     specs = [
-        LinkSpec(
-            f"{support}_toe",
-            zero,
-            s_foot.toe_com,
-            {"M": zero, "B": s_foot.B},
-            ((zero, s_foot.B),),
-            support,
-        ),
+        _toe(support, s_foot),
         LinkSpec(
             f"{support}_heel",
             s_foot.K,
@@ -148,17 +141,20 @@ def link_chain(params: RobotParameters, support: str) -> list[LinkSpec]:
             swing,
         )
     )
-    specs.append(
-        LinkSpec(
-            f"{swing}_toe",
-            zero,
-            w_foot.toe_com,
-            {"M": zero, "B": w_foot.B},
-            ((zero, w_foot.B),),
-            swing,
-        )
-    )
+    specs.append(_toe(swing, w_foot))
     return specs
+
+
+def _toe(side: str, foot: FootGeometry) -> LinkSpec:
+    """``side``'s toe, in its frame at M: the same link at either end of the chain.
+
+    The support toe is the chain's root and the swing toe its last link; both frames sit on
+    the metatarsal joint M, so the toe reads the same from either side of it.
+    """
+    zero = np.zeros(2)
+    return LinkSpec(
+        f"{side}_toe", zero, foot.toe_com, {"M": zero, "B": foot.B}, ((zero, foot.B),), side
+    )
 
 
 def _origin(xz: np.ndarray, pitch: float = 0.0) -> np.ndarray:

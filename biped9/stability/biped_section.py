@@ -17,6 +17,8 @@ hold.
 
 from __future__ import annotations
 
+import functools
+from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
@@ -67,7 +69,8 @@ class BipedSection:
         """The section through ``state``, a state just after ``support`` landed, as origin."""
         z0 = full_coordinates(plant, state, support)
         contacts, sticking = state.mode.contacts, state.mode.sticking
-        jacobian = _constraint_jacobian(plant, support, contacts, sticking, z0)
+        constraints = functools.partial(_constraints, plant, support, contacts, sticking)
+        jacobian = _constraint_jacobian(constraints, z0)
         basis = scipy.linalg.null_space(jacobian)
         return cls(plant, support, contacts, sticking, z0, basis)
 
@@ -94,7 +97,7 @@ class BipedSection:
                 return z
             jacobian = np.vstack(
                 (
-                    _constraint_jacobian(self.plant, self.support, self.contacts, self.sticking, z),
+                    _constraint_jacobian(self.constraints, z),
                     self.basis.T,
                 )
             )
@@ -158,18 +161,12 @@ def _constraints(
 
 
 def _constraint_jacobian(
-    plant: Plant,
-    support: str,
-    contacts: ContactSet,
-    sticking: tuple[str, ...],
-    z: np.ndarray,
+    constraints: Callable[[np.ndarray], np.ndarray], z: np.ndarray
 ) -> np.ndarray:
-    """The constraints' Jacobian in z by central differences, (rows + points, 21)."""
+    """The Jacobian of ``constraints`` (z -> (rows + points,)) at z by central differences."""
     columns = []
     for i in range(z.size):
         dz = np.zeros(z.size)
         dz[i] = CONSTRAINT_STEP
-        plus = _constraints(plant, support, contacts, sticking, z + dz)
-        minus = _constraints(plant, support, contacts, sticking, z - dz)
-        columns.append((plus - minus) / (2.0 * CONSTRAINT_STEP))
+        columns.append((constraints(z + dz) - constraints(z - dz)) / (2.0 * CONSTRAINT_STEP))
     return np.stack(columns, axis=1)
