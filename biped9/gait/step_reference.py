@@ -67,44 +67,67 @@ class StepReference:
         return joints_from_task(task), joints_from_task(task_d), joints_from_task(task_dd)
 
 
-def build_step(
-    support: str,
-    t_start: float,
-    duration: float,
-    start_joints: np.ndarray,
-    start_rates: np.ndarray,
-    touchdown_joints: np.ndarray,
-    pattern: GaitPattern,
-    first_step: bool,
-) -> StepReference:
-    """The references of one step from its start state to the touchdown pose.
+@dataclass(frozen=True, eq=False)
+class StepPlan:
+    """What one step is to do: from its start state to the touchdown pose in its planned time.
 
-    Args:
+    Attributes:
         support: the support foot.
         t_start: absolute start time [s].
-        duration: planned duration [s].
+        duration: planned duration [s] (the designed curves are timed on it).
         start_joints: (8,) joints at the start (the relabelled touchdown pose, or upright).
         start_rates: (8,) joint rates at the start (the relabelled post-impact rates, or zero),
             so that the reference agrees with the nominal robot right after the impact.
         touchdown_joints: (8,) joints of the touchdown pose.
-        pattern: the walking pattern's numbers.
         first_step: the step from upright (both feet flat, the swing foot on the ground).
 
     Raises:
         ParameterError: for start or touchdown poses of the wrong shape.
     """
-    for name, value in (
-        ("start_joints", start_joints),
-        ("start_rates", start_rates),
-        ("touchdown_joints", touchdown_joints),
-    ):
-        if np.shape(value) != (8,):
-            raise ParameterError(f"expected {name} of shape (8,), got {np.shape(value)}")
-    T = duration
+
+    support: str
+    t_start: float
+    duration: float
+    start_joints: np.ndarray
+    start_rates: np.ndarray
+    touchdown_joints: np.ndarray
+    first_step: bool = False
+
+    def __post_init__(self) -> None:
+        for name in ("start_joints", "start_rates", "touchdown_joints"):
+            if np.shape(getattr(self, name)) != (8,):
+                raise ParameterError(
+                    f"expected {name} of shape (8,), got {np.shape(getattr(self, name))}"
+                )
+
+    @classmethod
+    def from_upright(
+        cls, support: str, touchdown_joints: np.ndarray, pattern: GaitPattern
+    ) -> StepPlan:
+        """The first step: from upright at rest at t = 0, in the pattern's first duration."""
+        return cls(
+            support,
+            0.0,
+            pattern.first_step_duration,
+            np.zeros(8),
+            np.zeros(8),
+            touchdown_joints,
+            first_step=True,
+        )
+
+
+def build_step(plan: StepPlan, pattern: GaitPattern) -> StepReference:
+    """The references of one step, designed curves from the plan's start state to touchdown.
+
+    Args:
+        plan: the step's support, start time and state, planned duration and touchdown pose.
+        pattern: the walking pattern's numbers.
+    """
+    T = plan.duration
     p = pattern
-    start = task_from_joints(start_joints)
-    rate0 = task_from_joints(start_rates)
-    end = task_from_joints(touchdown_joints)
+    start = task_from_joints(plan.start_joints)
+    rate0 = task_from_joints(plan.start_rates)
+    end = task_from_joints(plan.touchdown_joints)
     t_knee, t_flat = p.knee_straight_time * T, p.swing_foot_flat_time * T
     t_mid, t_hold, t_kick = p.swing_mid_time * T, p.swing_hold_time * T, p.kick_start_time * T
 
@@ -126,7 +149,7 @@ def build_step(
     thigh = QuinticSpline([Knot(0.0, start[4], rate0[4]), Knot(t_hold, end[4]), Knot(T, end[4])])
     thigh_mid, thigh_rate_mid, _ = thigh(t_mid)
     # from upright the swing foot rests flat beside the support: it lifts more gently
-    t_lift = (p.first_swing_lift_time if first_step else p.swing_lift_time) * T
+    t_lift = (p.first_swing_lift_time if plan.first_step else p.swing_lift_time) * T
     thigh_lift, thigh_rate_lift, _ = thigh(t_lift)
     # the knee flexes first so the toe leaves the ground (the hip still drops after the impact)
     shin = QuinticSpline(
@@ -148,4 +171,4 @@ def build_step(
         settle(6, t_flat),
         settle(7, t_flat),
     )
-    return StepReference(support, t_start, T, t_start + t_kick, curves)
+    return StepReference(plan.support, plan.t_start, T, plan.t_start + t_kick, curves)

@@ -13,7 +13,8 @@ whole robot are integrated from the nominal dynamics instead:
   asks for more than the toe can give, the robot falls forward as the dynamics say (the paper's
   "ballistic" walking, Section 2).
 
-Every other task angle is a designed C2 curve (`step_reference.build_step`). The integration is
+Every other task angle is a designed C2 curve (`step_reference.build_step`, from the step's
+`StepPlan`). The integration is
 the walk's own RK4 at ``dt`` on the two free coordinates (`hybrid.integrator`), the touchdown is
 located by its event locator on the swing sole's height (`hybrid.contacts.sole_height`), and the
 result is sampled into C2 quintic splines, so the references keep exact first and second
@@ -24,6 +25,7 @@ acceleration in closed form.
 
 from __future__ import annotations
 
+import functools
 from collections.abc import Callable
 from dataclasses import dataclass
 
@@ -32,7 +34,13 @@ import numpy as np
 from biped9.errors import Biped9Error
 from biped9.gait.curves import Knot, QuinticSpline
 from biped9.gait.pattern import GaitPattern
-from biped9.gait.step_reference import TASK_TO_JOINTS, StepReference, build_step, task_from_joints
+from biped9.gait.step_reference import (
+    TASK_TO_JOINTS,
+    StepPlan,
+    StepReference,
+    build_step,
+    task_from_joints,
+)
 from biped9.hybrid.contacts import sole_height
 from biped9.hybrid.ground_reaction import GroundReactionModel, SupportInterval, support_interval
 from biped9.hybrid.integrator import locate_event, rk4_step
@@ -152,30 +160,20 @@ class StepDynamics:
 
 
 def synthesize_step(
-    robot: Robot,
-    pattern: GaitPattern,
-    support: str,
-    t_start: float,
-    duration: float,
-    start_joints: np.ndarray,
-    start_rates: np.ndarray,
-    touchdown_joints: np.ndarray,
-    first_step: bool,
-    dt: float = 0.002,
+    robot: Robot, pattern: GaitPattern, plan: StepPlan, dt: float = 0.002
 ) -> StepReference:
     """The references of one step with the support ankle and the kick integrated (module doc).
+
+    The designed curves (`build_step`), the free coordinates integrated along them to the
+    touchdown (`integrate_to_touchdown`), and those samples as the kick's and the ankle's curves
+    (`with_integrated_curves`).
 
     Args:
         robot: the nominal robot (the references are the controller's knowledge).
         pattern: the walking pattern.
-        support: the support foot.
-        t_start: absolute start time [s].
-        duration: the planned duration [s] (the designed curves are timed on it); touchdown
-            comes when the swing sole reaches the ground, at most `LATE_TOUCHDOWN_S` later.
-        start_joints: (8,) start pose.
-        start_rates: (8,) start rates (the nominal post-impact rates, or zero from upright).
-        touchdown_joints: (8,) the solved touchdown pose.
-        first_step: whether this is the step from upright.
+        plan: the step's support, start time and state, touchdown pose, and its planned
+            duration (the designed curves are timed on it); touchdown comes when the swing sole
+            reaches the ground, at most `LATE_TOUCHDOWN_S` later.
         dt: integration and sampling step [s].
 
     Returns:
@@ -185,21 +183,29 @@ def synthesize_step(
         Biped9Error: if the swing sole does not reach the ground within `LATE_TOUCHDOWN_S` of
             the plan, or the c.o.g. is not ahead of M when the heel should rise.
     """
-    designed = build_step(
-        support, t_start, duration, start_joints, start_rates, touchdown_joints, pattern, first_step
-    )
+    designed = build_step(plan, pattern)
     dynamics = StepDynamics.of(robot, pattern, designed)
-    start_task, rate_task = task_from_joints(start_joints), task_from_joints(start_rates)
-    samples = _integrate_to_touchdown(
-        dynamics,
-        np.array([start_task[KICK], start_task[ANKLE]]),
-        np.array([rate_task[KICK], rate_task[ANKLE]]),
-        designed.kick_start - t_start,
-        task_from_joints(touchdown_joints),
-        duration,
-        dt,
-        t_start,
-    )
+    samples = integrate_to_touchdown(dynamics, plan, designed.kick_start - plan.t_start, dt)
+    return with_integrated_curves(designed, samples)
+
+
+#: One sample of the integrated coordinates: (t, (kick, ankle), their rates, accelerations).
+Sample = tuple[float, np.ndarray, np.ndarray, np.ndarray]
+
+
+def free_start(plan: StepPlan) -> tuple[np.ndarray, np.ndarray]:
+    """The free coordinates (kick, ankle) [rad] and their rates [rad/s] at the plan's start."""
+    task, rate = task_from_joints(plan.start_joints), task_from_joints(plan.start_rates)
+    return np.array([task[KICK], task[ANKLE]]), np.array([rate[KICK], rate[ANKLE]])
+
+
+def with_integrated_curves(designed: StepReference, samples: list[Sample]) -> StepReference:
+    """``designed`` with the kick's and the ankle's curves through ``samples``, to the last one.
+
+    Every sample is a knot of both curves (its angle, rate and acceleration), so the references
+    keep the integration's exact first and second derivatives; the step ends at the last
+    sample's time (the touchdown).
+    """
     curves = list(designed.curves)
     for index in (KICK, ANKLE):
         curves[index] = QuinticSpline(
@@ -208,38 +214,32 @@ def synthesize_step(
                 for s, qs, vs, a in samples
             ]
         )
-    return StepReference(support, t_start, samples[-1][0], designed.kick_start, tuple(curves))
+    return StepReference(
+        designed.support, designed.t_start, samples[-1][0], designed.kick_start, tuple(curves)
+    )
 
 
-#: One sample of the integrated coordinates: (t, (kick, ankle), their rates, accelerations).
-Sample = tuple[float, np.ndarray, np.ndarray, np.ndarray]
-
-
-def _integrate_to_touchdown(
-    dynamics: StepDynamics,
-    q: np.ndarray,
-    v: np.ndarray,
-    t_kick: float,
-    end_task: np.ndarray,
-    duration: float,
-    dt: float,
-    t_start: float,
+def integrate_to_touchdown(
+    dynamics: StepDynamics, plan: StepPlan, t_kick: float, dt: float
 ) -> list[Sample]:
     """The free coordinates (kick, ankle) integrated by RK4 from the step's start to touchdown.
 
-    The heel rises at ``t_kick`` (`_start_kick`); the last sample is the touchdown, located
-    inside its step (`integrator.locate_event`) so the step's end does not jump with the grid.
+    The heel rises at ``t_kick`` (step-local [s], `_start_kick`); the samples are ``dt`` apart
+    in step-local time, and the last is the touchdown, located inside its step
+    (`integrator.locate_event`) so the step's end does not jump with the grid.
 
     Raises:
-        Biped9Error: no touchdown within `LATE_TOUCHDOWN_S` of ``duration``, or a kick that
-            cannot start.
+        Biped9Error: no touchdown within `LATE_TOUCHDOWN_S` of the plan's duration, or a kick
+            that cannot start.
     """
+    q, v = free_start(plan)
+    end_task = task_from_joints(plan.touchdown_joints)
     samples: list[Sample] = []
     ankle_kick: QuinticSpline | None = None
-    t, t_limit = 0.0, duration + LATE_TOUCHDOWN_S
+    t, t_limit = 0.0, plan.duration + LATE_TOUCHDOWN_S
     while t < t_limit:
         if ankle_kick is None and t >= t_kick - 1e-12:
-            ankle_kick = _start_kick(dynamics, t, q, v, float(end_task[ANKLE]), t_limit, t_start)
+            ankle_kick = _start_kick(dynamics, t, q, v, float(end_task[ANKLE]), plan, t_limit)
         acceleration = _phase_acceleration(dynamics, ankle_kick)
         samples.append((t, q.copy(), v.copy(), acceleration(t, q, v)))
         q_next, v_next = rk4_step(acceleration, t, q, v, dt)
@@ -248,13 +248,13 @@ def _integrate_to_touchdown(
             and q_next[KICK] > 0.5 * end_task[KICK]
             and dynamics.swing_height(t + dt, q_next, ankle_kick) <= 0.0
         ):
-            t, q, v = _touchdown(dynamics, acceleration, ankle_kick, t, q, v, dt)
+            t, q, v = _touchdown(dynamics, ankle_kick, t, q, v, dt)
             samples.append((t, q.copy(), v.copy(), acceleration(t, q, v)))
             return samples
         q, v, t = q_next, v_next, t + dt
     raise Biped9Error(
-        f"the swing foot did not reach the ground by t={t_start + t_limit:.2f} s "
-        f"(planned touchdown {t_start + duration:.2f} s)"
+        f"the swing foot did not reach the ground by t={plan.t_start + t_limit:.2f} s "
+        f"(planned touchdown {plan.t_start + plan.duration:.2f} s)"
     )
 
 
@@ -262,11 +262,7 @@ def _phase_acceleration(
     dynamics: StepDynamics, ankle_kick: QuinticSpline | None
 ) -> Callable[[float, np.ndarray, np.ndarray], np.ndarray]:
     """(t, q, v) -> (kick'', ankle'') in the phase ``ankle_kick`` says (None: foot flat)."""
-
-    def acceleration(t: float, q: np.ndarray, v: np.ndarray) -> np.ndarray:
-        return dynamics.acceleration(t, q, v, ankle_kick)
-
-    return acceleration
+    return functools.partial(dynamics.acceleration, ankle_kick=ankle_kick)
 
 
 def _start_kick(
@@ -275,10 +271,10 @@ def _start_kick(
     q: np.ndarray,
     v: np.ndarray,
     end_ankle: float,
+    plan: StepPlan,
     t_limit: float,
-    t_start: float,
 ) -> QuinticSpline:
-    """The kick's ankle curve from ``t``, if the heel can rise there.
+    """The kick's ankle curve from ``t`` to ``end_ankle``, if the heel can rise there.
 
     The heel rises: the ankle returns to 90 deg within the pattern's ``ankle_return_time``.
 
@@ -292,7 +288,7 @@ def _start_kick(
     )
     if dynamics.acceleration(t, q, v, ankle_kick)[KICK] < 0.0:
         raise Biped9Error(
-            f"the kick cannot start at t={t_start + t:.3f} s: with the CoP on the toe the "
+            f"the kick cannot start at t={plan.t_start + t:.3f} s: with the CoP on the toe the "
             "heel would be pushed down (the c.o.g. is not ahead of M); raise com_lead"
         )
     return ankle_kick
@@ -300,14 +296,14 @@ def _start_kick(
 
 def _touchdown(
     dynamics: StepDynamics,
-    acceleration: Callable[[float, np.ndarray, np.ndarray], np.ndarray],
     ankle_kick: QuinticSpline,
     t: float,
     q: np.ndarray,
     v: np.ndarray,
     dt: float,
 ) -> tuple[float, np.ndarray, np.ndarray]:
-    """(t, q, v) where the swing sole reaches the ground inside the step from (t, q, v)."""
+    """(t, q, v) where the swing sole reaches the ground inside the kick's step from (t, q, v)."""
+    acceleration = _phase_acceleration(dynamics, ankle_kick)
 
     def advance(s: float) -> tuple[float, np.ndarray, np.ndarray]:
         return (t + s, *rk4_step(acceleration, t, q, v, s))

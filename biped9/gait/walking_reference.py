@@ -18,7 +18,7 @@ import numpy as np
 from biped9.disk_cache import cached_on_disk
 from biped9.errors import ParameterError
 from biped9.gait.pattern import GaitPattern
-from biped9.gait.step_reference import StepReference
+from biped9.gait.step_reference import StepPlan, StepReference
 from biped9.gait.synthesis import synthesize_step
 from biped9.gait.touchdown import TouchdownPose, solve_touchdown
 from biped9.hybrid.contacts import ContactSet
@@ -120,15 +120,7 @@ def build_walking_reference(
     pattern = pattern if pattern is not None else GaitPattern()
     touchdown = solve_touchdown(robot, pattern, first_support)
     first = synthesize_step(
-        robot,
-        pattern,
-        first_support,
-        0.0,
-        pattern.first_step_duration,
-        np.zeros(8),
-        np.zeros(8),
-        touchdown.joints,
-        first_step=True,
+        robot, pattern, StepPlan.from_upright(first_support, touchdown.joints, pattern)
     )
     steps = [first]
     support = first_support
@@ -137,17 +129,8 @@ def build_walking_reference(
     for _ in range(max_steps):
         support = other_side(support)
         j0, jd0 = post_impact_start(robot, steps[-1], impact_mode)
-        step = synthesize_step(
-            robot,
-            pattern,
-            support,
-            0.0,
-            pattern.step_duration,
-            j0,
-            jd0,
-            touchdown.joints,
-            first_step=False,
-        )
+        plan = StepPlan(support, 0.0, pattern.step_duration, j0, jd0, touchdown.joints)
+        step = synthesize_step(robot, pattern, plan)
         steps.append(step)
         rate = step.evaluate(step.duration)[1][0]
         if len(steps) > 2 and abs(rate - last_rate) < tolerance:

@@ -13,6 +13,7 @@ from hypothesis import strategies as st
 from biped9.errors import ParameterError
 from biped9.gait.pattern import GaitPattern
 from biped9.gait.step_reference import (
+    StepPlan,
     StepReference,
     build_step,
     joints_from_task,
@@ -90,15 +91,24 @@ def test_task_angles_are_the_link_pitches(robot: Robot, seed: int) -> None:
 
 
 @pytest.mark.parametrize("name", ["start_joints", "start_rates", "touchdown_joints"])
-def test_build_step_refuses_wrong_shapes(walking: WalkingReference, name: str) -> None:
-    arguments = {
-        "start_joints": np.zeros(8),
-        "start_rates": np.zeros(8),
-        "touchdown_joints": walking.touchdown.joints,
-    }
+def test_a_plan_refuses_wrong_shapes(name: str) -> None:
+    arguments = {"start_joints": np.zeros(8), "start_rates": np.zeros(8)}
+    arguments["touchdown_joints"] = np.zeros(8)
     arguments[name] = np.zeros(7)
     with pytest.raises(ParameterError, match=rf"expected {name} of shape \(8,\), got \(7,\)"):
-        build_step("left", 0.0, 2.0, pattern=GaitPattern(), first_step=False, **arguments)
+        StepPlan("left", 0.0, 2.0, **arguments)
+
+
+def test_the_first_plan_starts_upright_at_rest() -> None:
+    pattern = GaitPattern()
+    touchdown = np.linspace(-0.2, 0.3, 8)
+    plan = StepPlan.from_upright("right", touchdown, pattern)
+    assert (plan.support, plan.t_start, plan.duration) == ("right", 0.0, 1.3)
+    assert plan.duration == pattern.first_step_duration and plan.first_step
+    np.testing.assert_array_equal(plan.start_joints, np.zeros(8))
+    np.testing.assert_array_equal(plan.start_rates, np.zeros(8))
+    assert plan.touchdown_joints is touchdown
+    assert not StepPlan("left", 1.0, 2.0, touchdown, touchdown, touchdown).first_step
 
 
 def test_designed_step_goes_from_start_state_to_touchdown(walking: WalkingReference) -> None:
@@ -106,7 +116,7 @@ def test_designed_step_goes_from_start_state_to_touchdown(walking: WalkingRefere
     rng = np.random.default_rng(3)
     start, rates = rng.uniform(-0.3, 0.3, 8), rng.uniform(-1.0, 1.0, 8)
     pattern = GaitPattern()
-    step = build_step("right", 4.0, 2.0, start, rates, walking.touchdown.joints, pattern, False)
+    step = build_step(StepPlan("right", 4.0, 2.0, start, rates, walking.touchdown.joints), pattern)
     j, jd, _ = step.evaluate(4.0)
     np.testing.assert_allclose(j, start, atol=1e-14)
     np.testing.assert_allclose(jd, rates, atol=1e-14)

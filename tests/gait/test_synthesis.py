@@ -13,8 +13,16 @@ import pytest
 
 from biped9.errors import Biped9Error
 from biped9.gait.pattern import GaitPattern
-from biped9.gait.step_reference import StepReference
-from biped9.gait.synthesis import synthesize_step
+from biped9.gait.step_reference import StepPlan, StepReference, build_step, task_from_joints
+from biped9.gait.synthesis import (
+    ANKLE,
+    KICK,
+    StepDynamics,
+    free_start,
+    integrate_to_touchdown,
+    synthesize_step,
+    with_integrated_curves,
+)
 from biped9.gait.touchdown import solve_touchdown
 from biped9.gait.walking_reference import WalkingReference
 from biped9.hybrid.ground_reaction import GroundReactionModel
@@ -159,14 +167,53 @@ def test_kick_refused_when_the_cog_is_not_ahead_of_M(robot: Robot, com_lead: flo
     pattern = GaitPattern(com_lead=com_lead)
     touchdown = solve_touchdown(robot, pattern)
     with pytest.raises(Biped9Error, match=r"kick cannot start at t=0\.936 s.*raise com_lead"):
-        synthesize_step(
-            robot,
-            pattern,
-            "left",
-            0.0,
-            pattern.first_step_duration,
-            np.zeros(8),
-            np.zeros(8),
-            touchdown.joints,
-            first_step=True,
-        )
+        synthesize_step(robot, pattern, StepPlan.from_upright("left", touchdown.joints, pattern))
+
+
+# --- the synthesis' parts ---------------------------------------------------------------------
+def test_the_free_coordinates_start_at_the_plan_s_kick_and_ankle() -> None:
+    rng = np.random.default_rng(5)
+    j, jd = rng.uniform(-0.3, 0.3, 8), rng.uniform(-1.0, 1.0, 8)
+    q, v = free_start(StepPlan("left", 0.0, 2.0, j, jd, np.zeros(8)))
+    np.testing.assert_array_equal(q, task_from_joints(j)[[KICK, ANKLE]])
+    np.testing.assert_array_equal(v, task_from_joints(jd)[[KICK, ANKLE]])
+
+
+def test_the_integrated_curves_pass_through_the_samples_and_end_the_step() -> None:
+    plan = StepPlan("right", 3.0, 2.0, np.zeros(8), np.zeros(8), np.zeros(8))
+    designed = build_step(plan, GaitPattern())
+    times = [0.0, 0.5, 1.0, 1.5, 1.8]
+    samples = [
+        (s, np.array([s**2, -s]), np.array([2 * s, -1.0]), np.array([2.0, 0.0])) for s in times
+    ]
+    step = with_integrated_curves(designed, samples)
+    assert (step.support, step.t_start, step.kick_start) == ("right", 3.0, designed.kick_start)
+    assert step.duration == 1.8
+    for index in (KICK, ANKLE):
+        knots = [(k.t, k.q, k.qd, k.qdd) for k in step.curves[index].knots]
+        assert knots == [(s, q[index], v[index], a[index]) for s, q, v, a in samples]
+    assert step.curves[2:] == designed.curves[2:]  # the designed curves are kept as they are
+
+
+@pytest.mark.slow
+def test_the_first_step_integrates_from_rest_to_the_sole_s_touchdown(robot: Robot) -> None:
+    pattern = GaitPattern()
+    plan = StepPlan.from_upright("left", solve_touchdown(robot, pattern).joints, pattern)
+    designed = build_step(plan, pattern)
+    dynamics = StepDynamics.of(robot, pattern, designed)
+    t_kick = designed.kick_start - plan.t_start
+    samples = integrate_to_touchdown(dynamics, plan, t_kick, DT_SYNTHESIS)
+    times = np.array([s[0] for s in samples])
+    np.testing.assert_allclose(np.diff(times[:-1]), DT_SYNTHESIS, rtol=0, atol=1e-12)
+    assert 0.0 < times[-1] - times[-2] <= DT_SYNTHESIS
+    assert times[-1] == pytest.approx(FIRST_STEP_S, abs=3 * DT_SYNTHESIS)
+    np.testing.assert_array_equal(samples[0][1], np.zeros(2))
+    np.testing.assert_array_equal(samples[0][2], np.zeros(2))
+    # foot flat: the metatarsal is locked until the heel rises, then the kick turns it
+    flat = times < t_kick - 1e-12
+    assert all(s[1][KICK] == 0.0 for s, f in zip(samples, flat, strict=True) if f)
+    assert samples[-1][1][KICK] > 0.5 * task_from_joints(plan.touchdown_joints)[KICK]
+    # the last sample is the touchdown: the swing sole on the ground, above it one sample before
+    step = with_integrated_curves(designed, samples)
+    assert abs(sole_height(robot, step, times[-1])) < 1e-7
+    assert sole_height(robot, step, times[-2]) > 0.0
