@@ -13,7 +13,7 @@ Example:
     >>> summarize(rows)  # doctest: +SKIP
 """
 
-from biped9.sweep.case import EVERY_GROUP, SweepCase
+from biped9.sweep.case import EVERY_GROUP, CaseOptions, SweepCase
 from biped9.sweep.errors import ForeignSweepError, SweepBusyError, SweepError
 from biped9.sweep.executors import dask_client, dask_local, local_pool
 from biped9.sweep.manifest import read_manifest
@@ -29,6 +29,7 @@ __all__ = [
     "EVERY_GROUP",
     "NONDETERMINISTIC_COLUMNS",
     "SWEEP_DRAWS",
+    "CaseOptions",
     "ForeignSweepError",
     "SweepBusyError",
     "SweepCase",

@@ -98,22 +98,20 @@ def check_stability_options(stability: object, basin_directions: object) -> None
         raise SweepError("a basin estimate needs the stability analysis (--stability)")
 
 
-@dataclass(frozen=True)
-class SweepCase:
-    """One closed-loop walk of a sweep.
+@dataclass(frozen=True, kw_only=True)
+class CaseOptions:
+    """The options of a sweep's walks, beside each case's level, controller and robot.
+
+    `SweepSpec` holds them for all its cases and `SweepCase` for itself (with the spec's "auto"
+    draw resolved at its level). They are keyword-only, and come after a case's or a spec's own
+    fields in `to_dict`.
 
     Attributes:
-        case_id: unique name within the sweep; it names the row's file, so letters, digits,
-            ".", "_" and "-" only.
-        level: the factor the box is scaled by (with the default box, the relative error of
-            every group: 0.45 is 45 %).
-        controller: a name in `biped9.control.CONTROLLER_NAMES`.
-        sample: index of the robot drawn at this level (several controllers share it).
-        seed: seed of the draw of the true parameters (`biped9.model.draw_factors`).
         steps: steps to walk.
         settings: the controller's settings (gains and assumed bounds).
-        draw: how the factors are drawn ("uniform", "log-uniform", "upper", "lower").
-        box: the relative errors at level 1 (a group at 0 stays nominal).
+        draw: how the factors are drawn ("uniform", "log-uniform", "upper", "lower"; a spec also
+            takes "auto", its default).
+        box: the relative errors at level 1 (a group at 0 stays nominal; default `EVERY_GROUP`).
         symmetric: the left and right links share their factors (a robot built symmetric).
         mismatch: the largest relative left/right difference drawn on top (not scaled by the
             level; see `biped9.model.UncertaintyModel`).
@@ -124,14 +122,9 @@ class SweepCase:
             ``stability``).
 
     Raises:
-        SweepError, ParameterError, UnknownNameError: for an invalid field, naming it.
+        SweepError: for stability options that are not a bool and a count that needs it.
     """
 
-    case_id: str
-    level: float
-    controller: str
-    sample: int
-    seed: int
     steps: int = 5
     settings: ControllerSettings = field(default_factory=ControllerSettings)
     draw: str = "uniform"
@@ -144,6 +137,43 @@ class SweepCase:
 
     def __post_init__(self) -> None:
         check_stability_options(self.stability, self.basin_directions)
+
+    def options(self) -> dict[str, Any]:
+        """The `CaseOptions` fields by name (keyword arguments of a `SweepCase`)."""
+        return {f.name: getattr(self, f.name) for f in dataclasses.fields(CaseOptions)}
+
+    def to_dict(self) -> dict[str, Any]:
+        """As JSON-ready data (settings and box as nested dicts), the options last."""
+        data = dataclasses.asdict(self)
+        options = self.options()
+        return {k: v for k, v in data.items() if k not in options} | {k: data[k] for k in options}
+
+
+@dataclass(frozen=True)
+class SweepCase(CaseOptions):
+    """One closed-loop walk of a sweep, with its `CaseOptions` (keyword-only).
+
+    Attributes:
+        case_id: unique name within the sweep; it names the row's file, so letters, digits,
+            ".", "_" and "-" only.
+        level: the factor the box is scaled by (with the default box, the relative error of
+            every group: 0.45 is 45 %).
+        controller: a name in `biped9.control.CONTROLLER_NAMES`.
+        sample: index of the robot drawn at this level (several controllers share it).
+        seed: seed of the draw of the true parameters (`biped9.model.draw_factors`).
+
+    Raises:
+        SweepError, ParameterError, UnknownNameError: for an invalid field, naming it.
+    """
+
+    case_id: str
+    level: float
+    controller: str
+    sample: int
+    seed: int
+
+    def __post_init__(self) -> None:
+        super().__post_init__()
         if not isinstance(self.case_id, str) or not _CASE_ID.match(self.case_id):
             raise SweepError(
                 f"case id must be letters, digits, '.', '_' or '-' (it names a file), "
@@ -192,7 +222,3 @@ class SweepCase:
             dt_control=self.dt_control,
             record=record,
         )
-
-    def to_dict(self) -> dict[str, Any]:
-        """The case as JSON-ready data (settings and box as nested dicts)."""
-        return dataclasses.asdict(self)

@@ -25,7 +25,6 @@ identical ones.
 
 from __future__ import annotations
 
-import dataclasses
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -36,11 +35,10 @@ from biped9.control.settings import ControllerSettings
 from biped9.errors import ParameterError, UnknownNameError
 from biped9.model.uncertainty import ParameterErrors, UncertaintyModel
 from biped9.sweep.case import (
-    EVERY_GROUP,
+    CaseOptions,
     SweepCase,
     check_box,
     check_level,
-    check_stability_options,
     check_uncertainty,
     check_walk_options,
 )
@@ -77,24 +75,17 @@ def level_label(level: float) -> str:
 
 
 @dataclass(frozen=True)
-class SweepSpec:
+class SweepSpec(CaseOptions):
     """The definition of a sweep; `cases` expands it, the manifest records `to_dict`.
+
+    The `CaseOptions` (keyword-only) are every case's, with the draw "auto" by default.
 
     Attributes:
         levels: the factors the box is scaled by (>= 0), e.g. (0, 0.2, 0.45, 1, 2).
         controllers: controller names (`CONTROLLER_NAMES`).
         samples: robots drawn per level (one at level 0 or with a deterministic draw).
         seed: the sweep's seed (see `sample_seed`).
-        steps: steps per walk.
-        settings: the controllers' settings (gains, assumed bounds).
         draw: one of `SWEEP_DRAWS` (default "auto").
-        box: the relative errors at level 1 (default `EVERY_GROUP`: 1 for every group; a group
-            at 0 stays nominal).
-        symmetric: the left and right links share their factors (default True).
-        mismatch: the largest relative left/right difference, at every level (default 0).
-        dt_control: control period [s].
-        stability: also analyse the gait of every walk that is ok (`SweepCase.stability`).
-        basin_directions: also estimate its basin along this many directions (0: not).
 
     Raises:
         SweepError, UnknownNameError: for an invalid field, naming it and the valid choices.
@@ -104,18 +95,10 @@ class SweepSpec:
     controllers: tuple[str, ...] = ("smc", "computed-torque", "pd")
     samples: int = 10
     seed: int = 0
-    steps: int = 5
-    settings: ControllerSettings = field(default_factory=ControllerSettings)
-    draw: str = "auto"
-    box: ParameterErrors = EVERY_GROUP
-    symmetric: bool = True
-    mismatch: float = 0.0
-    dt_control: float = 0.002
-    stability: bool = False
-    basin_directions: int = 0
+    draw: str = field(default="auto", kw_only=True)
 
     def __post_init__(self) -> None:
-        check_stability_options(self.stability, self.basin_directions)
+        super().__post_init__()
         levels = tuple(check_level(level) for level in self.levels)
         if not levels:
             raise SweepError("levels: expected at least one level, got none")
@@ -161,7 +144,7 @@ class SweepSpec:
         """
         cases = []
         for level in self.levels:
-            draw = self.uncertainty_at(level).draw
+            options = self.options() | {"draw": self.uncertainty_at(level).draw}  # "auto" resolved
             for sample in range(self.samples_at(level)):
                 seed = sample_seed(self.seed, sample)
                 for controller in self.controllers:
@@ -172,22 +155,14 @@ class SweepSpec:
                             controller=controller,
                             sample=sample,
                             seed=seed,
-                            steps=self.steps,
-                            settings=self.settings,
-                            draw=draw,
-                            box=self.box,
-                            symmetric=self.symmetric,
-                            mismatch=self.mismatch,
-                            dt_control=self.dt_control,
-                            stability=self.stability,
-                            basin_directions=self.basin_directions,
+                            **options,
                         )
                     )
         return tuple(cases)
 
     def to_dict(self) -> dict[str, Any]:
         """The definition as JSON-ready data (what the manifest records and compares)."""
-        data = dataclasses.asdict(self)
+        data = super().to_dict()
         for name in ("levels", "controllers"):
             data[name] = list(data[name])
         return data

@@ -16,7 +16,7 @@ from biped9.model import (
     nominal_parameters,
 )
 from biped9.model.parameters import LEG_SEGMENTS
-from biped9.sweep import EVERY_GROUP, SweepCase, SweepError
+from biped9.sweep import EVERY_GROUP, CaseOptions, SweepCase, SweepError, SweepSpec
 
 
 def case(**changes: object) -> SweepCase:
@@ -119,3 +119,20 @@ def test_to_dict_is_json() -> None:
 def test_invalid_cases_are_refused(changes: dict, error: type, match: str) -> None:
     with pytest.raises(error, match=match):
         case(**changes)
+
+
+def test_the_options_are_one_type_that_a_spec_hands_its_cases() -> None:
+    spec = SweepSpec(levels=(0.45,), controllers=("pd",), samples=1, steps=2, mismatch=0.01)
+    (only,) = spec.cases()
+    assert isinstance(only, CaseOptions) and isinstance(spec, CaseOptions)
+    assert spec.options() == {**only.options(), "draw": "auto"}
+    assert only.draw == "uniform"  # the spec's "auto" resolved at 0.45
+    assert list(only.options()) == [
+        "steps", "settings", "draw", "box", "symmetric", "mismatch", "dt_control", "stability",
+        "basin_directions",
+    ]  # fmt: skip
+    # a case's own fields come first in its data, then the options
+    assert list(only.to_dict())[:6] == ["case_id", "level", "controller", "sample", "seed", "steps"]
+    assert list(spec.to_dict())[:5] == ["levels", "controllers", "samples", "seed", "steps"]
+    with pytest.raises(TypeError, match="positional"):
+        SweepCase("c1", 0.45, "smc", 0, 7, 5)  # type: ignore[misc]
