@@ -8,6 +8,7 @@ pushes, a point it pushes on stops, one it does not moves away.
 from __future__ import annotations
 
 import itertools
+from pathlib import Path
 
 import numpy as np
 import pinocchio as pin
@@ -16,11 +17,14 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from biped9.errors import ShapeError, UnknownNameError
-from biped9.hybrid.contacts import ContactSet
+from biped9.hybrid.contacts import ContactSet, constraint_rows
 from biped9.hybrid.impact import REST_SPEED, plastic_impact, touchdown_impact
 from biped9.model import PhaseModel, Robot, other_side
 
 seeds = st.integers(min_value=0, max_value=2**32 - 1)
+#: Pre-impact states stored once (scripts/make_impact_states.py): the nominal references' first
+#: three touchdowns, with the energy each impact mode took there when they were stored.
+STORED_STATES = Path(__file__).resolve().parents[1] / "data" / "impact_states.npz"
 
 
 def vz(air: PhaseModel, q: np.ndarray, v: np.ndarray, point: str) -> float:
@@ -136,3 +140,56 @@ def test_unknown_mode_and_bad_shapes_raise(robot: Robot, touchdowns: list) -> No
         touchdown_impact(air, q[3:], v, *args)
     with pytest.raises(ShapeError, match=r"expected v of shape \(11,\)"):
         touchdown_impact(air, q, v[1:], *args)
+
+
+# --- the map on stored states ---------------------------------------------------------------
+@pytest.fixture(scope="module")
+def stored() -> dict[str, np.ndarray]:
+    """The stored pre-impact states: support (3,), q_air and v_air (3, 11), energy losses (3,)."""
+    with np.load(STORED_STATES) as data:
+        return {name: data[name] for name in data.files}
+
+
+@pytest.mark.parametrize("mode", ["flat", "paper"])
+@pytest.mark.parametrize("index", [0, 1, 2])
+def test_the_map_on_a_stored_state(
+    robot: Robot, stored: dict[str, np.ndarray], index: int, mode: str
+) -> None:
+    """A landing flat with the old toe down, from a state stored once (not from today's gait).
+
+    Newton's law of impulses D (v+ - v-) = J^T Lambda (eq. 3) to 1e-10, every contact row of
+    the points at rest afterwards at zero velocity (the landing foot sticks: eq. 4), and a loss
+    of kinetic energy >= 0, equal to the one stored with the state to 1e-9 J.
+    """
+    support = str(stored["support"][index])
+    q, v = stored["q_air"][index], stored["v_air"][index]
+    air, swing = robot.model(support, "air"), other_side(support)
+    toe = ContactSet.of(f"{support}_M", f"{support}_B")
+    result = touchdown_impact(air, q, v, toe, ContactSet.flat(swing), (swing,), mode)
+    generalized = sum(
+        air.contact_jacobian(q, point).T @ impulse
+        for stage in result.stages
+        for point, impulse in stage.impulses.items()
+    )
+    D = air.mass_matrix(q)
+    np.testing.assert_allclose(D @ (result.v_post - v), generalized, rtol=0, atol=1e-10)
+    assert f"{swing}_B" in result.contacts_after  # the landing sole's toe tip stays down
+    _, J = constraint_rows(air, q, result.contacts_after.points, (swing,))
+    np.testing.assert_allclose(J @ result.v_post, 0.0, rtol=0, atol=1e-10)
+    loss = 0.5 * v @ D @ v - 0.5 * result.v_post @ D @ result.v_post
+    assert result.energy_loss == pytest.approx(loss, abs=1e-9)
+    assert result.energy_loss >= 0.0
+    assert result.energy_loss == pytest.approx(stored[f"energy_loss_{mode}_j"][index], abs=1e-9)
+
+
+def test_the_stored_states_are_touchdowns_of_the_references(
+    robot: Robot, stored: dict[str, np.ndarray]
+) -> None:
+    """The states alternate supports from the left, and each swing sole is about to land."""
+    assert stored["support"].tolist() == ["left", "right", "left"]
+    assert stored["q_air"].shape == stored["v_air"].shape == (3, 11)
+    for support, q, v in zip(stored["support"], stored["q_air"], stored["v_air"], strict=True):
+        air, swing = robot.model(str(support), "air"), other_side(str(support))
+        for p in "AB":
+            assert abs(air.frame_position(q, f"{swing}_{p}")[1]) < 1e-6  # on the ground
+        assert vz(air, q, v, f"{swing}_B") < 0.0  # coming down
