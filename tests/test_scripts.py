@@ -5,6 +5,7 @@ from __future__ import annotations
 import runpy
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 SCRIPTS = Path(__file__).resolve().parents[1] / "scripts"
@@ -44,3 +45,18 @@ def test_plot_stability_draws_the_reports(tmp_path: Path) -> None:
     out = tmp_path / "multipliers.png"
     assert load("plot_stability.py")["main"]([f"nominal, smc={report}", "--out", str(out)]) == 0
     assert out.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+
+
+@pytest.mark.slow
+def test_make_impact_states_reproduces_the_stored_states(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    out = tmp_path / "states.npz"
+    assert load("make_impact_states.py")["main"](["--out", str(out)]) == 0
+    assert capsys.readouterr().out.startswith("energy_loss_flat_j: ")
+    stored = Path(__file__).resolve().parent / "data" / "impact_states.npz"
+    with np.load(out) as made, np.load(stored) as kept:
+        assert made.files == kept.files
+        assert made["support"].tolist() == kept["support"].tolist()
+        for name in kept.files[1:]:  # to the bit here; another machine's BLAS may round apart
+            np.testing.assert_allclose(made[name], kept[name], rtol=0, atol=1e-9)
