@@ -53,12 +53,14 @@ def test_the_true_robot_of_walks_options(tmp_path: Path) -> None:
     assert (tmp_path / "b" / "biped9.xml").read_text() == mjcf_xml(drawn)
 
 
+@pytest.mark.slow
 def test_default_out_dir_is_mjcf(tmp_path: Path) -> None:
     result = run_cli("mjcf", cwd=tmp_path)
     assert result.returncode == 0, result.stderr
     assert result.stdout == "mjcf/biped9.xml\n"
 
 
+@pytest.mark.slow
 def test_writes_without_mujoco(tmp_path: Path) -> None:
     code = (
         "import sys; sys.modules['mujoco'] = None; from biped9.cli.main import main; "

@@ -107,6 +107,7 @@ def test_bad_input_is_one_line_and_exit_2(
     assert captured.out == ""
 
 
+@pytest.mark.slow
 def test_a_walk_records_how_its_robot_was_drawn(
     tmp_path: Path, capsys: pytest.CaptureFixture[str]
 ) -> None:

@@ -62,7 +62,7 @@ def test_nominal_mass_matrix_and_bias_agree_with_pinocchio(biped: MujocoBiped, s
     assert_same_dynamics(nominal_parameters(), biped, seed)
 
 
-@settings(max_examples=40, deadline=None)
+@settings(max_examples=20, deadline=None)  # a robot each (~35 ms to build both models)
 @given(seed=seeds)
 def test_perturbed_robots_agree_with_pinocchio(seed: int) -> None:
     # every link's mass, inertia, length and c.o.g. drawn on its own: legs of unequal lengths
@@ -123,6 +123,7 @@ def test_missing_mujoco_says_what_to_install(monkeypatch: pytest.MonkeyPatch) ->
         MujocoBiped()
 
 
+@pytest.mark.slow
 def test_biped9_imports_without_loading_mujoco() -> None:
     code = "import sys, biped9, biped9.mujoco, biped9.cli.main; assert 'mujoco' not in sys.modules"
     result = subprocess.run(

@@ -11,6 +11,7 @@ import pytest
 SCRIPT = Path(__file__).resolve().parents[2] / "scripts" / "stability_known_cases.py"
 
 
+@pytest.mark.slow
 def test_the_known_cases_script_prints_the_exact_answers(
     capsys: pytest.CaptureFixture[str],
 ) -> None:

@@ -91,6 +91,7 @@ def test_on_flat_ground_there_is_no_gait_and_no_crash() -> None:
     assert result.reason.startswith("no damped Newton step lowers the residual")
 
 
+@pytest.mark.slow
 def test_the_basin_on_the_section_is_bounded_by_the_stall_rate() -> None:
     wheel = RimlessWheel()
     omega_star = wheel.analytic_fixed_point()

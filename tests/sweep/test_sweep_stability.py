@@ -66,6 +66,7 @@ def fake_analysis(monkeypatch: pytest.MonkeyPatch) -> FakeAnalysis:
     return fake
 
 
+@pytest.mark.slow
 def test_a_stability_sweep_stores_and_summarizes_the_margin(
     tmp_path: Path, fake_walk, fake_analysis: FakeAnalysis, threads
 ) -> None:  # type: ignore[no-untyped-def]

@@ -58,6 +58,7 @@ def test_a_damaged_row_is_reported_and_its_case_runs_again(
     assert len(pd.read_parquet(tmp_path / "rows")) == 8  # the documented read works again
 
 
+@pytest.mark.slow
 def test_the_command_re_runs_a_damaged_row(
     tmp_path: Path, cli_on_threads, capsys: pytest.CaptureFixture[str]
 ) -> None:
