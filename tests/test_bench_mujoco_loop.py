@@ -39,6 +39,7 @@ def test_the_welded_urdf_is_the_kick_model(bench: dict) -> None:
         np.testing.assert_allclose(data.qfrc_bias, kick.nonlinear_effects(q, v), rtol=0, atol=1e-9)
 
 
+@pytest.mark.slow  # it synthesizes the walking references
 def test_the_loop_tracks_the_first_step(bench: dict, nominal: RobotParameters) -> None:
     reference = cached_walking_reference(nominal, GaitPattern())
     run = bench["time_mujoco_loop"](reference, steps=1)
