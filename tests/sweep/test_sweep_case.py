@@ -129,7 +129,7 @@ def test_the_options_are_one_type_that_a_spec_hands_its_cases() -> None:
     assert only.draw == "uniform"  # the spec's "auto" resolved at 0.45
     assert list(only.options()) == [
         "steps", "settings", "draw", "box", "symmetric", "mismatch", "dt_control", "stability",
-        "basin_directions",
+        "basin_directions", "plant",
     ]  # fmt: skip
     # a case's own fields come first in its data, then the options
     assert list(only.to_dict())[:6] == ["case_id", "level", "controller", "sample", "seed", "steps"]
