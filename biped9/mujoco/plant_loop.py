@@ -270,10 +270,12 @@ class _FloorWalk:
                 phase = "kick"
             # the ground holds the segment the phase's model fixes: the sole, or the toe
             holds = on >= {f"{support}_{p}" for p in ("AMB" if phase == "foot_flat" else "MB")}
+            j_seen, jd_seen = control.view(support, holds, j, jd, self.state.trunk())
             if impact_end is not None:
                 # the ideal plant re-bases right after its instantaneous impact: here the impact
-                # lasts until impact_end, and every tick of it re-bases on the measured state
-                recovery = control.rebase(step_ref, t - t0, t, j, jd)
+                # lasts until impact_end, and every tick of it re-bases on the state the
+                # controller tracks (a foot landing on its toe: as if it lay flat, as there)
+                recovery = control.rebase(step_ref, t - t0, t, j_seen, jd_seen)
                 if t >= impact_end - 1e-9:
                     impact_end = None
             if self.state.held is not None and min(forces[p][1] for p in toe_points) < 0.0:
@@ -281,7 +283,6 @@ class _FloorWalk:
             sole = None
             if impact_end is None:
                 sole = np.array([forces.get(f"{support}_{p}", (0.0, 0.0)) for p in "AMB"])
-            j_seen, jd_seen = control.view(support, holds, j, jd, self.state.trunk())
             swinging = not any(p.startswith(f"{swing}_") for p in self.state.touching())
             tau, violations, ref_j, ref_jd = control.torques(
                 t, step_ref, t - t0, recovery, phase, j_seen, jd_seen, sole, holds, swinging
