@@ -63,11 +63,42 @@ def test_floor_figures_are_physical(one_step: tuple) -> None:
 
 
 @pytest.mark.slow
-def test_nominal_robot_walks_five_steps_on_mujoco() -> None:
-    result = walk_mujoco(WalkConfig(steps=5, record=False))
-    assert result.metrics.status == "ok", result.metrics.reason
-    assert result.metrics.steps_completed == 5
-    assert result.metrics.distance_m > 2.0
+def test_nominal_robot_walks_five_steps_within_2x_of_the_ideal_plant() -> None:
+    """Issue 12's acceptance: every step's mean and max error within 2x of the ideal plant's.
+
+    Measured (scripts/mujoco_landing.py): 0.79-1.19x in the mean and 0.10-0.28x at the peak
+    over steps 2-5, with the 12-time-constant landing; 4.6-13x and 7-18x with one.
+    """
+    config = WalkConfig(steps=5, record=False)
+    ideal, result = walk(config).metrics, walk_mujoco(config).metrics
+    assert result.status == "ok", result.reason
+    assert result.steps_completed == 5
+    assert result.distance_m > 2.0
+    for on_mujoco, on_ideal in zip(result.steps, ideal.steps, strict=True):
+        assert on_mujoco.mean_abs_error_rad < 1.5 * on_ideal.mean_abs_error_rad
+        assert on_mujoco.max_abs_error_rad < 1.5 * on_ideal.max_abs_error_rad
+    assert result.extra["mujoco"]["landing_s"] == pytest.approx(0.048)
+
+
+@pytest.mark.slow
+def test_a_toe_first_landing_is_re_based_as_the_controller_sees_it() -> None:
+    """A robot of the paper's box (sweep seed 0, sample 7) lands on its toe tip B: re-based on
+    the raw joints instead of its foot as if flat, its first tick asked 2.3 kN m of the knee and
+    the walk diverged 3 ms after the touchdown (t = 2.059 s)."""
+    from biped9.model import PAPER_ERRORS
+    from biped9.sweep import SweepSpec
+
+    spec = SweepSpec(levels=(1.0,), controllers=("smc",), samples=8, steps=2, box=PAPER_ERRORS)
+    config = spec.cases()[7].walk_config()
+    result = walk_mujoco(config).metrics
+    assert result.status == "ok", result.reason
+    assert result.steps[0].landing == "right_B"  # step 1 ends toe first
+    assert result.steps[1].peak_torque_nm < 300.0
+
+
+def test_the_landing_window_must_be_a_number() -> None:
+    with pytest.raises(ParameterError, match="landing_time_constants must be a number >= 0"):
+        walk_mujoco(WalkConfig(steps=1), landing_time_constants=-1.0)
 
 
 @pytest.mark.slow
