@@ -70,7 +70,10 @@ def write_summary(
 
     worst_id = worst_case(rows)
     worst = next((c for c in cases if c.case_id == worst_id), None)
-    text = ["# Sweep summary", "", f"{len(rows)} cases in `{out_dir}`.", ""]
+    # rows stored before the plant column are the ideal plant's
+    plants = sorted(set(rows["plant"].fillna("ideal"))) if "plant" in rows else ["ideal"]
+    where = f"{len(rows)} cases in `{out_dir}`, on the {' and '.join(plants)} plant."
+    text = ["# Sweep summary", "", where, ""]
     text.append(summary_markdown(summary))
     if worst_id is not None:
         row = rows.set_index("case_id").loc[worst_id]

@@ -14,6 +14,7 @@ from biped9.cli.main import main
 from biped9.errors import UnknownNameError
 from biped9.mujoco.plant_loop import walk_mujoco
 from biped9.sweep import ForeignSweepError, SweepError, SweepSpec, load_rows, run_sweep
+from biped9.sweep.report import write_summary
 from biped9.sweep.row import execute_case, floor_columns
 from biped9.sweep.store import check_dir
 
@@ -41,7 +42,10 @@ def test_the_sweep_walks_each_case_on_its_plant(
     spec = dataclasses.replace(small_spec, plant="mujoco")
     run_sweep(spec, threads, tmp_path, progress=False)
     assert fake_walk.plants == {"mujoco": len(spec.cases())}
-    assert set(load_rows(tmp_path)["plant"]) == {"mujoco"}
+    rows = load_rows(tmp_path)
+    assert set(rows["plant"]) == {"mujoco"}
+    write_summary(tmp_path, rows, plots=False)
+    assert f"8 cases in `{tmp_path}`, on the mujoco plant." in (tmp_path / "summary.md").read_text()
 
 
 def test_the_rows_of_one_plant_are_not_the_other_s(
