@@ -29,6 +29,17 @@ from biped9.sweep.errors import SweepError
 #: every mass, inertia, length and c.o.g. distance (pass the paper's box to make level 1 it).
 EVERY_GROUP = ParameterErrors(mass=1.0, inertia=1.0, length=1.0, com=1.0)
 
+#: The options added to a case after sweeps were first stored, with the value a sweep stored
+#: before them stands for (filled in where an old manifest or row lacks them).
+LEGACY_DEFAULTS: dict[str, Any] = {"stability": False, "basin_directions": 0, "plant": "ideal"}
+#: The options each older version of a case's definition did not have yet, the newest version
+#: first: before the MuJoCo plant, and before the stability columns
+#: (`biped9.sweep.manifest.fingerprints`).
+LEGACY_VERSIONS: tuple[tuple[str, ...], ...] = (
+    ("plant",),
+    ("plant", "stability", "basin_directions"),
+)
+
 #: Case ids name files, so they keep to these characters.
 _CASE_ID = re.compile(r"^[A-Za-z0-9][A-Za-z0-9._-]*$")
 

@@ -12,7 +12,7 @@ from collections.abc import Iterable, Mapping, Sequence
 from pathlib import Path
 from typing import Any
 
-from biped9.sweep.case import SweepCase
+from biped9.sweep.case import LEGACY_DEFAULTS, LEGACY_VERSIONS, SweepCase
 from biped9.sweep.errors import SweepError
 
 #: Marks a biped9 sweep manifest.
@@ -20,11 +20,34 @@ FORMAT = "biped9-sweep-1"
 MANIFEST = "manifest.json"
 
 
-def fingerprint(cases: Iterable[SweepCase]) -> str:
-    """A hash of the cases' definitions (sha256 of their canonical JSON, in case-id order)."""
-    data = sorted((case.to_dict() for case in cases), key=lambda c: c["case_id"])
+def fingerprint(cases: Iterable[SweepCase], without: tuple[str, ...] = ()) -> str:
+    """A hash of the cases' definitions (sha256 of their canonical JSON, in case-id order).
+
+    Args:
+        cases: the cases.
+        without: options left out of every definition (`fingerprints`).
+    """
+    data = sorted(
+        ({k: v for k, v in c.to_dict().items() if k not in without} for c in cases),
+        key=lambda c: c["case_id"],
+    )
     text = json.dumps(data, sort_keys=True, separators=(",", ":"))
     return hashlib.sha256(text.encode()).hexdigest()
+
+
+def fingerprints(cases: Sequence[SweepCase]) -> set[str]:
+    """Every fingerprint under which a version of biped9 may have stored these cases.
+
+    Today's, and for each older version of a case's definition (`LEGACY_VERSIONS`) the
+    fingerprint without the options it did not have yet, where every case has them at the
+    value they stand for there (`LEGACY_DEFAULTS`): an old sweep resumes, and a sweep that uses
+    a newer option never matches an old one.
+    """
+    found = {fingerprint(cases)}
+    for missing in LEGACY_VERSIONS:
+        if all(getattr(c, name) == LEGACY_DEFAULTS[name] for c in cases for name in missing):
+            found.add(fingerprint(cases, missing))
+    return found
 
 
 def read_manifest(out_dir: str | Path) -> dict[str, Any] | None:
@@ -64,7 +87,11 @@ def manifest_of(cases: Sequence[SweepCase], definition: Mapping[str, Any] | None
 
 
 def differences(old: Mapping[str, Any], new: Mapping[str, Any]) -> str:
-    """What differs between two definitions: "steps 2 there, 1 here; ..."."""
+    """What differs between two definitions: "steps 2 there, 1 here; ...".
+
+    An option ``old`` lacks (stored before it existed) is its `LEGACY_DEFAULTS` value.
+    """
+    old = {**LEGACY_DEFAULTS, **old}
     keys = sorted(set(old) | set(new))
     diffs = [
         f"{k} {old.get(k)!r} there, {new.get(k)!r} here" for k in keys if old.get(k) != new.get(k)

@@ -35,7 +35,7 @@ from biped9.model.parameters import LINK_FIELDS, LINK_NAMES, RobotParameters
 from biped9.sim.metrics import RunMetrics, StepMetrics
 from biped9.sim.plants import walk_on
 from biped9.sim.trajectory import Trajectory
-from biped9.sweep.case import SweepCase
+from biped9.sweep.case import LEGACY_DEFAULTS, SweepCase
 from biped9.sweep.stability_columns import STABILITY_TYPES, stability_columns
 
 #: Columns whose values differ between runs of the same case (left out of comparisons).
@@ -100,7 +100,7 @@ _CASE_TYPES: dict[str, pa.DataType] = {
 #: Their names.
 CASE_COLUMNS = tuple(_CASE_TYPES)
 #: Case columns that rows stored by older versions lack, and the value they stood for.
-LEGACY_CASE_VALUES = {"plant": "ideal"}
+LEGACY_CASE_VALUES = {k: v for k, v in LEGACY_DEFAULTS.items() if k in _CASE_TYPES}
 #: What the MuJoCo floor measures over the walk (`biped9.mujoco.floor_log`; nan on the ideal
 #: plant, whose support is held by its model): the support toe's largest pitch off the ground,
 #: its largest slide, and the ticks its held toe needed the floor to pull.

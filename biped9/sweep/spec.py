@@ -35,6 +35,7 @@ from biped9.control.settings import ControllerSettings
 from biped9.errors import ParameterError, UnknownNameError
 from biped9.model.uncertainty import ParameterErrors, UncertaintyModel
 from biped9.sweep.case import (
+    LEGACY_DEFAULTS,
     CaseOptions,
     SweepCase,
     check_box,
@@ -187,10 +188,8 @@ class SweepSpec(CaseOptions):
                 symmetric=data["symmetric"],
                 mismatch=data["mismatch"],
                 dt_control=data["dt_control"],
-                # sweeps stored before the stability columns have neither
-                stability=data.get("stability", False),
-                basin_directions=data.get("basin_directions", 0),
-                plant=data.get("plant", "ideal"),  # sweeps stored before the MuJoCo plant
+                # options a sweep stored before them lacks
+                **{name: data.get(name, value) for name, value in LEGACY_DEFAULTS.items()},
             )
         except (KeyError, TypeError, ParameterError) as error:
             raise SweepError(f"not a sweep definition: {error}") from None

@@ -38,7 +38,13 @@ from biped9.outputs import TMP_PREFIX, write_atomic
 from biped9.sim.trajectory import Trajectory
 from biped9.sweep.case import SweepCase
 from biped9.sweep.errors import ForeignSweepError, SweepBusyError, SweepError
-from biped9.sweep.manifest import MANIFEST, differences, manifest_of, read_manifest
+from biped9.sweep.manifest import (
+    MANIFEST,
+    differences,
+    fingerprints,
+    manifest_of,
+    read_manifest,
+)
 from biped9.sweep.row import row_schema, row_table
 from biped9.sweep.verify import ROWS, DamagedRow, row_files, scan_rows
 
@@ -130,7 +136,7 @@ def _check_manifest(
                 "mix them with this sweep"
             )
         return None
-    if old.get("fingerprint") != new["fingerprint"]:
+    if old.get("fingerprint") not in fingerprints(cases):
         what = differences(old.get("definition") or {}, new["definition"] or {})
         if not what:
             what = f"{old.get('cases')} cases there, {new['cases']} here, with other definitions"
