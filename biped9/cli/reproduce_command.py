@@ -23,6 +23,7 @@ from biped9.experiments.paper import (
     reproduce,
 )
 from biped9.outputs import check_output_dir
+from biped9.sim.plants import require_plant
 
 
 def add_parser(subparsers: argparse._SubParsersAction) -> argparse.ArgumentParser:
@@ -72,6 +73,8 @@ def run(args: argparse.Namespace) -> int:
     # refuse bad options and an output directory in the way before the bar shows
     chosen = experiments(args.steps, args.long_steps, args.seed, plants)
     check_output_dir(args.out)
+    for plant in plants:
+        require_plant(plant)
     with tqdm(
         total=len(chosen),
         desc="reproduce",

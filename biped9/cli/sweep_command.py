@@ -28,6 +28,7 @@ from biped9.cli.walk_options import (
 )
 from biped9.model.uncertainty import PAPER_ERRORS
 from biped9.outputs import check_output_dir
+from biped9.sim.plants import require_plant
 from biped9.sweep.errors import SweepError
 from biped9.sweep.executors import (
     CONNECT_TIMEOUT_S,
@@ -287,10 +288,7 @@ def run(args: argparse.Namespace) -> int:
     """Run (or resume) the sweep, write the summary, print the summary table."""
     spec = spec_from_args(args)
     kind, value = executor_choice(args)
-    if spec.plant == "mujoco":  # refused here, not once per case in the workers
-        from biped9.mujoco._deps import import_mujoco
-
-        import_mujoco()
+    require_plant(spec.plant)  # refused here, not once per case in the workers
     cases = spec.cases()
     definition = spec.to_dict()
     progress = not args.no_progress

@@ -33,7 +33,7 @@ from biped9.cli.walk_options import (
 from biped9.model.parameters import RobotParameters, parameters_toml
 from biped9.outputs import Writer, check_output_dir, png_writer, write_files
 from biped9.sim.config import WalkConfig
-from biped9.sim.plants import walk_on
+from biped9.sim.plants import require_plant, walk_on
 from biped9.sim.simulator import WalkResult
 from biped9.sim.table import format_table
 
@@ -190,10 +190,7 @@ def check_before_walking(args: argparse.Namespace) -> None:
     """
     if args.out is not None:
         check_output_dir(args.out)
-    if args.plant == "mujoco":
-        from biped9.mujoco._deps import import_mujoco
-
-        import_mujoco()
+    require_plant(args.plant)
     if args.animate:
         from biped9.cli.animate_command import check_can_show
 

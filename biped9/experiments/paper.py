@@ -29,7 +29,7 @@ from biped9.model.uncertainty import PAPER_ERRORS, ParameterErrors, UncertaintyM
 from biped9.outputs import Writer, check_output_dir, png_writer, write_files
 from biped9.sim.config import WalkConfig
 from biped9.sim.metrics import StepMetrics
-from biped9.sim.plants import PLANTS, check_plant, walk_on
+from biped9.sim.plants import PLANTS, check_plant, require_plant, walk_on
 from biped9.sim.simulator import WalkResult
 
 #: The paper's mean tracking errors under 45 % uncertainty [rad], steps 1 and 2 (Section 5).
@@ -132,8 +132,8 @@ def experiments(
             long_steps,
         ),
     )
-    if not plants:
-        raise ParameterError("expected at least one plant, got none")
+    if not plants or len(set(plants)) != len(plants):
+        raise ParameterError(f"expected one or more plants, each once, got {plants!r}")
     return tuple(replace(walk, plant=plant) for walk in walks for plant in plants)
 
 
@@ -260,10 +260,8 @@ def reproduce(
     """
     chosen = experiments(steps, long_steps, seed, plants)
     check_output_dir(out_dir)
-    if "mujoco" in plants:
-        from biped9.mujoco._deps import import_mujoco
-
-        import_mujoco()  # before the walks, not in each worker
+    for plant in plants:
+        require_plant(plant)  # before the walks, not in each worker
     if animation:
         from biped9.viz._deps import require
 

@@ -25,7 +25,9 @@ So the controller is told exactly what it is told on the ideal plant, from MuJoC
 
 The floor does not re-tick the controller at an impact (its impacts last milliseconds, not an
 instant); a landing ends the step at the first substep that shows it, and for
-`IMPACT_TIME_CONSTANTS` after it the reference is re-based every tick.
+`IMPACT_TIME_CONSTANTS` after it the reference is re-based every tick. The contact figures
+(normal force, CoP margin, friction ratio) leave out the first time constant of it, whose sole
+forces are the impact's, as the ideal plant's leave out its impact's tick.
 
 The stance (`MujocoSettings.stance`): "held" welds the support toe flat on the floor from the
 tick its M and B touch the ground to the next landing (the ideal plant's fixed base, the paper's
@@ -139,7 +141,7 @@ def walk_mujoco(
 
     Raises:
         ParameterError: if the timestep does not divide the control period, ``reference``
-            does not fit ``config``, or ``landing_time_constants`` is not a number >= 0.
+            does not fit ``config``, or ``landing_time_constants`` is not a finite number >= 0.
         MissingDependencyError: if mujoco is not installed.
     """
     config = config if config is not None else WalkConfig()
@@ -150,9 +152,13 @@ def walk_mujoco(
             f"the MuJoCo timestep {settings.timestep_s} s must divide the control period "
             f"{config.dt_control} s"
         )
-    if not (isinstance(landing_time_constants, int | float) and landing_time_constants >= 0.0):
+    if (
+        isinstance(landing_time_constants, bool)
+        or not isinstance(landing_time_constants, int | float)
+        or not 0.0 <= landing_time_constants < np.inf
+    ):
         raise ParameterError(
-            f"landing_time_constants must be a number >= 0, got {landing_time_constants!r}"
+            f"landing_time_constants must be a finite number >= 0, got {landing_time_constants!r}"
         )
     started = time.perf_counter()
     nominal, true = Robot(config.controller_params), Robot(config.plant_params)
@@ -175,7 +181,7 @@ class _FloorWalk:
         true: Robot,
         reference: WalkingReference,
         progress: Callable[[float], None] | None,
-        impact_s: float,
+        landing_s: float,
     ) -> None:
         self.config, self.settings, self.substeps = config, settings, substeps
         self.true, self.reference, self.progress = true, reference, progress
@@ -185,13 +191,18 @@ class _FloorWalk:
         if settings.stance == "held":
             # the weld holds any wrench, as the paper's fixed base: the contact filter (which
             # keeps the torques to a wrench a sole that only pushes can give) reads the weld's
-            # pulls as sole loads and, measured, ends the nominal walk in step 3 (t = 4.03 s);
-            # the held stance runs the controller as the paper writes it
+            # pulls as sole loads and, measured, makes the nominal robot fall in step 4
+            # (t = 7.47 s, docs/contact.md); the held stance runs the controller as the paper
+            # writes it (`extra["mujoco"]["contact_filter"]` says so)
             config = replace(config, settings=replace(config.settings, contact_filter=False))
         self.control = ControlTick(config, nominal, true, controller, LANDING_GRACE_S)
         self.log = FloorLog(config.record)
         self.state = FloorState(self.biped, self.floor, true)
-        self.impact_s = impact_s  # how long a landing lasts for the controller [s]
+        self.landing_s = landing_s  # how long a landing lasts for the controller [s]
+        # the ticks whose sole forces are the impact's, left out of the contact figures as the
+        # ideal plant leaves out its impact's tick (`Trajectory.regular`): one time constant
+        ticks = np.ceil(settings.solref[0] / config.dt_control - 1e-9)
+        self.impact_s = float(ticks) * config.dt_control
 
     # --- the walk ------------------------------------------------------------------------------
     def run(self, started: float) -> WalkResult:
@@ -218,7 +229,8 @@ class _FloorWalk:
                 "solimp": list(self.settings.solimp),
                 "timestep_s": self.settings.timestep_s,
                 "integrator": self.settings.integrator,
-                "landing_s": self.impact_s,
+                "landing_s": self.landing_s,
+                "contact_filter": self.control.contact_filter is not None,
             },
         }
         distance = float(self.floor.point_xz(f"{support}_M")[0])  # as the ideal plant's
@@ -243,7 +255,7 @@ class _FloorWalk:
         toe_down = False  # the support's M and B have been on the ground together
         # a landing (every step but the first starts with one) lasts a few contact time
         # constants on the soft floor; the sole's loads are impact forces until it has settled
-        impact_end = t0 + self.impact_s if index > 0 else None
+        landing_end = t0 + self.landing_s if index > 0 else None
         if self.settings.stance == "held":
             self.state.release()  # the old support leaves the weld at the landing, as its contacts
         dt, h = self.config.dt_control, self.settings.timestep_s
@@ -271,17 +283,17 @@ class _FloorWalk:
             # the ground holds the segment the phase's model fixes: the sole, or the toe
             holds = on >= {f"{support}_{p}" for p in ("AMB" if phase == "foot_flat" else "MB")}
             j_seen, jd_seen = control.view(support, holds, j, jd, self.state.trunk())
-            if impact_end is not None:
+            if landing_end is not None:
                 # the ideal plant re-bases right after its instantaneous impact: here the impact
-                # lasts until impact_end, and every tick of it re-bases on the state the
+                # lasts until landing_end, and every tick of it re-bases on the state the
                 # controller tracks (a foot landing on its toe: as if it lay flat, as there)
                 recovery = control.rebase(step_ref, t - t0, t, j_seen, jd_seen)
-                if t >= impact_end - 1e-9:
-                    impact_end = None
+                if t >= landing_end - 1e-9:
+                    landing_end = None
             if self.state.held is not None and min(forces[p][1] for p in toe_points) < 0.0:
                 log.toe_pull_ticks += 1  # the weld holds a toe that a floor would let turn
             sole = None
-            if impact_end is None:
+            if landing_end is None:
                 sole = np.array([forces.get(f"{support}_{p}", (0.0, 0.0)) for p in "AMB"])
             swinging = not any(p.startswith(f"{swing}_") for p in self.state.touching())
             tau, violations, ref_j, ref_jd = control.torques(

@@ -11,7 +11,7 @@ from __future__ import annotations
 
 from collections.abc import Callable
 
-from biped9.errors import UnknownNameError
+from biped9.errors import ParameterError, UnknownNameError
 from biped9.gait.walking_reference import WalkingReference
 from biped9.sim.config import WalkConfig
 from biped9.sim.simulator import WalkResult, walk
@@ -31,6 +31,19 @@ def check_plant(plant: object) -> str:
     return str(plant)
 
 
+def require_plant(plant: str) -> None:
+    """Check that ``plant`` can run here, before any work starts.
+
+    Raises:
+        UnknownNameError: for a plant not in `PLANTS`.
+        MissingDependencyError: for "mujoco" without the mujoco extra (what to install).
+    """
+    if check_plant(plant) == "mujoco":
+        from biped9.mujoco._deps import import_mujoco
+
+        import_mujoco()
+
+
 def walk_on(
     plant: str,
     config: WalkConfig,
@@ -43,9 +56,16 @@ def walk_on(
 
     Raises:
         UnknownNameError: for a plant not in `PLANTS`.
+        ParameterError: for a stance other than "held" on the ideal plant, whose support
+            foot is held by its model (the stance is the MuJoCo floor's option).
         MissingDependencyError: for "mujoco" without the mujoco extra.
     """
     if check_plant(plant) == "ideal":
+        if stance != "held":
+            raise ParameterError(
+                f"the stance {stance!r} is the MuJoCo floor's (--plant mujoco); the ideal "
+                "plant holds its support foot by its model"
+            )
         return walk(config, progress, reference=reference)
     from biped9.mujoco.plant_loop import mujoco_settings, walk_mujoco
 

@@ -163,6 +163,11 @@ class CaseOptions:
     def __post_init__(self) -> None:
         check_plant(self.plant)
         check_stability_options(self.stability, self.basin_directions, self.plant)
+        if self.plant == "mujoco" and not getattr(self.settings, "contact_filter", True):
+            raise SweepError(
+                "on the MuJoCo plant the held toe runs without the contact filter: "
+                "--no-contact-filter changes nothing there"
+            )
 
     def options(self) -> dict[str, Any]:
         """The `CaseOptions` fields by name (keyword arguments of a `SweepCase`)."""

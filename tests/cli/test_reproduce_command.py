@@ -92,3 +92,22 @@ def test_a_bad_plant_is_one_line(
     assert exit_.value.code == 2
     assert "invalid choice: 'rubber'" in capsys.readouterr().err
     assert stand_in_experiments.calls == 0 and not (tmp_path / "out").exists()
+
+
+def test_plant_mujoco_without_mujoco_is_one_line_before_the_walks(
+    tmp_path: Path,
+    stand_in_experiments: StandInWalk,
+    monkeypatch: pytest.MonkeyPatch,
+    capsys: pytest.CaptureFixture[str],
+) -> None:
+    from biped9.errors import MissingDependencyError
+
+    def missing() -> None:
+        raise MissingDependencyError("the MuJoCo plant needs mujoco: pip install biped9[mujoco]")
+
+    monkeypatch.setattr("biped9.mujoco._deps.import_mujoco", missing)
+    assert reproduce(tmp_path / "out", "--plant", "both") == 2
+    err = capsys.readouterr().err
+    one_error_line(err, "pip install biped9[mujoco]")
+    assert "reproduce:" not in err  # refused before the progress bar
+    assert stand_in_experiments.calls == 0 and not (tmp_path / "out").exists()

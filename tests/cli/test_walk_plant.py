@@ -78,3 +78,10 @@ def test_plant_mujoco_without_mujoco_is_one_line(
     assert main(["walk", "--steps", "2", "--no-progress", "--plant", "mujoco"]) == 2
     one_error_line(capsys.readouterr().err, "pip install biped9[mujoco]")
     assert mujoco_walk.settings == [] and stand_in_walk.calls == 0
+
+
+def test_a_stance_on_the_ideal_plant_is_refused(
+    stand_in_walk: StandInWalk, capsys: pytest.CaptureFixture[str]
+) -> None:
+    assert main(["walk", "--steps", "2", "--no-progress", "--stance", "free"]) == 2
+    one_error_line(capsys.readouterr().err, "the stance 'free' is the MuJoCo floor's")

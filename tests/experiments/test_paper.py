@@ -141,6 +141,8 @@ def test_both_plants_run_every_walk_side_by_side(stand_in_experiments: StandInWa
         experiments(plants=("rubber",))
     with pytest.raises(UnknownNameError, match="unknown plant 'rubber'"):
         plants_of("rubber")
+    with pytest.raises(ParameterError, match="one or more plants, each once"):
+        experiments(plants=("ideal", "ideal"))
 
 
 @pytest.mark.slow

@@ -63,21 +63,27 @@ def test_floor_figures_are_physical(one_step: tuple) -> None:
 
 
 @pytest.mark.slow
-def test_nominal_robot_walks_five_steps_within_2x_of_the_ideal_plant() -> None:
-    """Issue 12's acceptance: every step's mean and max error within 2x of the ideal plant's.
+def test_nominal_robot_walks_five_steps_with_the_ideal_plant_s_errors() -> None:
+    """Issue 12's acceptance (within 2x), pinned tighter to catch a regression.
 
-    Measured (scripts/mujoco_landing.py): 0.79-1.19x in the mean and 0.10-0.28x at the peak
-    over steps 2-5, with the 12-time-constant landing; 4.6-13x and 7-18x with one.
+    Measured (scripts/mujoco_landing.py, docs/contact.md): step 1 1.04x in the mean and 1.00x
+    at the peak; steps 2-5 0.79-1.19x in the mean and 0.10-0.28x at the peak (the peak is
+    lower because the 48 ms after a landing are re-based); with a one-time-constant landing
+    4.6-13x and 7-18x. Bounds: 1.3x the largest measured mean ratio, 0.4x at the peak.
     """
     config = WalkConfig(steps=5, record=False)
     ideal, result = walk(config).metrics, walk_mujoco(config).metrics
     assert result.status == "ok", result.reason
     assert result.steps_completed == 5
     assert result.distance_m > 2.0
-    for on_mujoco, on_ideal in zip(result.steps, ideal.steps, strict=True):
-        assert on_mujoco.mean_abs_error_rad < 1.5 * on_ideal.mean_abs_error_rad
-        assert on_mujoco.max_abs_error_rad < 1.5 * on_ideal.max_abs_error_rad
+    first, *later = zip(result.steps, ideal.steps, strict=True)
+    assert first[0].mean_abs_error_rad < 1.1 * first[1].mean_abs_error_rad
+    assert first[0].max_abs_error_rad < 1.1 * first[1].max_abs_error_rad
+    for on_mujoco, on_ideal in later:
+        assert on_mujoco.mean_abs_error_rad < 1.3 * on_ideal.mean_abs_error_rad
+        assert on_mujoco.max_abs_error_rad < 0.4 * on_ideal.max_abs_error_rad
     assert result.extra["mujoco"]["landing_s"] == pytest.approx(0.048)
+    assert result.extra["mujoco"]["contact_filter"] is False  # the held toe runs without it
 
 
 @pytest.mark.slow
@@ -96,9 +102,10 @@ def test_a_toe_first_landing_is_re_based_as_the_controller_sees_it() -> None:
     assert result.steps[1].peak_torque_nm < 300.0
 
 
-def test_the_landing_window_must_be_a_number() -> None:
-    with pytest.raises(ParameterError, match="landing_time_constants must be a number >= 0"):
-        walk_mujoco(WalkConfig(steps=1), landing_time_constants=-1.0)
+@pytest.mark.parametrize("window", [-1.0, float("inf"), float("nan"), True])
+def test_the_landing_window_must_be_a_finite_number(window: object) -> None:
+    with pytest.raises(ParameterError, match="landing_time_constants must be a finite number"):
+        walk_mujoco(WalkConfig(steps=1), landing_time_constants=window)  # type: ignore[arg-type]
 
 
 @pytest.mark.slow

@@ -5,12 +5,14 @@ from __future__ import annotations
 
 import dataclasses
 import math
+import shutil
 from pathlib import Path
 
 import pyarrow.parquet as pq
 import pytest
 
 from biped9.cli.main import main
+from biped9.control.settings import ControllerSettings
 from biped9.errors import UnknownNameError
 from biped9.mujoco.plant_loop import walk_mujoco
 from biped9.sweep import ForeignSweepError, SweepError, SweepSpec, load_rows, run_sweep
@@ -29,11 +31,15 @@ def test_the_plant_reaches_every_case_and_the_manifest(small_spec: SweepSpec) ->
     assert SweepSpec.from_dict(old).plant == "ideal"
 
 
-def test_a_bad_plant_and_the_stability_analysis_on_mujoco_are_refused() -> None:
+def test_a_bad_plant_and_what_does_not_apply_on_mujoco_are_refused() -> None:
     with pytest.raises(UnknownNameError, match="unknown plant 'rubber'; plants are: ideal"):
         SweepSpec(plant="rubber")
     with pytest.raises(SweepError, match="runs on the ideal plant only, not on mujoco"):
         SweepSpec(plant="mujoco", stability=True)
+    unfiltered = ControllerSettings(contact_filter=False)
+    with pytest.raises(SweepError, match="--no-contact-filter changes nothing there"):
+        SweepSpec(plant="mujoco", settings=unfiltered)
+    assert SweepSpec(settings=unfiltered).plant == "ideal"  # the ideal plant's filter is off
 
 
 def test_the_sweep_walks_each_case_on_its_plant(
@@ -56,6 +62,20 @@ def test_the_rows_of_one_plant_are_not_the_other_s(
     mujoco = dataclasses.replace(small_spec, plant="mujoco")
     with pytest.raises(ForeignSweepError, match="plant 'ideal' there, 'mujoco' here"):
         check_dir(tmp_path, mujoco.cases(), mujoco.to_dict())
+
+
+def test_a_row_is_checked_against_its_case_s_plant(
+    tmp_path: Path, small_spec: SweepSpec, fake_walk, threads
+) -> None:
+    """The MuJoCo sweep's manifest swapped into an ideal sweep: its rows are refused."""
+    ideal, mujoco = tmp_path / "ideal", tmp_path / "mujoco"
+    on_mujoco = dataclasses.replace(small_spec, plant="mujoco")
+    run_sweep(small_spec, threads, ideal, progress=False)
+    run_sweep(on_mujoco, threads, mujoco, progress=False)
+    shutil.copy(mujoco / "manifest.json", ideal / "manifest.json")
+    (ideal / "results.parquet").unlink()
+    with pytest.raises(ForeignSweepError, match=r"is the row of another sweep's case .*plant"):
+        check_dir(ideal, on_mujoco.cases(), on_mujoco.to_dict())
 
 
 def test_a_row_stored_before_the_plant_column_is_the_ideal_plant_s(
