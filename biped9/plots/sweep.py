@@ -7,7 +7,7 @@ of its re-run trajectory.
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 import pandas as pd
@@ -38,9 +38,41 @@ def _by_controller(summary: pd.DataFrame) -> list[tuple[str, pd.DataFrame]]:
     return [(c, summary[summary["controller"] == c].sort_values("level")) for c in order]
 
 
-def _level_axis(ax: Axes) -> None:
+def _label(ax: Axes, ylabel: str, title: str, legend_fontsize: float) -> Axes:
+    """The labels, the level axis, the grid and the legend every figure of a sweep has."""
     ax.set_xlabel("parameter error level e [%]")
+    ax.set_ylabel(ylabel)
+    ax.set_title(title)
     ax.grid(True, color="0.9", lw=0.6)
+    ax.legend(fontsize=legend_fontsize)
+    return ax
+
+
+def _median_and_tail(
+    ax: Axes, summary: pd.DataFrame, columns: tuple[str, str], tail_name: str, **tail_style: Any
+) -> list[np.ndarray]:
+    """Per controller, a median column (solid, dots) and a tail column (dashed) vs level.
+
+    Args:
+        ax: the axes to draw in.
+        summary: `biped9.sweep.summarize` of the rows.
+        columns: the summary's (median, tail) columns.
+        tail_name: the tail's name in the legend ("p90", "worst").
+        **tail_style: more of the tail's line style.
+
+    Returns:
+        per controller, the values drawn (its medians, then its tails).
+    """
+    drawn = []
+    for controller, lines in _by_controller(summary):
+        x = 100.0 * lines["level"].to_numpy()
+        median, tail = (lines[column].to_numpy(dtype=float) for column in columns)
+        color = CONTROLLER_COLORS.get(controller)
+        ax.plot(x, median, marker="o", color=color, label=f"{controller} median")
+        label = f"{controller} {tail_name}"
+        ax.plot(x, tail, ls="--", lw=1.0, color=color, label=label, **tail_style)
+        drawn.append(np.concatenate([median, tail]))
+    return drawn
 
 
 def plot_success_rate(summary: pd.DataFrame, ax: Axes | None = None) -> Axes:
@@ -74,11 +106,7 @@ def plot_success_rate(summary: pd.DataFrame, ax: Axes | None = None) -> Axes:
             color=CONTROLLER_COLORS.get(controller),
         )
     ax.set_ylim(-5, 105)
-    ax.set_ylabel("walked (status ok) [%]")
-    ax.set_title("Success rate vs parameter error")
-    _level_axis(ax)
-    ax.legend(fontsize=8)
-    return ax
+    return _label(ax, "walked (status ok) [%]", "Success rate vs parameter error", 8)
 
 
 def plot_error_vs_level(summary: pd.DataFrame, ax: Axes | None = None) -> Axes:
@@ -92,24 +120,12 @@ def plot_error_vs_level(summary: pd.DataFrame, ax: Axes | None = None) -> Axes:
         the axes (log scale when every value is positive).
     """
     ax = _axes(ax)
-    positive = True
-    for controller, lines in _by_controller(summary):
-        x = 100.0 * lines["level"].to_numpy()
-        median = lines["mean_error_median_rad"].to_numpy(dtype=float)
-        p90 = lines["mean_error_p90_rad"].to_numpy(dtype=float)
-        color = CONTROLLER_COLORS.get(controller)
-        ax.plot(x, median, marker="o", color=color, label=f"{controller} median")
-        ax.plot(x, p90, ls="--", lw=1.0, color=color, label=f"{controller} p90")
-        finite = np.concatenate([median, p90])
-        finite = finite[np.isfinite(finite)]
-        positive = positive and bool(finite.size) and bool(np.all(finite > 0))
-    if positive:
+    columns = ("mean_error_median_rad", "mean_error_p90_rad")
+    drawn = _median_and_tail(ax, summary, columns, "p90")
+    finite = [values[np.isfinite(values)] for values in drawn]
+    if all(values.size and np.all(values > 0) for values in finite):
         ax.set_yscale("log")
-    ax.set_ylabel("mean |q - qr| over the run [rad]")
-    ax.set_title("Tracking error vs parameter error")
-    _level_axis(ax)
-    ax.legend(fontsize=7)
-    return ax
+    return _label(ax, "mean |q - qr| over the run [rad]", "Tracking error vs parameter error", 7)
 
 
 def plot_margin_vs_level(summary: pd.DataFrame, ax: Axes | None = None) -> Axes:
@@ -126,17 +142,9 @@ def plot_margin_vs_level(summary: pd.DataFrame, ax: Axes | None = None) -> Axes:
         the axes.
     """
     ax = _axes(ax)
-    for controller, lines in _by_controller(summary):
-        x = 100.0 * lines["level"].to_numpy()
-        median = lines["max_abs_multiplier_median"].to_numpy(dtype=float)
-        worst = lines["max_abs_multiplier_max"].to_numpy(dtype=float)
-        color = CONTROLLER_COLORS.get(controller)
-        ax.plot(x, median, marker="o", color=color, label=f"{controller} median")
-        ax.plot(x, worst, ls="--", marker="v", lw=1.0, color=color, label=f"{controller} worst")
+    columns = ("max_abs_multiplier_median", "max_abs_multiplier_max")
+    _median_and_tail(ax, summary, columns, "worst", marker="v")
     ax.axhline(1.0, color="0.3", ls=":", lw=1.0)
     ax.set_yscale("log")
-    ax.set_ylabel("max |Floquet multiplier| of the robots that walked")
-    ax.set_title("Stability margin vs parameter error")
-    _level_axis(ax)
-    ax.legend(fontsize=7)
-    return ax
+    ylabel = "max |Floquet multiplier| of the robots that walked"
+    return _label(ax, ylabel, "Stability margin vs parameter error", 7)
