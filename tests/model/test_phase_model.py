@@ -15,19 +15,22 @@ CONTACT_POINTS = ["left_A", "left_B", "right_A", "right_B"]
 seeds = st.integers(min_value=0, max_value=2**32 - 1)
 
 
+@pytest.fixture(scope="module", params=PHASE_MODELS, ids="-".join)
+def model(robot: Robot, request: pytest.FixtureRequest) -> PhaseModel:
+    """Each phase model of the nominal robot in turn: (support, phase) of `PHASE_MODELS`."""
+    support, phase = request.param
+    return robot.model(support, phase)
+
+
 def random_state(model: RigidBodyDynamics, seed: int) -> tuple[np.ndarray, np.ndarray]:
     """A generic state: joint angles in [-1, 1] rad, velocities in [-2, 2] (SI)."""
     rng = np.random.default_rng(seed)
     return rng.uniform(-1.0, 1.0, model.nq), rng.uniform(-2.0, 2.0, model.nv)
 
 
-@pytest.mark.parametrize(("support", "phase"), PHASE_MODELS)
 @settings(max_examples=8, deadline=None)
 @given(seed=seeds)
-def test_mass_matrix_symmetric_positive_definite(
-    robot: Robot, support: str, phase: str, seed: int
-) -> None:
-    model = robot.model(support, phase)
+def test_mass_matrix_symmetric_positive_definite(model: PhaseModel, seed: int) -> None:
     q, _ = random_state(model, seed)
     D = model.mass_matrix(q)
     assert D.shape == (model.nv, model.nv)
@@ -35,14 +38,10 @@ def test_mass_matrix_symmetric_positive_definite(
     assert np.linalg.eigvalsh(D).min() > 0.0
 
 
-@pytest.mark.parametrize(("support", "phase"), PHASE_MODELS)
 @settings(max_examples=8, deadline=None)
 @given(seed=seeds)
-def test_mass_matrix_derivative_minus_twice_coriolis_is_skew(
-    robot: Robot, support: str, phase: str, seed: int
-) -> None:
+def test_mass_matrix_derivative_minus_twice_coriolis_is_skew(model: PhaseModel, seed: int) -> None:
     """D' - 2C is skew-symmetric (paper eq. 9), D' by central differences along v."""
-    model = robot.model(support, phase)
     q, v = random_state(model, seed)
     h = 1e-6
     D_dot = (model.mass_matrix(q + h * v) - model.mass_matrix(q - h * v)) / (2.0 * h)
@@ -57,9 +56,7 @@ def test_mass_matrix_derivative_minus_twice_coriolis_is_skew(
     )
 
 
-@pytest.mark.parametrize(("support", "phase"), PHASE_MODELS)
-def test_forward_and_inverse_dynamics_agree(robot: Robot, support: str, phase: str) -> None:
-    model = robot.model(support, phase)
+def test_forward_and_inverse_dynamics_agree(model: PhaseModel) -> None:
     q, v = random_state(model, 3)
     tau = np.random.default_rng(4).uniform(-20.0, 20.0, model.nv)
     a = model.forward_dynamics(q, v, tau)
@@ -106,14 +103,9 @@ def test_kick_model_conserves_energy_without_torque(robot: Robot, seed: int) -> 
     assert drift_coarse > 8.0 * drift_fine
 
 
-@pytest.mark.parametrize("support", ["left", "right"])
-@pytest.mark.parametrize("phase", ["kick", "air", "foot_flat"])
 @settings(max_examples=5, deadline=None)
 @given(seed=seeds)
-def test_contact_jacobians_are_derivatives_of_positions(
-    robot: Robot, support: str, phase: str, seed: int
-) -> None:
-    model = robot.model(support, phase)
+def test_contact_jacobians_are_derivatives_of_positions(model: PhaseModel, seed: int) -> None:
     q, v = random_state(model, seed)
     h = 1e-6
     for point in CONTACT_POINTS:
@@ -130,9 +122,7 @@ def test_contact_jacobians_are_derivatives_of_positions(
         np.testing.assert_allclose(model.frame_velocity(q, v, point)[:2], J @ v, atol=1e-10)
 
 
-@pytest.mark.parametrize(("support", "phase"), PHASE_MODELS)
-def test_frame_pitch_rate_is_derivative_of_pitch(robot: Robot, support: str, phase: str) -> None:
-    model = robot.model(support, phase)
+def test_frame_pitch_rate_is_derivative_of_pitch(model: PhaseModel) -> None:
     q, v = random_state(model, 11)
     h = 1e-6
     for frame in ("left_A", "right_B", "trunk_top"):
