@@ -168,15 +168,19 @@ def _spoil_file(tmp_path: Path, old: str, new: str) -> Path:
     return path
 
 
-def test_bad_file_entries_name_the_file_the_link_and_the_field(tmp_path: Path) -> None:
-    path = _spoil_file(tmp_path, "mass = 4.55", "mass = -4.55")
-    with pytest.raises(ParameterError, match=r"spoiled\.toml: link 'left_shin', field 'mass'"):
-        load_parameters(path)
-    path = _spoil_file(tmp_path, "inertia = 2.35", "inertia = nan")
-    with pytest.raises(ParameterError, match=r"link 'trunk', field 'inertia': expected a finite"):
-        load_parameters(path)
-    path = _spoil_file(tmp_path, "length = 0.431", "length = 0.0")
-    with pytest.raises(ParameterError, match=r"link 'left_thigh', field 'length': must be > 0"):
+@pytest.mark.parametrize(
+    ("old", "new", "message"),
+    [
+        ("mass = 4.55", "mass = -4.55", r"spoiled\.toml: link 'left_shin', field 'mass'"),
+        ("inertia = 2.35", "inertia = nan", r"link 'trunk', field 'inertia': expected a finite"),
+        ("length = 0.431", "length = 0.0", r"link 'left_thigh', field 'length': must be > 0"),
+    ],
+)
+def test_bad_file_entries_name_the_file_the_link_and_the_field(
+    tmp_path: Path, old: str, new: str, message: str
+) -> None:
+    path = _spoil_file(tmp_path, old, new)
+    with pytest.raises(ParameterError, match=message):
         load_parameters(path)
 
 
