@@ -28,6 +28,14 @@ box = st.builds(
 )
 
 
+@pytest.fixture(scope="module", params=CHAINS)
+def chain(
+    chains: dict[str, RigidBodyDynamics], request: pytest.FixtureRequest
+) -> RigidBodyDynamics:
+    """Each chain of `CHAINS` in turn: the nominal model whose bounds are checked."""
+    return chains[request.param]
+
+
 def _assert_bounded(error: np.ndarray, bound: np.ndarray, scale: float) -> None:
     excess = np.abs(error) - bound
     assert excess.max() <= RTOL * scale, f"bound exceeded by {excess.max():.3e}"
@@ -50,21 +58,18 @@ def _check(
     _assert_bounded(C_err_w, dC @ np.abs(w), np.abs(D).max() * np.abs(v).max() * np.abs(w).max())
 
 
-@pytest.mark.parametrize("name", CHAINS)
 @settings(max_examples=60, deadline=None)
 @given(data=st.data(), bounds=box)
 def test_bounds_hold_for_every_model_in_the_box(
-    chains: dict[str, RigidBodyDynamics],
+    chain: RigidBodyDynamics,
     perturb: Callable[..., RigidBodyDynamics],
-    name: str,
     data: st.DataObject,
     bounds: ParameterErrors,
 ) -> None:
-    nominal = chains[name]
-    n = nominal.nv
+    n = chain.nv
     vector = st.lists(unit, min_size=n, max_size=n).map(np.array)
     true = perturb(
-        nominal.model,
+        chain.model,
         mass=1 + bounds.mass * data.draw(vector),
         inertia=1 + bounds.inertia * data.draw(vector),
         length=1 + bounds.length * data.draw(vector),
@@ -73,41 +78,37 @@ def test_bounds_hold_for_every_model_in_the_box(
     q = np.pi * data.draw(vector)
     v = 5.0 * data.draw(vector)
     w = 5.0 * data.draw(vector)
-    _check(nominal, true, ModelErrorBound(nominal.model, bounds), q, v, w)
+    _check(chain, true, ModelErrorBound(chain.model, bounds), q, v, w)
 
 
-@pytest.mark.parametrize("name", CHAINS)
 def test_bounds_hold_at_the_corners_of_the_box(
-    chains: dict[str, RigidBodyDynamics], perturb: Callable[..., RigidBodyDynamics], name: str
+    chain: RigidBodyDynamics, perturb: Callable[..., RigidBodyDynamics]
 ) -> None:
     # the errors are multilinear in the relative errors: their extremes are at the corners
-    nominal = chains[name]
-    n = nominal.nv
+    n = chain.nv
     b = PAPER_ERRORS
-    bound = ModelErrorBound(nominal.model, b)
+    bound = ModelErrorBound(chain.model, b)
     rng = np.random.default_rng(7)
     for _ in range(20):
         signs = rng.choice([-1.0, 1.0], size=(4, n))
         true = perturb(
-            nominal.model,
+            chain.model,
             mass=1 + b.mass * signs[0],
             inertia=1 + b.inertia * signs[1],
             length=1 + b.length * signs[2],
             com=1 + b.com * signs[3],
         )
         q, v, w = rng.uniform(-np.pi, np.pi, n), rng.normal(0, 3, n), rng.normal(0, 3, n)
-        _check(nominal, true, bound, q, v, w)
+        _check(chain, true, bound, q, v, w)
 
 
-@pytest.mark.parametrize("name", CHAINS)
 def test_derivative_bound_holds(
-    chains: dict[str, RigidBodyDynamics], perturb: Callable[..., RigidBodyDynamics], name: str
+    chain: RigidBodyDynamics, perturb: Callable[..., RigidBodyDynamics]
 ) -> None:
     # |d D~_ij / d q_l| <= dD'_ij for every l, by central differences
-    nominal = chains[name]
-    n = nominal.nv
-    true = perturb(nominal.model, mass=1.45, inertia=0.55, length=0.9, com=1.2)
-    bound = ModelErrorBound(nominal.model)
+    n = chain.nv
+    true = perturb(chain.model, mass=1.45, inertia=0.55, length=0.9, com=1.2)
+    bound = ModelErrorBound(chain.model)
     rng = np.random.default_rng(3)
     h = 1e-6
     for _ in range(5):
@@ -116,10 +117,10 @@ def test_derivative_bound_holds(
         for l in range(n):
             e = np.zeros(n)
             e[l] = h
-            D_err_plus = nominal.mass_matrix(q + e) - true.mass_matrix(q + e)
-            D_err_minus = nominal.mass_matrix(q - e) - true.mass_matrix(q - e)
+            D_err_plus = chain.mass_matrix(q + e) - true.mass_matrix(q + e)
+            D_err_minus = chain.mass_matrix(q - e) - true.mass_matrix(q - e)
             derivative = (D_err_plus - D_err_minus) / (2 * h)
-            _assert_bounded(derivative, dDp, 1e3 * np.abs(nominal.mass_matrix(q)).max())
+            _assert_bounded(derivative, dDp, 1e3 * np.abs(chain.mass_matrix(q)).max())
 
 
 def test_last_joint_matches_the_papers_formula(double_pendulum: RigidBodyDynamics) -> None:
@@ -134,19 +135,17 @@ def test_last_joint_matches_the_papers_formula(double_pendulum: RigidBodyDynamic
         assert bound.mass_matrix(np.array(q))[1, 1] == pytest.approx(expected, rel=1e-12)
 
 
-@pytest.mark.parametrize("name", CHAINS)
 def test_bound_of_the_last_joint_is_reached(
-    chains: dict[str, RigidBodyDynamics], perturb: Callable[..., RigidBodyDynamics], name: str
+    chain: RigidBodyDynamics, perturb: Callable[..., RigidBodyDynamics]
 ) -> None:
     # every parameter at the top of the box: the last diagonal entry's error equals its bound
-    nominal = chains[name]
     b = PAPER_ERRORS
     true = perturb(
-        nominal.model, mass=1 + b.mass, inertia=1 + b.inertia, length=1 + b.length, com=1 + b.com
+        chain.model, mass=1 + b.mass, inertia=1 + b.inertia, length=1 + b.length, com=1 + b.com
     )
-    q = np.linspace(-1.0, 1.0, nominal.nv)
-    error = true.mass_matrix(q)[-1, -1] - nominal.mass_matrix(q)[-1, -1]
-    assert error == pytest.approx(ModelErrorBound(nominal.model, b).mass_matrix(q)[-1, -1])
+    q = np.linspace(-1.0, 1.0, chain.nv)
+    error = true.mass_matrix(q)[-1, -1] - chain.mass_matrix(q)[-1, -1]
+    assert error == pytest.approx(ModelErrorBound(chain.model, b).mass_matrix(q)[-1, -1])
 
 
 def test_no_uncertainty_no_bound(kick: RigidBodyDynamics) -> None:
