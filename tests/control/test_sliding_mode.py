@@ -104,14 +104,25 @@ def test_k_bar_is_clamped_at_zero(double_pendulum: RigidBodyDynamics) -> None:
 
 
 # --- the sliding condition (eqs. 19, 20) holds for any plant in the box --------------------------
+@pytest.fixture(scope="module", params=["double_pendulum", "kick"])
+def chain(
+    chains: dict[str, RigidBodyDynamics], request: pytest.FixtureRequest
+) -> RigidBodyDynamics:
+    """The nominal model of each sliding-condition test in turn."""
+    return chains[request.param]
+
+
+def _unit_vectors(n: int) -> st.SearchStrategy[np.ndarray]:
+    """(n,) vectors with every entry in [-1, 1]."""
+    return st.lists(st.floats(-1, 1), min_size=n, max_size=n).map(np.array)
+
+
 def _plant_in_the_box(
-    nominal: RigidBodyDynamics,
-    perturb: Callable[..., RigidBodyDynamics],
-    data: st.DataObject,
-    unit: st.SearchStrategy[np.ndarray],
+    nominal: RigidBodyDynamics, perturb: Callable[..., RigidBodyDynamics], data: st.DataObject
 ) -> RigidBodyDynamics:
     """A true plant with every link's mass, inertia, length and c.o.g. drawn in the paper's box."""
     b = PAPER_ERRORS
+    unit = _unit_vectors(nominal.nv)
     return perturb(
         nominal.model,
         mass=1 + b.mass * data.draw(unit),
@@ -132,31 +143,27 @@ def _lyapunov_rate(
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("name", ["double_pendulum", "kick"])
 @settings(max_examples=40, deadline=None)
 @given(data=st.data())
 def test_sliding_condition(
-    chains: dict[str, RigidBodyDynamics],
+    chain: RigidBodyDynamics,
     perturb: Callable[..., RigidBodyDynamics],
-    name: str,
     data: st.DataObject,
 ) -> None:
     """d/dt (1/2 s^T D s) = s^T D s' + s^T C s <= -sum eta |s| (eq. 19, sgn law; D, C true);
     with the boundary layer, outside it: <= sum (Phi - eta) |s| (eq. 20, K_bar = K - Phi)."""
-    nominal = chains[name]
-    n = nominal.nv
-    b = PAPER_ERRORS
-    unit = st.lists(st.floats(-1, 1), min_size=n, max_size=n).map(np.array)
-    true = _plant_in_the_box(nominal, perturb, data, unit)
+    unit = _unit_vectors(chain.nv)
+    true = _plant_in_the_box(chain, perturb, data)
     q = data.draw(unit) * np.pi
     v = data.draw(unit) * 3
     ref = Reference(q - 0.2 * data.draw(unit), v - data.draw(unit), 5 * data.draw(unit))
     eta, phi = 0.05, 1e-3
     for switching in ("sign", "sat"):
         smc = SlidingModeController(
-            ControllerSettings(lambda_=20.0, phi=phi, eta=eta, bounds=b), switching=switching
+            ControllerSettings(lambda_=20.0, phi=phi, eta=eta, bounds=PAPER_ERRORS),
+            switching=switching,
         )
-        tau = smc.torque(0.0, nominal, q, v, ref)
+        tau = smc.torque(0.0, chain, q, v, ref)
         state = smc.state
         assert state is not None
         s = state.s
@@ -168,13 +175,11 @@ def test_sliding_condition(
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("name", ["double_pendulum", "kick"])
 @settings(max_examples=40, deadline=None)
 @given(data=st.data())
 def test_sliding_condition_with_the_balanced_layer(
-    chains: dict[str, RigidBodyDynamics],
+    chain: RigidBodyDynamics,
     perturb: Callable[..., RigidBodyDynamics],
-    name: str,
     data: st.DataObject,
 ) -> None:
     """The default layer (phi="balanced", Phi_i = K_i / (lambda_i m_i), 3 lambda on the light
@@ -183,21 +188,18 @@ def test_sliding_condition_with_the_balanced_layer(
 
     The state is drawn at rest with q~ = 0 and q_r'' = 0, so that K is the gravity's error bound
     plus eta and does not grow with s, and |s| of 20-60 rad/s puts every joint outside."""
-    nominal = chains[name]
-    n = nominal.nv
-    b = PAPER_ERRORS
-    unit = st.lists(st.floats(-1, 1), min_size=n, max_size=n).map(np.array)
-    true = _plant_in_the_box(nominal, perturb, data, unit)
-    q, v = data.draw(unit) * np.pi, np.zeros(n)
+    unit = _unit_vectors(chain.nv)
+    true = _plant_in_the_box(chain, perturb, data)
+    q, v = data.draw(unit) * np.pi, np.zeros(chain.nv)
     lam, eta = 20.0, 0.05
-    smc = SlidingModeController(ControllerSettings(lambda_=lam, eta=eta, bounds=b))
+    smc = SlidingModeController(ControllerSettings(lambda_=lam, eta=eta, bounds=PAPER_ERRORS))
     assert smc.phi == "balanced"
-    inertia = effective_inertia(nominal, q)
+    inertia = effective_inertia(chain, q)
     bandwidth = np.where(inertia < LIGHT_JOINT_INERTIA, LIGHT_JOINT_LAYER_FACTOR * lam, lam)
 
     def call(s: np.ndarray) -> np.ndarray:
         # s = q~' + lam q~ with q~ = 0, and q_r'' = q_d'' - lam q~' = 0
-        return smc.torque(0.0, nominal, q, v, Reference(q.copy(), v - s, lam * s))
+        return smc.torque(0.0, chain, q, v, Reference(q.copy(), v - s, lam * s))
 
     sign = np.where(data.draw(unit) >= 0.0, 1.0, -1.0)
     inside = sign * 1e-3 * (1.5 + data.draw(unit))
