@@ -160,6 +160,13 @@ def perturb() -> Callable[..., RigidBodyDynamics]:
 
 
 @pytest.fixture(scope="session")
+def pendulum_in_the_box(double_pendulum: RigidBodyDynamics) -> RigidBodyDynamics:
+    """The double pendulum made wrong inside the paper's box, the plant of the robustness tests:
+    masses and inertias x1.4, link lengths x1.08, c.o.g. offsets x1.15."""
+    return perturbed(double_pendulum.model, mass=1.4, inertia=1.4, length=1.08, com=1.15)
+
+
+@pytest.fixture(scope="session")
 def closed_loop() -> Callable[..., Run]:
     """`simulate`, as a fixture."""
     return simulate

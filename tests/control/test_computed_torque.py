@@ -28,14 +28,13 @@ def test_exact_model_gives_the_linear_error_dynamics(kick: RigidBodyDynamics) ->
 @pytest.mark.slow
 def test_wrong_model_degrades_tracking(
     double_pendulum: RigidBodyDynamics,
-    perturb: Callable[..., RigidBodyDynamics],
+    pendulum_in_the_box: RigidBodyDynamics,
     closed_loop: Callable[..., Any],
     pendulum_reference: Callable[[float], Reference],
 ) -> None:
     ct = ComputedTorqueController(ControllerSettings(lambda_=20.0))
     exact = closed_loop(double_pendulum, double_pendulum, ct, pendulum_reference, 3.0)
-    plant = perturb(double_pendulum.model, mass=1.4, inertia=1.4, length=1.08, com=1.15)
-    wrong = closed_loop(plant, double_pendulum, ct, pendulum_reference, 3.0)
+    wrong = closed_loop(pendulum_in_the_box, double_pendulum, ct, pendulum_reference, 3.0)
     assert exact.max_error < 3e-3  # the 2 ms hold's error only
     assert wrong.max_error > 0.1  # rad
 

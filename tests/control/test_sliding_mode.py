@@ -287,17 +287,15 @@ def test_exact_model_tracks_to_the_sampling_error(
 @pytest.mark.slow
 def test_robust_to_a_plant_in_the_box_where_computed_torque_is_not(
     double_pendulum: RigidBodyDynamics,
-    perturb: Callable[..., RigidBodyDynamics],
+    pendulum_in_the_box: RigidBodyDynamics,
     closed_loop: Callable[..., Any],
     pendulum_reference: Callable[[float], Reference],
 ) -> None:
-    # the plant: masses and inertias x1.4, link lengths x1.08, c.o.g. offsets x1.15 (all inside
-    # the paper's box); the controllers keep the nominal model
-    plant = perturb(double_pendulum.model, mass=1.4, inertia=1.4, length=1.08, com=1.15)
+    # the controllers keep the nominal model
     smc = SlidingModeController(ControllerSettings(lambda_=20.0, phi=0.05, eta=0.05))
-    smc_run = closed_loop(plant, double_pendulum, smc, pendulum_reference, 4.0)
+    smc_run = closed_loop(pendulum_in_the_box, double_pendulum, smc, pendulum_reference, 4.0)
     ct_run = closed_loop(
-        plant,
+        pendulum_in_the_box,
         double_pendulum,
         ComputedTorqueController(ControllerSettings(lambda_=20.0)),
         pendulum_reference,
