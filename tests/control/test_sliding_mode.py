@@ -104,14 +104,25 @@ def test_k_bar_is_clamped_at_zero(double_pendulum: RigidBodyDynamics) -> None:
 
 
 # --- the sliding condition (eqs. 19, 20) holds for any plant in the box --------------------------
+@pytest.fixture(scope="module", params=["double_pendulum", "kick"])
+def chain(
+    chains: dict[str, RigidBodyDynamics], request: pytest.FixtureRequest
+) -> RigidBodyDynamics:
+    """The nominal model of each sliding-condition test in turn."""
+    return chains[request.param]
+
+
+def _unit_vectors(n: int) -> st.SearchStrategy[np.ndarray]:
+    """(n,) vectors with every entry in [-1, 1]."""
+    return st.lists(st.floats(-1, 1), min_size=n, max_size=n).map(np.array)
+
+
 def _plant_in_the_box(
-    nominal: RigidBodyDynamics,
-    perturb: Callable[..., RigidBodyDynamics],
-    data: st.DataObject,
-    unit: st.SearchStrategy[np.ndarray],
+    nominal: RigidBodyDynamics, perturb: Callable[..., RigidBodyDynamics], data: st.DataObject
 ) -> RigidBodyDynamics:
     """A true plant with every link's mass, inertia, length and c.o.g. drawn in the paper's box."""
     b = PAPER_ERRORS
+    unit = _unit_vectors(nominal.nv)
     return perturb(
         nominal.model,
         mass=1 + b.mass * data.draw(unit),
@@ -132,31 +143,27 @@ def _lyapunov_rate(
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("name", ["double_pendulum", "kick"])
 @settings(max_examples=40, deadline=None)
 @given(data=st.data())
 def test_sliding_condition(
-    chains: dict[str, RigidBodyDynamics],
+    chain: RigidBodyDynamics,
     perturb: Callable[..., RigidBodyDynamics],
-    name: str,
     data: st.DataObject,
 ) -> None:
     """d/dt (1/2 s^T D s) = s^T D s' + s^T C s <= -sum eta |s| (eq. 19, sgn law; D, C true);
     with the boundary layer, outside it: <= sum (Phi - eta) |s| (eq. 20, K_bar = K - Phi)."""
-    nominal = chains[name]
-    n = nominal.nv
-    b = PAPER_ERRORS
-    unit = st.lists(st.floats(-1, 1), min_size=n, max_size=n).map(np.array)
-    true = _plant_in_the_box(nominal, perturb, data, unit)
+    unit = _unit_vectors(chain.nv)
+    true = _plant_in_the_box(chain, perturb, data)
     q = data.draw(unit) * np.pi
     v = data.draw(unit) * 3
     ref = Reference(q - 0.2 * data.draw(unit), v - data.draw(unit), 5 * data.draw(unit))
     eta, phi = 0.05, 1e-3
     for switching in ("sign", "sat"):
         smc = SlidingModeController(
-            ControllerSettings(lambda_=20.0, phi=phi, eta=eta, bounds=b), switching=switching
+            ControllerSettings(lambda_=20.0, phi=phi, eta=eta, bounds=PAPER_ERRORS),
+            switching=switching,
         )
-        tau = smc.torque(0.0, nominal, q, v, ref)
+        tau = smc.torque(0.0, chain, q, v, ref)
         state = smc.state
         assert state is not None
         s = state.s
@@ -168,13 +175,11 @@ def test_sliding_condition(
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("name", ["double_pendulum", "kick"])
 @settings(max_examples=40, deadline=None)
 @given(data=st.data())
 def test_sliding_condition_with_the_balanced_layer(
-    chains: dict[str, RigidBodyDynamics],
+    chain: RigidBodyDynamics,
     perturb: Callable[..., RigidBodyDynamics],
-    name: str,
     data: st.DataObject,
 ) -> None:
     """The default layer (phi="balanced", Phi_i = K_i / (lambda_i m_i), 3 lambda on the light
@@ -183,21 +188,18 @@ def test_sliding_condition_with_the_balanced_layer(
 
     The state is drawn at rest with q~ = 0 and q_r'' = 0, so that K is the gravity's error bound
     plus eta and does not grow with s, and |s| of 20-60 rad/s puts every joint outside."""
-    nominal = chains[name]
-    n = nominal.nv
-    b = PAPER_ERRORS
-    unit = st.lists(st.floats(-1, 1), min_size=n, max_size=n).map(np.array)
-    true = _plant_in_the_box(nominal, perturb, data, unit)
-    q, v = data.draw(unit) * np.pi, np.zeros(n)
+    unit = _unit_vectors(chain.nv)
+    true = _plant_in_the_box(chain, perturb, data)
+    q, v = data.draw(unit) * np.pi, np.zeros(chain.nv)
     lam, eta = 20.0, 0.05
-    smc = SlidingModeController(ControllerSettings(lambda_=lam, eta=eta, bounds=b))
+    smc = SlidingModeController(ControllerSettings(lambda_=lam, eta=eta, bounds=PAPER_ERRORS))
     assert smc.phi == "balanced"
-    inertia = effective_inertia(nominal, q)
+    inertia = effective_inertia(chain, q)
     bandwidth = np.where(inertia < LIGHT_JOINT_INERTIA, LIGHT_JOINT_LAYER_FACTOR * lam, lam)
 
     def call(s: np.ndarray) -> np.ndarray:
         # s = q~' + lam q~ with q~ = 0, and q_r'' = q_d'' - lam q~' = 0
-        return smc.torque(0.0, nominal, q, v, Reference(q.copy(), v - s, lam * s))
+        return smc.torque(0.0, chain, q, v, Reference(q.copy(), v - s, lam * s))
 
     sign = np.where(data.draw(unit) >= 0.0, 1.0, -1.0)
     inside = sign * 1e-3 * (1.5 + data.draw(unit))
@@ -285,17 +287,15 @@ def test_exact_model_tracks_to_the_sampling_error(
 @pytest.mark.slow
 def test_robust_to_a_plant_in_the_box_where_computed_torque_is_not(
     double_pendulum: RigidBodyDynamics,
-    perturb: Callable[..., RigidBodyDynamics],
+    pendulum_in_the_box: RigidBodyDynamics,
     closed_loop: Callable[..., Any],
     pendulum_reference: Callable[[float], Reference],
 ) -> None:
-    # the plant: masses and inertias x1.4, link lengths x1.08, c.o.g. offsets x1.15 (all inside
-    # the paper's box); the controllers keep the nominal model
-    plant = perturb(double_pendulum.model, mass=1.4, inertia=1.4, length=1.08, com=1.15)
+    # the controllers keep the nominal model
     smc = SlidingModeController(ControllerSettings(lambda_=20.0, phi=0.05, eta=0.05))
-    smc_run = closed_loop(plant, double_pendulum, smc, pendulum_reference, 4.0)
+    smc_run = closed_loop(pendulum_in_the_box, double_pendulum, smc, pendulum_reference, 4.0)
     ct_run = closed_loop(
-        plant,
+        pendulum_in_the_box,
         double_pendulum,
         ComputedTorqueController(ControllerSettings(lambda_=20.0)),
         pendulum_reference,
