@@ -46,7 +46,7 @@ def walk_row(name: str, plant: str, metrics: RunMetrics) -> str:
     steps = metrics.steps
     first, later = steps[:1], steps[1:]
     floor = metrics.extra.get("floor", {})
-    status = metrics.status if metrics.status == "ok" else f"{metrics.status}: {metrics.reason}"
+    status = metrics.status if metrics.status == "ok" else f"{metrics.status}, {metrics.reason}"
     return (
         f"| {name} | {plant} | {status} | {metrics.steps_completed} | "
         + (
@@ -115,15 +115,17 @@ def box_sample(out: Path, samples: int, steps: int, workers: int) -> None:
             f"(range {ratio.min():.2f}-{ratio.max():.2f}), max error median "
             f"{peak.median():.2f} (range {peak.min():.2f}-{peak.max():.2f})"
         )
-    failed = mujoco.loc[~ok_m, "reason"]
-    for case_id, reason in failed.items():
-        print(f"- {case_id} on MuJoCo: {reason} (ideal: {ideal.loc[case_id, 'status']})")
-    worst = mujoco.loc[ok_m, "max_foot_rotation_rad"]
-    slip = mujoco.loc[ok_m, "max_slip_m"]
-    if not worst.empty:
+    for plant, table in rows.items():
+        for case_id, reason in table.loc[table["status"] != "ok", "reason"].items():
+            print(f"- {case_id} not ok on the {plant} plant: {reason}")
+    walked = mujoco.loc[ok_m]
+    if not walked.empty:
         print(
-            f"MuJoCo's ok walks: foot rotation up to {1e3 * np.nanmax(worst):.2f} mrad, "
-            f"slip up to {1e3 * np.nanmax(slip):.2f} mm"
+            f"MuJoCo's ok walks: foot rotation up to "
+            f"{1e3 * np.nanmax(walked['max_foot_rotation_rad']):.2f} mrad, slip up to "
+            f"{1e3 * np.nanmax(walked['max_slip_m']):.2f} mm, the weld pulling on the toe on "
+            f"{spread(list(walked['toe_pull_ticks']), '.0f')} ticks of "
+            f"{spread(list(walked['control_ticks']), '.0f')}"
         )
 
 

@@ -5,8 +5,8 @@ plant (held stance) for each landing window (``landing_time_constants`` of
 `biped9.mujoco.plant_loop.walk_mujoco`: how many contact time constants after a touchdown the
 controller re-bases its reference every tick while its load sharing waits), at each contact
 time constant (solref[0], with a timestep of a quarter of it, at most 1 ms). Per run: the
-status, and over the steps after the first landing (steps 2-5) the range of the per-step ratio
-MuJoCo / ideal of the mean and of the max tracking error.
+status, and over the steps after the first landing the range of the per-step ratio
+MuJoCo / ideal of the mean and of the max tracking error, over the steps after the first.
 
     python scripts/mujoco_landing.py                       # the table of docs/contact.md
     python scripts/mujoco_landing.py --windows 1,12 --solrefs 4
@@ -66,7 +66,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     print(f"ideal plant: {ideal.status}, {ideal.steps_completed} steps")
     print(
         "| contact time constant [ms] | timestep [ms] | landing window [time constants] | "
-        "window [ms] | status | steps | mean err ratio, steps 2-5 | max err ratio, steps 2-5 |"
+        "window [ms] | status | steps | mean err ratio, steps 2+ | max err ratio, steps 2+ |"
     )
     print("|---|---|---|---|---|---|---|---|")
     for solref_ms in args.solrefs:

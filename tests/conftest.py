@@ -18,9 +18,6 @@ matplotlib.use("Agg")  # tests never open a window
 #: that needs one is slow.
 REFERENCE_FIXTURES = {"walking", "touchdowns"}
 
-#: (support, phase) of every phase model.
-PHASE_MODELS = [(s, p) for s in ("left", "right") for p in ("foot_flat", "kick", "air")]
-
 
 @pytest.fixture(scope="session", autouse=True)
 def _own_disk_cache(tmp_path_factory: pytest.TempPathFactory) -> Iterator[None]:
