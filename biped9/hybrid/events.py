@@ -159,8 +159,11 @@ def advance(
     before = start_guards.values()
     end_state = step(h)
     end_guards = guards(plant, end_state, tau, side_of_tau)
-    # a point left resting at the ground (its guard ~0) is watched one more depth down
-    shift = {p: TOUCHDOWN_DEPTH_M for p, z in start_guards.heights.items() if z <= 0.0}
+    # a point left at the ground (its guard ~0) is watched one more depth down from where it
+    # starts: a mode change's snap (`Plant.from_air`, up to `ROOT_TOL`) can leave a released
+    # point a few depths below the ground, whose guard would otherwise start <= 0 and never
+    # cross (a 10 % mismatched robot's heel then sank 0.12 mm through the floor unseen)
+    shift = {p: max(TOUCHDOWN_DEPTH_M, -z) for p, z in start_guards.heights.items() if z <= 0.0}
     before = {p: value + shift.get(p, 0.0) for p, value in before.items()}
     at_end = {p: value + shift.get(p, 0.0) for p, value in end_guards.values().items()}
     # (point, where its guard is known to be <= 0): crossed by the end, or dipped inside

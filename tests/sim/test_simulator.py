@@ -190,18 +190,20 @@ def test_a_foot_that_folds_over_ends_the_walk_diverged() -> None:
     assert m.reason.endswith("beyond +-pi (its links folded)")
 
 
-def test_a_state_the_plant_refuses_is_a_status_not_a_crash() -> None:
-    """A robot 10 % mismatched left to right (seed 15) reaches a touchdown with its support toe
-    0.23 mm below the ground and pitched 2e-3 rad, and the mode after the impact refuses the
-    state (a known gap of the hybrid plant, docs/walking.md): the walk ends "inconsistent" with
-    the plant's words, instead of raising."""
+def test_a_heel_a_mode_change_left_below_the_ground_is_still_watched() -> None:
+    """A robot 10 % mismatched left to right (seed 15): a landing's re-rooting snapped its
+    released right heel A 2.9e-11 m below the ground, deeper than the two touchdown depths
+    the guard allowed, so no touchdown was seen while A sank 0.12 mm through the floor and the
+    walk ended "inconsistent" (the plant refused the state). Watched from where it starts, A
+    touches down 3.9e-11 m deep, and the walk's outcome is the robot's own: it falls in step 2."""
     from biped9.sweep import SweepSpec
 
-    spec = SweepSpec(levels=(0.0,), samples=20, steps=5, box=PAPER_ERRORS, mismatch=0.1)
+    spec = SweepSpec(levels=(0.0,), samples=20, steps=2, box=PAPER_ERRORS, mismatch=0.1)
     case = {c.case_id: c for c in spec.cases()}["e0-smc-0015"]
     m = walk(case.walk_config(record=False)).metrics
-    assert m.status == "inconsistent"
-    assert m.reason.startswith("step 1: the plant refused a state: the left toe is not at rest")
+    assert m.steps_completed == 1 and m.status == "fell", m.reason
+    assert m.max_penetration_m < 1e-10  # measured 3.9e-11 m
+    assert m.max_energy_residual_rel < 1e-8
 
 
 def test_without_recording_only_metrics_come_back() -> None:
