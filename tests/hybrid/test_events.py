@@ -11,7 +11,7 @@ from hypothesis import strategies as st
 
 from biped9.hybrid.contacts import CONTACT_POINTS, ContactSet
 from biped9.hybrid.energy import mechanical_energy
-from biped9.hybrid.events import advance, lift_off, settle, touch_down
+from biped9.hybrid.events import TOUCHDOWN_DEPTH_M, advance, lift_off, settle, touch_down
 from biped9.hybrid.plant import Plant, PlantState
 from biped9.model import Robot
 
@@ -92,6 +92,22 @@ def test_the_energy_balances_through_landings(seed: int, symmetric: bool, pitch:
     air = plant.robot.model("left", "air")
     q, _ = plant.to_air(end, "left")
     assert min(air.frame_position(q, p)[1] for p in CONTACT_POINTS) > -1e-10
+
+
+@pytest.mark.parametrize("depth", [0.0, 5e-12, 3e-11, 1e-9])
+def test_a_point_that_starts_below_the_ground_is_watched_from_there(
+    robot: Robot, depth: float
+) -> None:
+    """A mode change's snap can leave a released point a few touchdown depths below the ground
+    (a 10 % mismatched robot's heel, 2.9e-11 m: tests/sim/test_simulator.py). Dropped from rest
+    there, the toe tip B touches down within a touchdown depth of where it started, at the free
+    fall's time to that depth; before, a start deeper than two depths was never seen again."""
+    plant = Plant(robot)
+    events, _, _ = simulate(plant, dropped(plant, 0.05, -depth), 1e-3, 0.01)
+    t, kind, points = events[0]
+    assert (kind, points) == ("touchdown", ("left_B",))
+    fall = max(TOUCHDOWN_DEPTH_M, depth) + TOUCHDOWN_DEPTH_M - depth  # to the guard's zero
+    assert t == pytest.approx(np.sqrt(2 * fall / G), rel=1e-3)
 
 
 def test_a_load_that_reaches_zero_lifts_its_point(robot: Robot) -> None:
