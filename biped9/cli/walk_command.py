@@ -181,16 +181,20 @@ def progress_bar(total_s: float, show: bool) -> Iterator[Callable[[float], None]
 
 
 def check_before_walking(args: argparse.Namespace) -> None:
-    """Refuse what would fail after the walk: an unwritable --out, no browser for --animate.
+    """Refuse what would fail in or after the walk: its --out, --animate, --plant and --stance.
+
+    An unwritable output directory, no browser for --animate, a plant that cannot run here, or
+    a stance that does not apply to the plant.
 
     Raises:
         OutputError: for an output directory that cannot be written.
+        ParameterError: for --stance on the ideal plant.
         BrowserNotFoundError, MissingDependencyError: for --animate without a browser or
             meshcat, or --plant mujoco without mujoco.
     """
     if args.out is not None:
         check_output_dir(args.out)
-    require_plant(args.plant)
+    require_plant(args.plant, args.stance)
     if args.animate:
         from biped9.cli.animate_command import check_can_show
 

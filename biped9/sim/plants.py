@@ -20,25 +20,32 @@ from biped9.sim.simulator import WalkResult, walk
 PLANTS = ("ideal", "mujoco")
 
 
-def check_plant(plant: object) -> str:
-    """``plant`` if it is one of `PLANTS`.
+def check_plant(plant: object, stance: str = "held") -> str:
+    """``plant`` if it is one of `PLANTS` and ``stance`` applies to it.
 
     Raises:
         UnknownNameError: listing the plants.
+        ParameterError: for a stance other than "held" on the ideal plant, whose support
+            foot is held by its model (the stance is the MuJoCo floor's option).
     """
     if plant not in PLANTS:
         raise UnknownNameError("plant", str(plant), PLANTS)
+    if plant == "ideal" and stance != "held":
+        raise ParameterError(
+            f"the stance {stance!r} is the MuJoCo floor's (--plant mujoco); the ideal "
+            "plant holds its support foot by its model"
+        )
     return str(plant)
 
 
-def require_plant(plant: str) -> None:
-    """Check that ``plant`` can run here, before any work starts.
+def require_plant(plant: str, stance: str = "held") -> None:
+    """Check that ``plant`` (with ``stance``) can run here, before any work starts.
 
     Raises:
-        UnknownNameError: for a plant not in `PLANTS`.
+        UnknownNameError, ParameterError: as `check_plant`.
         MissingDependencyError: for "mujoco" without the mujoco extra (what to install).
     """
-    if check_plant(plant) == "mujoco":
+    if check_plant(plant, stance) == "mujoco":
         from biped9.mujoco._deps import import_mujoco
 
         import_mujoco()
@@ -55,17 +62,10 @@ def walk_on(
     """Walk ``config`` on ``plant`` (module doc); ``stance`` is the MuJoCo floor's.
 
     Raises:
-        UnknownNameError: for a plant not in `PLANTS`.
-        ParameterError: for a stance other than "held" on the ideal plant, whose support
-            foot is held by its model (the stance is the MuJoCo floor's option).
+        UnknownNameError, ParameterError: as `check_plant`.
         MissingDependencyError: for "mujoco" without the mujoco extra.
     """
-    if check_plant(plant) == "ideal":
-        if stance != "held":
-            raise ParameterError(
-                f"the stance {stance!r} is the MuJoCo floor's (--plant mujoco); the ideal "
-                "plant holds its support foot by its model"
-            )
+    if check_plant(plant, stance) == "ideal":
         return walk(config, progress, reference=reference)
     from biped9.mujoco.plant_loop import mujoco_settings, walk_mujoco
 

@@ -83,5 +83,7 @@ def test_plant_mujoco_without_mujoco_is_one_line(
 def test_a_stance_on_the_ideal_plant_is_refused(
     stand_in_walk: StandInWalk, capsys: pytest.CaptureFixture[str]
 ) -> None:
-    assert main(["walk", "--steps", "2", "--no-progress", "--stance", "free"]) == 2
+    """Before the walk, so before its progress bar: one line on stderr."""
+    assert main(["walk", "--steps", "2", "--stance", "free"]) == 2
     one_error_line(capsys.readouterr().err, "the stance 'free' is the MuJoCo floor's")
+    assert stand_in_walk.calls == 0
