@@ -163,10 +163,14 @@ def walk_mujoco(
     started = time.perf_counter()
     nominal, true = Robot(config.controller_params), Robot(config.plant_params)
     reference = checked_reference(config, reference)
-    ticks = np.ceil(landing_time_constants * settings.solref[0] / config.dt_control - 1e-9)
-    landing_s = float(ticks) * config.dt_control
+    landing_s = _whole_ticks(landing_time_constants * settings.solref[0], config.dt_control)
     loop = _FloorWalk(config, settings, substeps, nominal, true, reference, progress, landing_s)
     return loop.run(started)
+
+
+def _whole_ticks(seconds: float, dt: float) -> float:
+    """``seconds`` rounded up to whole control ticks of ``dt`` [s]."""
+    return float(np.ceil(seconds / dt - 1e-9)) * dt
 
 
 class _FloorWalk:
@@ -201,8 +205,7 @@ class _FloorWalk:
         self.landing_s = landing_s  # how long a landing lasts for the controller [s]
         # the ticks whose sole forces are the impact's, left out of the contact figures as the
         # ideal plant leaves out its impact's tick (`Trajectory.regular`): one time constant
-        ticks = np.ceil(settings.solref[0] / config.dt_control - 1e-9)
-        self.impact_s = float(ticks) * config.dt_control
+        self.impact_s = _whole_ticks(settings.solref[0], config.dt_control)
 
     # --- the walk ------------------------------------------------------------------------------
     def run(self, started: float) -> WalkResult:
