@@ -163,7 +163,11 @@ class CaseOptions:
     def __post_init__(self) -> None:
         check_plant(self.plant)
         check_stability_options(self.stability, self.basin_directions, self.plant)
-        if self.plant == "mujoco" and not getattr(self.settings, "contact_filter", True):
+        # (settings of another type are refused by the case's and the spec's own checks)
+        unfiltered = (
+            isinstance(self.settings, ControllerSettings) and not self.settings.contact_filter
+        )
+        if self.plant == "mujoco" and unfiltered:
             raise SweepError(
                 "on the MuJoCo plant the held toe runs without the contact filter: "
                 "--no-contact-filter changes nothing there"
