@@ -19,6 +19,7 @@ its anchors; apart, each would need the others' coordinate maps.)
 
 from __future__ import annotations
 
+import functools
 from dataclasses import dataclass, replace
 
 import numpy as np
@@ -304,11 +305,10 @@ class Plant:
         generalized = pin.rnea(air.model, air.data, q_air, v_air, a_air)
         generalized[3:] -= tau if side_of_tau == mode.side else -tau[::-1]
         rows, solver = self._force_solver(mode, q_air)
-        lam = np.dot(solver, generalized)
-        forces = {p: np.zeros(2) for p in mode.contacts.points}
-        for (frame, axis), value in zip(rows, lam, strict=True):
-            forces[frame][0 if axis == X else 1] = value
-        return forces
+        points = mode.contacts.points
+        forces = np.zeros((len(points), 2))
+        forces.flat[_force_slots(tuple(rows), points)] = np.dot(solver, generalized)
+        return dict(zip(points, forces, strict=True))
 
     def _force_solver(self, mode: PlantMode, q_air: np.ndarray) -> tuple[list[Row], np.ndarray]:
         """The contact rows and (J J^T)^-1 J, which maps RNEA - tau to their forces.
@@ -421,6 +421,12 @@ class Plant:
         if not mode.rows:
             return 0.0
         return float(np.abs(self._row_positions(mode, state.q) - np.array(mode.anchors)).max())
+
+
+@functools.cache
+def _force_slots(rows: tuple[Row, ...], points: tuple[str, ...]) -> np.ndarray:
+    """Where each row's force goes in the (len(points), 2) array of (F_x, F_z), flattened."""
+    return np.array([2 * points.index(frame) + (0 if axis == X else 1) for frame, axis in rows])
 
 
 def _padded(x: np.ndarray) -> np.ndarray:

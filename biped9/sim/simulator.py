@@ -321,15 +321,15 @@ class _Walk:
             # ends the tick early (the controller sees the collision at once, Section 3.2.4)
             t_next = t0 + (k + 1) * self.dt
             impact_now = False
+            j_now = joints(self.plant, state, support)[0]
             while t < t_next - 1e-12 and log.ok and not impact_now:
                 new, event, done, g = advance(
                     self.plant, state, tau, support, min(self.h, t_next - t), g
                 )
-                step.audit.add_work(
-                    tau, joints(self.plant, new, support)[0] - joints(self.plant, state, support)[0]
-                )
-                state, t = new, t + done
-                self.watch(index, state, g, t)
+                j_new = joints(self.plant, new, support)[0]
+                step.audit.add_work(tau, j_new - j_now)
+                state, t, j_now = new, t + done, j_new
+                self.watch(index, state, j_now, support, g, t)
                 if event is None or not log.ok:
                     continue
                 log.events.append((t, event.kind, event.points))
@@ -344,6 +344,7 @@ class _Walk:
                 g = None  # the state changes below
                 if event.kind == "liftoff":
                     state = lift_off(self.plant, state, event.points[0], tau, support)
+                    j_now = joints(self.plant, state, support)[0]  # a mode change's snap moves it
                     log.moved(state)
                     continue
                 landing = lifted and any(point_side(p) == swing for p in event.points)
@@ -396,11 +397,8 @@ class _Walk:
         contacts = state.mode.contacts
         held = contacts.is_flat(support) if phase == "foot_flat" else contacts.holds_toe(support)
         j, jd = joints(self.plant, state, support)
-        q_world, v_world = self.plant.to_air(state, "left")
-        trunk = (
-            self.world_air.frame_pitch(q_world, "trunk"),
-            float(self.world_air.frame_velocity(q_world, v_world, "trunk")[2]),
-        )
+        pose, velocity = self.world_air.frame_state(*self.plant.to_air(state, "left"), "trunk")
+        trunk = (float(pose[2]), float(velocity[2]))
         return (held, *self.control.view(support, held, j, jd, trunk))
 
     # --- what the walk watches -------------------------------------------------------------------
@@ -419,22 +417,25 @@ class _Walk:
             - self.world_air.frame_position(q_air, f"{support}_M")[0]
         )
 
-    def watch(self, index: int, state: PlantState, g: Guards, t: float) -> None:
-        """Divergence, and how deep any point went below the ground (its guards' heights)."""
-        if not (np.all(np.isfinite(state.q)) and np.all(np.isfinite(state.v))) or (
-            np.abs(state.v).max() > RATE_LIMIT
-        ):
+    def watch(
+        self, index: int, state: PlantState, j: np.ndarray, support: str, g: Guards, t: float
+    ) -> None:
+        """Divergence, and how deep any point went below the ground (its guards' heights).
+
+        ``j`` is the state's joint angles in the ``support`` chain.
+        """
+        speed = float(np.abs(state.v).max())  # nan if a rate is
+        if not (speed <= RATE_LIMIT and np.isfinite(state.q).all()):
             self.log.fail(
                 "diverged", f"step {index + 1}: non-finite or runaway state at t={t:.3f} s"
             )
             return
-        joints_now = self.plant.to_air(state, "left")[0][3:]
-        if np.abs(joints_now).max() > JOINT_LIMIT_RAD:
-            turned = int(np.argmax(np.abs(joints_now)))
+        if np.abs(j).max() > JOINT_LIMIT_RAD:
+            turned = int(np.argmax(np.abs(j)))
             self.log.fail(
                 "diverged",
-                f"step {index + 1}: the {joint_names('left')[turned]} joint turned to "
-                f"{joints_now[turned]:+.2f} rad at t={t:.3f} s, beyond +-pi (its links folded)",
+                f"step {index + 1}: the {joint_names(support)[turned]} joint turned to "
+                f"{j[turned]:+.2f} rad at t={t:.3f} s, beyond +-pi (its links folded)",
             )
             return
         self.log.depth(max(-min(g.heights.values(), default=0.0), self.plant.row_residual(state)))
