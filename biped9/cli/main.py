@@ -10,6 +10,7 @@ and its traceback with ``BIPED9_DEBUG=1`` (the codes: `biped9.cli.exit_codes`).
 from __future__ import annotations
 
 import argparse
+import importlib
 import os
 import re
 import sys
@@ -19,30 +20,27 @@ from collections.abc import Sequence
 from types import ModuleType
 
 from biped9 import __version__
-from biped9.cli import (
-    animate_command,
-    exit_codes,
-    info_command,
-    mjcf_command,
-    reproduce_command,
-    stability_command,
-    sweep_command,
-    urdf_command,
-    walk_command,
-)
+from biped9.cli import exit_codes
 from biped9.errors import Biped9Error
 
-#: The subcommand modules, in the order ``biped9 --help`` lists them.
-COMMANDS: list[ModuleType] = [
-    info_command,
-    urdf_command,
-    mjcf_command,
-    walk_command,
-    reproduce_command,
-    sweep_command,
-    stability_command,
-    animate_command,
-]
+#: The subcommands and their modules, in the order ``biped9 --help`` lists them. A module is
+#: imported only when its command runs or the help lists it: ``biped9 walk`` does not pay for
+#: the imports of animate (yourdfpy, trimesh) or sweep (pandas), about 1.4 s.
+COMMANDS: dict[str, str] = {
+    "info": "biped9.cli.info_command",
+    "urdf": "biped9.cli.urdf_command",
+    "mjcf": "biped9.cli.mjcf_command",
+    "walk": "biped9.cli.walk_command",
+    "reproduce": "biped9.cli.reproduce_command",
+    "sweep": "biped9.cli.sweep_command",
+    "stability": "biped9.cli.stability_command",
+    "animate": "biped9.cli.animate_command",
+}
+
+
+def command_module(name: str) -> ModuleType:
+    """The module of the subcommand ``name`` (a key of `COMMANDS`)."""
+    return importlib.import_module(COMMANDS[name])
 
 
 class HelpFormatter(argparse.HelpFormatter):
@@ -75,8 +73,8 @@ class HelpFormatter(argparse.HelpFormatter):
         return "\n".join(lines)
 
 
-def build_parser() -> argparse.ArgumentParser:
-    """The argument parser with every subcommand of `COMMANDS` registered."""
+def build_parser(command: str | None = None) -> argparse.ArgumentParser:
+    """The argument parser with the subcommand ``command`` registered (None: all of `COMMANDS`)."""
     parser = argparse.ArgumentParser(
         prog="biped9",
         description="The nine-link planar biped of Tzafestas et al. (1997).",
@@ -89,8 +87,8 @@ def build_parser() -> argparse.ArgumentParser:
     parser.add_argument("--version", action="version", version=f"biped9 {__version__}")
     subparsers = parser.add_subparsers(title="commands", dest="command", metavar="COMMAND")
     subparsers.required = True
-    for command in COMMANDS:
-        command.add_parser(subparsers).formatter_class = HelpFormatter
+    for name in [command] if command is not None else COMMANDS:
+        command_module(name).add_parser(subparsers).formatter_class = HelpFormatter
     return parser
 
 
@@ -109,7 +107,10 @@ def main(argv: Sequence[str] | None = None) -> int:
         the exit code of `biped9.cli.exit_codes`: 0 done, 1 the robot did not walk, 2 bad input
         (reported on stderr), 3 internal error, 130 Ctrl-C, 141 stdout closed.
     """
-    args = build_parser().parse_args(argv)
+    argv = list(sys.argv[1:] if argv is None else argv)
+    # the command named first is the only one parsed; anything else (--help, --version, a
+    # misspelt command) gets the whole parser, which lists every command
+    args = build_parser(argv[0] if argv and argv[0] in COMMANDS else None).parse_args(argv)
     debug = bool(os.environ.get(exit_codes.DEBUG_VARIABLE))
     # the command line saves figures and shows none: no GUI backend (a user's own choice stays)
     os.environ.setdefault("MPLBACKEND", "Agg")

@@ -10,16 +10,34 @@ from pathlib import Path
 import pytest
 from cli_helpers import run_cli
 
-from biped9.cli import main as cli_main
-from biped9.cli.main import COMMANDS, build_parser, main
+from biped9.cli.main import COMMANDS, build_parser, command_module, main
+
+
+def _registered(parser: object) -> set[str]:
+    return set(parser._subparsers._group_actions[0].choices)  # type: ignore[attr-defined]
 
 
 def test_every_command_module_registers_itself() -> None:
-    parser = build_parser()
-    for module in COMMANDS:
+    for name in COMMANDS:
+        module = command_module(name)
         assert callable(module.add_parser) and callable(module.run)
-    names = set(parser._subparsers._group_actions[0].choices)  # type: ignore[union-attr]
-    assert {"info", "urdf"} <= names
+        assert _registered(build_parser(name)) == {name}
+    assert _registered(build_parser()) == set(COMMANDS)
+
+
+def test_walk_does_not_import_the_other_commands() -> None:
+    # a fresh interpreter: what `biped9 walk` imports before it walks (animate's yourdfpy and
+    # trimesh, sweep's pandas cost about 1.4 s)
+    code = (
+        "import sys; from biped9.cli.main import build_parser; "
+        "build_parser('walk').parse_args(['walk', '--steps', '1']); "
+        "print(sorted(m for m in ('pandas', 'trimesh', 'yourdfpy', 'biped9.cli.sweep_command', "
+        "'biped9.cli.animate_command') if m in sys.modules))"
+    )
+    out = subprocess.run(
+        [sys.executable, "-c", code], capture_output=True, text=True, check=True, timeout=120
+    )
+    assert out.stdout.strip() == "[]"
 
 
 @pytest.mark.slow
@@ -74,7 +92,7 @@ def test_keyboard_interrupt(monkeypatch: pytest.MonkeyPatch, capsys) -> None:
     def interrupted(args: object) -> int:
         raise KeyboardInterrupt
 
-    monkeypatch.setattr(cli_main.info_command, "run", interrupted)
+    monkeypatch.setattr(command_module("info"), "run", interrupted)
     assert main(["info"]) == 130
     assert "interrupted" in capsys.readouterr().err
 
