@@ -55,6 +55,7 @@ class Guards:
         loads: {point: normal force [N]} for the points on the ground.
         forces: {point: (F_x, F_z) [N]} for the points on the ground.
         a: the tree's accelerations at the state.
+        state: the state they are the guards of.
     """
 
     heights: dict[str, float]
@@ -62,23 +63,36 @@ class Guards:
     loads: dict[str, float]
     forces: dict[str, np.ndarray]
     a: np.ndarray
+    state: PlantState
 
     def values(self) -> dict[str, float]:
         """Each point's guard: a height plus the touchdown depth, or a load; > 0 until its event."""
         return {**{p: z + TOUCHDOWN_DEPTH_M for p, z in self.heights.items()}, **self.loads}
 
 
-def guards(plant: Plant, state: PlantState, tau: np.ndarray, side_of_tau: str) -> Guards:
-    """The guards of ``state`` under the held torques ``tau`` (8, ``side_of_tau``'s chain)."""
+def guards(
+    plant: Plant,
+    state: PlantState,
+    tau: np.ndarray,
+    side_of_tau: str,
+    known: Guards | None = None,
+) -> Guards:
+    """The guards of ``state`` under the held torques ``tau`` (8, ``side_of_tau``'s chain).
+
+    ``known``: guards under other torques; if they are of this same ``state``, their heights
+    and rates (which the torques do not change) are taken, not computed again.
+    """
     mode = state.mode
-    model = plant.tree(mode)
     tau_tree = plant.tree_torque(mode, tau, side_of_tau)
     a = plant.acceleration(mode, state.q, state.v, tau_tree)
     in_air, lifting = _guarded(mode.contacts)
-    heights, rates = heights_and_rates(model, state.q, state.v, in_air)
+    if known is not None and known.state is state:
+        heights, rates = known.heights, known.rates
+    else:
+        heights, rates = heights_and_rates(plant.tree(mode), state.q, state.v, in_air)
     forces = plant.contact_forces(state, a, tau, side_of_tau)
     loads = {p: float(forces[p][1]) for p in lifting}
-    return Guards(heights, rates, loads, forces, a)
+    return Guards(heights, rates, loads, forces, a, state)
 
 
 @functools.cache
@@ -164,8 +178,10 @@ def advance(
     # point a few depths below the ground, whose guard would otherwise start <= 0 and never
     # cross (a 10 % mismatched robot's heel then sank 0.12 mm through the floor unseen)
     shift = {p: max(TOUCHDOWN_DEPTH_M, -z) for p, z in start_guards.heights.items() if z <= 0.0}
-    before = {p: value + shift.get(p, 0.0) for p, value in before.items()}
-    at_end = {p: value + shift.get(p, 0.0) for p, value in end_guards.values().items()}
+    at_end = end_guards.values()
+    if shift:
+        before = {p: value + shift.get(p, 0.0) for p, value in before.items()}
+        at_end = {p: value + shift.get(p, 0.0) for p, value in at_end.items()}
     # (point, where its guard is known to be <= 0): crossed by the end, or dipped inside
     brackets = [(p, h) for p, value in at_end.items() if value <= 0.0 and before[p] > 0.0]
     for p, z1 in end_guards.heights.items():

@@ -295,7 +295,7 @@ class _Walk:
                 held,
                 not contacts.on(swing),
             )
-            g: Guards | None = guards(self.plant, state, tau, support)
+            g: Guards | None = guards(self.plant, state, tau, support, measured)
             assert g is not None
             if min(g.loads.values(), default=1.0) <= 0.0:
                 # a new torque can pull where the last one pushed: those points leave at once
