@@ -91,6 +91,11 @@ def test_bench_sweep_reports_rates_and_speedup(
     assert "6 cases: smc, level 0, 1 steps" in out
     assert "speed-up 1 -> 2 workers: steady" in out
     assert "target: 1000 cases in <= 3 min = 333 cases/min" in out
+    # the workers' peak memory (here the test's own process, whose threads ran the cases)
+    memory = [
+        float(line.split(" MB")[0].split()[-1]) for line in out.splitlines() if " MB " in line
+    ]
+    assert len(memory) == 2 and all(50 < m < 20_000 for m in memory)
 
 
 @pytest.mark.slow
