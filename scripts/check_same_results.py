@@ -10,8 +10,13 @@ rates, torques, contact forces, the world pose ...) and the contact events are k
 
 ``--against`` prints, per walk and array, the largest difference, and exits 1 if an angle
 (``joints``, ``q_world``) differs by more than ``--tol`` (default 1e-9 rad), if the walks have
-different tick counts or events, or a status differs. Not a test: it compares two versions of
-the code, which a test of one version cannot.
+different tick counts or events, or a status differs. It compares two versions of the code.
+
+``--steps 2 --keep q_world,torque`` saves a small record: the test suite holds one
+(`tests/data/walks_golden.npz`, `tests/sim/test_walk_golden.py`), so a change that moves the
+walk fails a test; remake it with ``python scripts/check_same_results.py --steps 2 --keep
+q_world,torque --save tests/data/walks_golden.npz`` only for a change meant to move it, and say
+why in its commit.
 """
 
 from __future__ import annotations
@@ -41,14 +46,17 @@ def perturbed_config(steps: int) -> WalkConfig:
     return WalkConfig(steps=steps, true_params=true)
 
 
-CASES = {"nominal": WalkConfig(steps=5), "perturbed": perturbed_config(1)}
+def cases(steps: int = 5) -> dict[str, WalkConfig]:
+    """The walks: the nominal robot's ``steps`` steps, and the perturbed robot's first step."""
+    return {"nominal": WalkConfig(steps=steps), "perturbed": perturbed_config(1)}
 
 
-def record(config: WalkConfig) -> dict[str, np.ndarray]:
-    """The walk's trajectory arrays, its status and its events, as arrays."""
+def record(config: WalkConfig, keep: Sequence[str] | None = None) -> dict[str, np.ndarray]:
+    """The walk's trajectory arrays (``keep``: these only, and ``t``), status and events."""
     result = walk(config)
     assert result.trajectory is not None
-    arrays = {f.name: np.asarray(getattr(result.trajectory, f.name)) for f in fields(Trajectory)}
+    names = [f.name for f in fields(Trajectory) if keep is None or f.name in {"t", *keep}]
+    arrays = {name: np.asarray(getattr(result.trajectory, name)) for name in names}
     arrays["status"] = np.array(result.metrics.status)
     arrays["event_t"] = np.array([t for t, _, _ in result.events])
     arrays["event_what"] = np.array([f"{kind} {' '.join(p)}" for _, kind, p in result.events])
@@ -67,7 +75,7 @@ def compare(
     if before["t"].shape != after["t"].shape:
         print(f"{name}: {len(before['t'])} ticks before, {len(after['t'])} after")
         return False
-    for key in sorted(before):
+    for key in sorted(before.keys() & after.keys()):
         if before[key].dtype.kind not in "fcbiu" or key == "event_what":
             if not np.array_equal(before[key], after[key]):
                 print(f"{name}: {key} differs")
@@ -95,8 +103,11 @@ def main(argv: Sequence[str] | None = None) -> int:
     group.add_argument("--save", help="write the walks to this .npz")
     group.add_argument("--against", help="compare with the walks in this .npz")
     parser.add_argument("--tol", type=float, default=1e-9, help="angle tolerance [rad]")
+    parser.add_argument("--steps", type=int, default=5, help="the nominal walk's steps")
+    parser.add_argument("--keep", help="the trajectory arrays to save, e.g. q_world,torque")
     args = parser.parse_args(argv)
-    now = {name: record(config) for name, config in CASES.items()}
+    keep = args.keep.split(",") if args.keep else None
+    now = {name: record(config, keep) for name, config in cases(args.steps).items()}
     if args.save:
         flat = {
             f"{name}/{key}": value for name, arrays in now.items() for key, value in arrays.items()
@@ -107,9 +118,9 @@ def main(argv: Sequence[str] | None = None) -> int:
     with np.load(args.against, allow_pickle=False) as stored:
         before = {
             name: {k.split("/", 1)[1]: stored[k] for k in stored.files if k.startswith(f"{name}/")}
-            for name in CASES
+            for name in now
         }
-    ok = all([compare(name, before[name], now[name], args.tol) for name in CASES])
+    ok = all([compare(name, before[name], now[name], args.tol) for name in now])
     print("same results" if ok else "RESULTS DIFFER")
     return 0 if ok else 1
 
