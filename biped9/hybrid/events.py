@@ -10,6 +10,7 @@ state after it, in the mode of the new contacts.
 from __future__ import annotations
 
 import functools
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -124,7 +125,7 @@ def _dips_below(z0: float, w0: float, z1: float, w1: float, h: float) -> float |
         disc = b * b - 4 * a * c
         if disc < 0.0:
             return None
-        root = np.sqrt(disc)
+        root = math.sqrt(disc)
         candidates = [(-b - root) / (2 * a), (-b + root) / (2 * a)]
     inside = [float(x) for x in candidates if 0.0 < x < h and 2 * a * x + b > 0.0]  # minima
     if not inside:
