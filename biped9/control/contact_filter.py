@@ -75,6 +75,8 @@ FRICTION = 0.6
 MIN_NORMAL_FORCE_N = 60.0
 #: The least load [N] the filter keeps on the heel A and on the toe tip B of a flat foot.
 MIN_POINT_FORCE_N = 20.0
+#: The phases the filter acts in (the support foot on the ground).
+_PHASES = ("foot_flat", "kick")
 
 
 @dataclass(frozen=True)
@@ -121,6 +123,17 @@ class ContactFilter:
         self._feet = {
             side: (float(nominal.foot(side).A[0]), float(nominal.foot(side).B[0])) for side in SIDES
         }
+        # what does not change from tick to tick, looked up once: the phase models, the
+        # conditions on the wrench (the settings above are fixed from here on), and the
+        # identity whose columns pick the driven joints' accelerations
+        self._models = {
+            (side, phase): nominal.model(side, phase) for side in SIDES for phase in _PHASES
+        }
+        self._bounds = {
+            (side, phase): self._wrench_bounds(side, phase) for side in SIDES for phase in _PHASES
+        }
+        self._eye = np.eye(8)
+        self._no_acceleration = np.zeros(8)
         self.reset()
 
     def reset(self) -> None:
@@ -130,10 +143,13 @@ class ContactFilter:
 
     def measured_wrench(self, support: str, sole: np.ndarray) -> np.ndarray:
         """(F_x, F_z, M_y about M) of the sole's measured forces (3, 2): (f_x, f_z) at A, M, B."""
+        return np.array(self._sole_wrench(support, sole.tolist()))
+
+    def _sole_wrench(self, support: str, sole: list[list[float]]) -> tuple[float, float, float]:
+        """`measured_wrench` on Python floats: for a dozen numbers, arrays cost more than sums."""
         x_A, x_B = self._feet[support]
-        return np.array(
-            [sole[:, 0].sum(), sole[:, 1].sum(), -(x_A * sole[0, 1] + x_B * sole[2, 1])]
-        )
+        (fx_A, fz_A), (fx_M, fz_M), (fx_B, fz_B) = sole
+        return fx_A + fx_M + fx_B, fz_A + fz_M + fz_B, -(x_A * fz_A + x_B * fz_B)
 
     def _measured(self, support: str, sole: np.ndarray) -> np.ndarray:
         """The measured wrench and the lock torque the heel's load means under the last tau_1.
@@ -142,9 +158,12 @@ class ContactFilter:
         tau_1 was applied.
         """
         assert self._predicted is not None
+        forces = sole.tolist()
         x_A = self._feet[support][0]
-        lock = self._predicted[3] if self._tau_1 is None else self._tau_1 - x_A * sole[0, 1]
-        return np.append(self.measured_wrench(support, sole), lock)
+        lock = (
+            float(self._predicted[3]) if self._tau_1 is None else self._tau_1 - x_A * forces[0][1]
+        )
+        return np.array([*self._sole_wrench(support, forces), lock])
 
     def conditions(
         self, support: str, phase: str, j: np.ndarray, jd: np.ndarray, cut: slice
@@ -159,7 +178,7 @@ class ContactFilter:
             c (3,)), and the conditions G w <= h (G (5, 3), h (5,)).
         """
         S, c, _ = self._affine(support, phase, j, jd, cut)
-        G, h = self._bounds(support, phase)
+        G, h = self._bounds[support, phase]
         return S[:3], c[:3], G, h
 
     def _affine(
@@ -169,12 +188,12 @@ class ContactFilter:
 
         Four rows: the wrench, then the support metatarsal's lock torque.
         """
-        model = self.nominal.model(support, phase)
+        model = self._models[support, phase]
         q, v = j[cut], jd[cut]
         D_inv = np.linalg.inv(model.mass_matrix(q))
         ground = self._ground[support]
-        w0 = ground.wrench(j, jd, np.zeros(8), rows=4)
-        W = ground.wrench_per_acceleration(j, np.eye(8)[:, cut], rows=4)  # (4, n): one CRBA
+        w0 = ground.wrench(j, jd, self._no_acceleration, rows=4)
+        W = ground.wrench_per_acceleration(j, self._eye[:, cut], rows=4)  # (4, n): one CRBA
         S = W @ D_inv
         return S, w0 - S @ model.nonlinear_effects(q, v), D_inv
 
@@ -195,7 +214,7 @@ class ContactFilter:
         L[1, :n], L[1, n], l[1] = (S[3] - S[2]) / x_B, -1.0 / x_B, (c[3] - c[2]) / x_B
         return L, l
 
-    def _bounds(self, support: str, phase: str) -> tuple[np.ndarray, np.ndarray]:
+    def _wrench_bounds(self, support: str, phase: str) -> tuple[np.ndarray, np.ndarray]:
         """The conditions G w <= h on the wrench (G (5, 3), h (5,))."""
         interval = self._ground[support].intervals[phase].shrunk(self.cop_margin)
         mu = self.friction
@@ -242,42 +261,58 @@ class ContactFilter:
                 segments, not the body). None: the metatarsal is not the filter's.
         """
         S, c, D_inv = self._affine(support, phase, j, jd, cut)
-        G, h = self._bounds(support, phase)
-        bias = np.zeros(4)
+        G, h = self._bounds[support, phase]
+        c_seen = c
         if sole is not None and self._predicted is not None:
             bias = self._measured(support, sole) - self._predicted
-        c_seen = c + bias
+            c_seen = c + bias
         n = len(tau_c)
         # the conditions A x <= b on x = tau (n), and tau_1 in foot flat
         A, b = G @ S[:3], h - G @ c_seen[:3]
-        x_c, H = tau_c, 0.5 * (D_inv + D_inv.T)
+        x_c = tau_c
         if phase != "foot_flat":
             tau_1c = None  # in the kick the metatarsal is a driven joint, in tau_c
         flat = tau_1c is not None
         if tau_1c is not None:
             L, l = self._point_loads(support, S, c_seen)
-            A = np.vstack([np.hstack([A, np.zeros((len(A), 1))]), -L])
-            b = np.concatenate([b, l - MIN_POINT_FORCE_N])
-            x_c = np.append(tau_c, tau_1c)
-            # tau_1 does not move the body while the sole stays down: nearly free to change
-            H = np.block([[H, np.zeros((n, 1))], [np.zeros((1, n)), 1e-3 * np.diag(H).min()]])
-        x = self._nearest(A, b, H, x_c)
+            A_flat = np.zeros((len(A) + 2, n + 1))  # tau_1 is not in the wrench's conditions
+            A_flat[: len(A), :n], A_flat[len(A) :] = A, -L
+            A, b = A_flat, np.concatenate([b, l - MIN_POINT_FORCE_N])
+            x_c = np.empty(n + 1)
+            x_c[:n], x_c[n] = tau_c, tau_1c
+        slack = b - A @ x_c
+        if (slack >= 0.0).all():  # the sole can give what the feedback asks: most ticks
+            x, change = x_c.copy(), 0.0
+        else:
+            x = self._nearest(A, slack, self._metric(D_inv, flat), x_c)
+            change = float(np.abs(x - x_c).max())
         tau = x[:n]
         self._tau_1 = float(x[n]) if flat else None
         self._predicted = S @ tau + c  # what the model alone predicts for the applied torques
-        change = float(np.abs(x - x_c).max())
         return FilterResult(tau, change > 0.0, change, self._tau_1)
 
     @staticmethod
-    def _nearest(A: np.ndarray, b: np.ndarray, H: np.ndarray, x_c: np.ndarray) -> np.ndarray:
-        """x_c if A x_c <= b, else the minimizer of (x - x_c)^T H (x - x_c) s.t. A x <= b.
+    def _metric(D_inv: np.ndarray, flat: bool) -> np.ndarray:
+        """H of the QP's cost (module doc): D^^-1 made exactly symmetric.
+
+        In foot flat (``flat``) with a last row and column for tau_1.
+        """
+        H = 0.5 * (D_inv + D_inv.T)
+        if not flat:
+            return H
+        n = len(H)
+        # tau_1 does not move the body while the sole stays down: nearly free to change
+        H_flat = np.zeros((n + 1, n + 1))
+        H_flat[:n, :n], H_flat[n, n] = H, 1e-3 * H.diagonal().min()
+        return H_flat
+
+    @staticmethod
+    def _nearest(A: np.ndarray, slack: np.ndarray, H: np.ndarray, x_c: np.ndarray) -> np.ndarray:
+        """The minimizer of (x - x_c)^T H (x - x_c) s.t. A x <= b, with slack = b - A x_c.
 
         When no x satisfies the conditions (quadprog finds them inconsistent), x_c: the sole
         cannot give what any torque asks, and the plant shows what follows.
         """
-        slack = b - A @ x_c
-        if np.all(slack >= 0.0):
-            return x_c.copy()
         # quadprog: min 1/2 y^T G y - a^T y s.t. C^T y >= b, here y = x - x_c
         try:
             change = quadprog.solve_qp(H, np.zeros(len(x_c)), -A.T, -slack)[0]
