@@ -28,6 +28,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from biped9.model.parameters import SIDES
 from biped9.model.robot import Robot
 from biped9.model.urdf import other_side
 
@@ -36,6 +37,8 @@ from biped9.model.urdf import other_side
 LEVELING_GAIN = 20.0
 #: The swing ankle's and metatarsal's indices in the 8-joint chain (support mtp ... swing mtp).
 SWING_FOOT_JOINTS = (6, 7)
+#: The frames of each sole's heel A, metatarsal joint M and toe tip B, heel first.
+_SOLE_POINTS = {side: (f"{side}_A", f"{side}_M", f"{side}_B") for side in SIDES}
 
 
 def sole_pitches(robot: Robot, support: str, j: np.ndarray) -> np.ndarray:
@@ -44,10 +47,9 @@ def sole_pitches(robot: Robot, support: str, j: np.ndarray) -> np.ndarray:
     Relative to the support toe segment (the kick model's root), at the joint angles j (8,);
     positive raises the segment's front end.
     """
-    kick = robot.model(support, "kick")
-    swing = other_side(support)
-    a, m, b = (kick.frame_position(j, f"{swing}_{p}") for p in "AMB")
-    return np.array([np.arctan2(m[1] - a[1], m[0] - a[0]), np.arctan2(b[1] - m[1], b[0] - m[0])])
+    points = robot.model(support, "kick").frame_positions(j, _SOLE_POINTS[other_side(support)])
+    run, rise = points[1:, 0] - points[:2, 0], points[1:, 1] - points[:2, 1]  # A->M, M->B
+    return np.arctan2(rise, run)
 
 
 class SoleLeveling:
