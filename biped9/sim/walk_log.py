@@ -8,6 +8,7 @@ phase stands on), closes each step's energy audit and turns it all into `RunMetr
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from dataclasses import dataclass, field, replace
 
 import numpy as np
@@ -23,6 +24,20 @@ from biped9.sim.trajectory import Trajectory
 
 #: A step's energy balance must close to this fraction of its energy (else "inconsistent").
 ENERGY_TOLERANCE = 1e-6
+
+
+def _total_force(forces: Mapping[str, np.ndarray], points: tuple[str, ...]) -> tuple[float, float]:
+    """(F_x, F_z) [N]: the sum of the ``points``' forces (f_x, f_z), added in their order.
+
+    On Python floats, one point after the other (the order numpy's sums had): for the few
+    numbers of a tick this costs less than arrays.
+    """
+    F_x = F_z = 0.0
+    for point in points:
+        f_x, f_z = forces[point].tolist()
+        F_x += f_x
+        F_z += f_z
+    return F_x, F_z
 
 
 @dataclass
@@ -112,11 +127,13 @@ class WalkLog(RunLog):
         inside the span of the points on the ground (0 on a single point).
         """
         points = state.mode.contacts.on(support)
-        x = self.world_air.frame_positions(q_world, (f"{support}_M", *points))[:, 0]
-        xs = [float(x_p) - x[0] for x_p in x[1:]]
-        F_x = sum(guards.forces[p][0] for p in points)
-        F_z = sum(guards.forces[p][1] for p in points)
-        M_y = -sum(x * guards.forces[p][1] for x, p in zip(xs, points, strict=True))
+        x_M, *x = self.world_air.frame_positions(q_world, (f"{support}_M", *points))[:, 0].tolist()
+        xs = [x_p - x_M for x_p in x]
+        F_x, F_z = _total_force(guards.forces, points)
+        moment = 0.0  # sum of x_p f_z: M_y = -moment
+        for x_p, p in zip(xs, points, strict=True):
+            moment += x_p * guards.forces[p].item(1)
+        M_y = -moment
         wrench = np.array([F_x, F_z, M_y])
         if F_z <= 0.0:
             return wrench, float("nan"), float("-inf"), float("inf")
@@ -136,8 +153,7 @@ class WalkLog(RunLog):
         problems = []
         for side in ("left", "right"):
             points = state.mode.contacts.on(side)
-            F_x = sum(guards.forces[p][0] for p in points)
-            F_z = sum(guards.forces[p][1] for p in points)
+            F_x, F_z = _total_force(guards.forces, points)
             if points and abs(F_x) > self.friction * F_z:
                 problems.append(f"{side} foot friction ratio {abs(F_x) / F_z:.2f}")
         on = state.mode.contacts.on(step.support)
