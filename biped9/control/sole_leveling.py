@@ -37,6 +37,8 @@ from biped9.model.urdf import other_side
 LEVELING_GAIN = 20.0
 #: The swing ankle's and metatarsal's indices in the 8-joint chain (support mtp ... swing mtp).
 SWING_FOOT_JOINTS = (6, 7)
+#: `SWING_FOOT_JOINTS` as a slice (cheaper to index with than a list).
+_SWING_FOOT = slice(SWING_FOOT_JOINTS[0], SWING_FOOT_JOINTS[-1] + 1)
 #: The frames of each sole's heel A, metatarsal joint M and toe tip B, heel first.
 _SOLE_POINTS = {side: (f"{side}_A", f"{side}_M", f"{side}_B") for side in SIDES}
 
@@ -107,6 +109,5 @@ class SoleLeveling:
             )
             self._rate = -self.gain * self._inverse_sensitivity(support, j) @ error
         angles, rates = np.zeros(8), np.zeros(8)
-        angles[list(SWING_FOOT_JOINTS)] = self._offset
-        rates[list(SWING_FOOT_JOINTS)] = self._rate
+        angles[_SWING_FOOT], rates[_SWING_FOOT] = self._offset, self._rate
         return angles, rates
