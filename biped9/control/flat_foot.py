@@ -80,13 +80,17 @@ class FlatFootSharing:
             measured: (3,) the sole's loads (f_A, f_M, f_B) [N] under the last tick's torques,
                 or None when the sole was not flat on the ground then.
         """
-        if measured is None or measured.sum() <= 0.0:
+        if measured is None:
+            self._last = 0.0
+            return 0.0
+        f_A, f_M, f_B = measured.tolist()  # three numbers: Python floats cost less than arrays
+        total = f_A + f_M + f_B
+        if total <= 0.0:
             self._last = 0.0
             return 0.0
         x_A, x_B = self._x[support]
-        total = float(measured.sum())
-        cop = float(x_A * measured[0] + x_B * measured[2]) / total
+        cop = (x_A * f_A + x_B * f_B) / total
         target = max_min_loads(total, cop, x_A, x_B)
         # dz_A / dq_1 = -x_A for a rotation of the heel about M (+y pitches it forward)
-        self._last -= x_A * (measured[0] - target[0])
+        self._last -= x_A * (f_A - float(target[0]))
         return self._last
