@@ -176,8 +176,11 @@ class ControlTick:
         cut = phase_slice(phase)
         nom = self.nominal.model(support, phase)
         q, v = j[cut].copy(), jd[cut].copy()
-        nominal, offset = self.nominal_reference(step, local), recovery.offset(t)
-        ref_j, ref_jd, ref_jdd = (a + b for a, b in zip(nominal, offset, strict=True))
+        (j_nom, jd_nom, jdd_nom), (dj, djd, djdd) = (
+            self.nominal_reference(step, local),
+            recovery.offset(t),
+        )
+        ref_j, ref_jd, ref_jdd = j_nom + dj, jd_nom + djd, jdd_nom + djdd
         level_j, level_jd = self.leveling.offset(t, support, j, ref_j, swinging)
         ref_j, ref_jd = ref_j + level_j, ref_jd + level_jd
         tau = np.zeros(8)
