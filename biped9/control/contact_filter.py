@@ -293,7 +293,7 @@ class ContactFilter:
 
     @staticmethod
     def _metric(D_inv: np.ndarray, flat: bool) -> np.ndarray:
-        """H of the QP's cost (module doc): D^^-1 made exactly symmetric.
+        """H of the QP's cost (module doc): D^-1 made exactly symmetric.
 
         In foot flat (``flat``) with a last row and column for tau_1.
         """
