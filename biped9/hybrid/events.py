@@ -115,6 +115,10 @@ def _dips_below(z0: float, w0: float, z1: float, w1: float, h: float) -> float |
     """
     if w0 >= 0.0 and w1 <= 0.0:
         return None  # rising then falling, or monotone: the ends are the lowest points
+    # the Hermite basis bounds the cubic on [0, h]: z >= min(z0, z1) - 4/27 h (|w0| + |w1|),
+    # so a point well above the ground (the swing foot, most steps) is cleared at once
+    if min(z0, z1) - 4.0 / 27.0 * h * (abs(w0) + abs(w1)) > 0.0:
+        return None
     # z(s) = z0 + w0 s + c2 s^2 + c3 s^3 on [0, h]; its minimum is where z'(s) = 0
     c2 = (3 * (z1 - z0) - (2 * w0 + w1) * h) / h**2
     c3 = (2 * (z0 - z1) + (w0 + w1) * h) / h**3

@@ -6,12 +6,19 @@ from __future__ import annotations
 import numpy as np
 import pytest
 from drawn_robots import drawn_robot
-from hypothesis import given, settings
+from hypothesis import example, given, settings
 from hypothesis import strategies as st
 
 from biped9.hybrid.contacts import CONTACT_POINTS, ContactSet
 from biped9.hybrid.energy import mechanical_energy
-from biped9.hybrid.events import TOUCHDOWN_DEPTH_M, advance, lift_off, settle, touch_down
+from biped9.hybrid.events import (
+    TOUCHDOWN_DEPTH_M,
+    _dips_below,
+    advance,
+    lift_off,
+    settle,
+    touch_down,
+)
 from biped9.hybrid.plant import Plant, PlantState
 from biped9.model import Robot
 
@@ -134,3 +141,40 @@ def test_a_load_that_reaches_zero_lifts_its_point(robot: Robot) -> None:
     t_coarse, t_fine = heel_lift(1e-3), heel_lift(1e-4)
     assert t_coarse == pytest.approx(0.0391, abs=1e-3)
     assert abs(t_coarse - t_fine) < 1e-6
+
+
+@settings(max_examples=400, deadline=None)
+# a foot rocking down and up within the step: the cubic's lowest point is h |w| / 4 = 2.5e-4 m
+# below its ends (1e-4 or 2e-4 m up), which a quick exit looser than the Hermite basis's bound
+# 4/27 h (|w0| + |w1|) would miss (1/27 does)
+@example(z0=1e-4, z1=1e-4, w0=-1.0, w1=1.0, h=1e-3)
+@example(z0=2e-4, z1=2e-4, w0=-1.0, w1=1.0, h=1e-3)
+@given(
+    z0=st.floats(-2e-4, 1e-3),
+    z1=st.floats(-2e-4, 1e-3),
+    w0=st.floats(-2.0, 2.0),
+    w1=st.floats(-2.0, 2.0),
+    h=st.sampled_from([1e-3, 5e-4, 2e-3]),
+)
+def test_a_dip_inside_a_step_is_where_the_cubic_goes_below_the_ground(
+    z0: float, z1: float, w0: float, w1: float, h: float
+) -> None:
+    """`_dips_below` against the Hermite cubic sampled densely: a dip is reported where the
+    sampled curve goes deeper than the touchdown depth, none where it stays above the ground
+    (its quick exits, e.g. the Hermite bound for a point well above the ground, miss nothing)."""
+    s = np.linspace(0.0, h, 20_001)
+    t = s / h
+    z = (
+        z0 * (2 * t**3 - 3 * t**2 + 1)
+        + z1 * (-2 * t**3 + 3 * t**2)
+        + h * w0 * (t**3 - 2 * t**2 + t)
+        + h * w1 * (t**3 - t**2)
+    )
+    lowest = float(z[1:-1].min())
+    dip = _dips_below(z0, w0, z1, w1, h)
+    if lowest > 0.0:
+        assert dip is None
+    elif lowest < -TOUCHDOWN_DEPTH_M - 1e-9 and min(z[0], z[-1]) > lowest + 1e-9:
+        # a minimum inside the step, clearly below: found, near the sampled one
+        assert dip is not None
+        assert abs(dip - s[1 + int(np.argmin(z[1:-1]))]) <= 0.02 * h
