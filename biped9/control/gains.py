@@ -81,4 +81,4 @@ def effective_inertia(model: RigidBodyDynamics, q: np.ndarray) -> np.ndarray:
     make the loop unstable at 2 ms. The diagonal of Pinocchio's D^-1 (its upper triangle is
     computed; the diagonal is whole).
     """
-    return 1.0 / np.diag(pin.computeMinverse(model.model, model.data, q))
+    return 1.0 / pin.computeMinverse(model.model, model.data, q).diagonal()
