@@ -25,6 +25,7 @@ def test_every_command_module_registers_itself() -> None:
     assert _registered(build_parser()) == set(COMMANDS)
 
 
+@pytest.mark.slow
 def test_walk_does_not_import_the_other_commands() -> None:
     # a fresh interpreter: what `biped9 walk` imports before it walks (animate's yourdfpy and
     # trimesh, sweep's pandas cost about 1.4 s)
