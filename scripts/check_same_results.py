@@ -75,6 +75,9 @@ def compare(
     if before["t"].shape != after["t"].shape:
         print(f"{name}: {len(before['t'])} ticks before, {len(after['t'])} after")
         return False
+    for key in sorted(before.keys() - after.keys()):
+        print(f"{name}: {key} is in the record but not in this walk")
+        ok = False
     for key in sorted(before.keys() & after.keys()):
         if before[key].dtype.kind not in "fcbiu" or key == "event_what":
             if not np.array_equal(before[key], after[key]):
