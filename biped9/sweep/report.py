@@ -19,7 +19,7 @@ import pandas as pd
 
 from biped9.outputs import write_atomic
 from biped9.sweep.case import SweepCase
-from biped9.sweep.row import record_case
+from biped9.sweep.row import LEGACY_CASE_VALUES, record_case
 from biped9.sweep.runner import as_executor
 from biped9.sweep.summary import summarize, summary_markdown, worst_case
 
@@ -71,7 +71,8 @@ def write_summary(
     worst_id = worst_case(rows)
     worst = next((c for c in cases if c.case_id == worst_id), None)
     # rows stored before the plant column are the ideal plant's
-    plants = sorted(set(rows["plant"].fillna("ideal"))) if "plant" in rows else ["ideal"]
+    legacy = LEGACY_CASE_VALUES["plant"]
+    plants = sorted(set(rows["plant"].fillna(legacy))) if "plant" in rows else [legacy]
     where = f"{len(rows)} cases in `{out_dir}`, on the {' and '.join(plants)} plant."
     text = ["# Sweep summary", "", where, ""]
     text.append(summary_markdown(summary))
