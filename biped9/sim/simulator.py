@@ -20,6 +20,7 @@ tick, the events inside it and the step's end, with the state they share; what i
 
 from __future__ import annotations
 
+import math
 import time
 from collections.abc import Callable
 from dataclasses import dataclass, field
@@ -424,14 +425,17 @@ class _Walk:
 
         ``j`` is the state's joint angles in the ``support`` chain.
         """
-        speed = float(np.abs(state.v).max())  # nan if a rate is
-        if not (speed <= RATE_LIMIT and np.isfinite(state.q).all()):
+        # on Python floats: a few numbers per substep cost less than numpy's reductions
+        # (a nan rate fails its comparison, as a nan maximum did)
+        runaway = not all(abs(rate) <= RATE_LIMIT for rate in state.v.tolist())
+        if runaway or not all(map(math.isfinite, state.q.tolist())):
             self.log.fail(
                 "diverged", f"step {index + 1}: non-finite or runaway state at t={t:.3f} s"
             )
             return
-        if np.abs(j).max() > JOINT_LIMIT_RAD:
-            turned = int(np.argmax(np.abs(j)))
+        angles = [abs(angle) for angle in j.tolist()]  # finite: the state is
+        if max(angles) > JOINT_LIMIT_RAD:
+            turned = angles.index(max(angles))
             self.log.fail(
                 "diverged",
                 f"step {index + 1}: the {joint_names(support)[turned]} joint turned to "
