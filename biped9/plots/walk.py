@@ -28,10 +28,24 @@ PAPER_JOINT_NAMES = (
 )
 
 
+#: Fixed margins of the 4 x 2 joint grid (what `tight_layout` finds for it, with room for wider
+#: tick labels). `tight_layout` draws a figure once more to measure it: 0.3-0.6 s per figure of
+#: a walk (the ground reaction's margins are fixed the same way; the stick figure's, whose
+#: aspect is the robot's, are not).
+_JOINT_GRID_MARGINS = {
+    "left": 0.1,
+    "right": 0.985,
+    "bottom": 0.065,
+    "top": 0.945,
+    "wspace": 0.22,
+    "hspace": 0.11,
+}
+
+
 def _joint_grid(title: str) -> tuple[Any, np.ndarray]:
     import matplotlib.pyplot as plt  # the backend is the caller's: inline, a window, or Agg
 
-    fig, axes = plt.subplots(4, 2, figsize=(11, 9), sharex=True)
+    fig, axes = plt.subplots(4, 2, figsize=(11, 9), sharex=True, gridspec_kw=_JOINT_GRID_MARGINS)
     fig.suptitle(title)
     return fig, axes.T.ravel()  # q1..q4 down the left column, q5..q8 down the right
 
@@ -66,7 +80,6 @@ def _joint_figure(
         axes[0].legend(fontsize=8)
     for ax in (axes[3], axes[7]):
         ax.set_xlabel("t [s]")
-    fig.tight_layout()
     return fig
 
 
@@ -156,7 +169,8 @@ def plot_ground_reaction(
     """Normal force, friction ratio and the CoP's margin inside the support vs time."""
     import matplotlib.pyplot as plt
 
-    fig, axes = plt.subplots(3, 1, figsize=(10, 6), sharex=True)
+    margins = {"left": 0.09, "right": 0.985, "bottom": 0.1, "top": 0.92, "hspace": 0.14}
+    fig, axes = plt.subplots(3, 1, figsize=(10, 6), sharex=True, gridspec_kw=margins)
     fig.suptitle(title)
     axes[0].plot(trajectory.t, trajectory.wrench[:, 1])
     axes[0].set_ylabel("F_z [N]")
@@ -168,5 +182,4 @@ def plot_ground_reaction(
     axes[2].set_xlabel("t [s]")
     for ax in axes:
         _step_lines(ax, trajectory)
-    fig.tight_layout()
     return fig
