@@ -100,12 +100,19 @@ def test_the_stick_figure_draws_the_robot_every_every_s(robot: Robot) -> None:
     fig = plot_stick(trajectory, robot, every_s=0.1)
     ax = fig.axes[0]
     samples = len(np.arange(trajectory.t[0], trajectory.t[-1], 0.1))
-    assert len(ax.lines) == 3 * samples + 1  # two legs and the trunk per sample, the ground
+    left, right, trunks = ax.collections
+    # per sample two legs of six points (toe tip to hip) and a trunk of two
+    assert [len(c.get_segments()) for c in ax.collections] == [samples] * 3
+    assert {len(leg) for leg in (*left.get_segments(), *right.get_segments())} == {6}
+    assert len(ax.lines) == 1  # the ground
     air = robot.model("left", "air")
     pin.framesForwardKinematics(air.model, air.data, trajectory.q_world[0])
     top = air.data.oMf[air.frame_id("trunk_top")].translation
-    trunk = ax.lines[2]
-    assert trunk.get_ydata()[1] == pytest.approx(top[2])  # the trunk's top, standing
+    heel = air.data.oMf[air.frame_id("right_A")].translation
+    np.testing.assert_allclose(trunks.get_segments()[0][1], top[[0, 2]])  # the top, standing
+    np.testing.assert_allclose(right.get_segments()[0][2], heel[[0, 2]])  # B, M, then the heel
+    x_min, x_max = ax.get_xlim()
+    assert x_min <= heel[0] <= x_max and ax.get_ylim()[1] >= top[2]  # the robot is in view
     assert ax.get_aspect() == 1.0
     plt.close(fig)
 
