@@ -58,6 +58,21 @@ class Reference:
         return int(self.q.shape[0])
 
     @classmethod
+    def handed_over(cls, q: np.ndarray, qd: np.ndarray, qdd: np.ndarray) -> Reference:
+        """A reference of three float (nv,) arrays that nothing else holds, unchecked.
+
+        They are made read-only, not copied or checked: for a control tick, which makes the
+        arrays for the reference alone, and where the constructor's copies and checks cost
+        more (~10 us) than the control law's arithmetic.
+        """
+        ref = object.__new__(cls)
+        q.flags.writeable = qd.flags.writeable = qdd.flags.writeable = False
+        object.__setattr__(ref, "q", q)
+        object.__setattr__(ref, "qd", qd)
+        object.__setattr__(ref, "qdd", qdd)
+        return ref
+
+    @classmethod
     def hold(cls, q: np.ndarray) -> Reference:
         """A set point: hold ``q`` (zero desired velocity and acceleration).
 

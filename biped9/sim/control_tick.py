@@ -184,9 +184,9 @@ class ControlTick:
         level_j, level_jd = self.leveling.offset(t, support, j, ref_j, swinging)
         ref_j, ref_jd = ref_j + level_j, ref_jd + level_jd
         tau = np.zeros(8)
-        tau[cut] = self.controller.torque(
-            t, nom, q, v, Reference(ref_j[cut], ref_jd[cut], ref_jdd[cut])
-        )
+        # ref_j and ref_jd go back to the caller: the reference gets its own copies
+        reference = Reference.handed_over(ref_j[cut].copy(), ref_jd[cut].copy(), ref_jdd[cut])
+        tau[cut] = self.controller.torque(t, nom, q, v, reference)
         violations = self.premise_violations(support, phase, q, v)
         self.filter_change = 0.0
         tau_1 = None  # the flat support foot's metatarsal: how its load is shared

@@ -18,6 +18,15 @@ def test_reference_copies_to_read_only_float_arrays() -> None:
         ref.q[0] = 1.0
 
 
+def test_handed_over_keeps_the_arrays_and_makes_them_read_only() -> None:
+    q, qd, qdd = np.array([0.1, 0.2]), np.array([0.0, 1.0]), np.array([2.0, 3.0])
+    ref = Reference.handed_over(q, qd, qdd)
+    assert ref.q is q and ref.qd is qd and ref.qdd is qdd
+    assert ref.nv == 2
+    with pytest.raises(ValueError, match="read-only"):
+        ref.qdd[0] = 1.0
+
+
 def test_hold_is_a_set_point() -> None:
     ref = Reference.hold(np.array([1.0, -1.0, 0.5]))
     np.testing.assert_array_equal(ref.qd, np.zeros(3))
