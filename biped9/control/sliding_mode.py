@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-from dataclasses import dataclass
 from typing import NamedTuple
 
 import numpy as np
@@ -27,9 +26,11 @@ LIGHT_JOINT_INERTIA = 1e-2
 LIGHT_JOINT_LAYER_FACTOR = 3.0
 
 
-@dataclass(frozen=True, eq=False)
-class SlidingModeState:
+class SlidingModeState(NamedTuple):
     """What one call of `SlidingModeController.torque` computed, for reporting.
+
+    A named tuple, immutable like a frozen dataclass and made at every control tick in a fifth
+    of the time (a frozen dataclass sets each of its eight fields through ``object.__setattr__``).
 
     Attributes:
         s: (nv,) sliding variable s = q~' + Lambda q~ (eq. 11) [rad/s].
@@ -197,7 +198,8 @@ class SlidingModeController(Controller):
         if self.state is None or self._model is None:
             return ControllerDiagnostics()
         state = self.state
-        if np.array_equal(q, state.q) and np.array_equal(v, state.v):
+        q, v = np.asarray(q), np.asarray(v)
+        if _equal(q, state.q) and _equal(v, state.v):
             # the nominal part is the call's own tau^ (the same model at the same state)
             error = state.tau_hat - reference_torque(plant, q, v, state.qd_r, state.qdd_r)
         else:
@@ -208,6 +210,11 @@ class SlidingModeController(Controller):
         """Forget the last state (the per-model precomputations are kept: they are pure)."""
         self.state = None
         self._model = None
+
+
+def _equal(a: np.ndarray, b: np.ndarray) -> bool:
+    """``np.array_equal(a, b)`` for arrays, without its conversions and dispatch (a tick's cost)."""
+    return a.shape == b.shape and bool((a == b).all())
 
 
 def reference_torque(

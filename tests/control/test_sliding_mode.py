@@ -341,6 +341,18 @@ def test_diagnostics_count_the_premise_violations_of_the_last_call(
     assert smc.diagnostics(double_pendulum, q, v).sliding_violations == 0
 
 
+def test_diagnostics_at_another_state_take_the_model_error_there(
+    double_pendulum: RigidBodyDynamics,
+) -> None:
+    """Not the call's tau^ minus the plant's torque there: with K = 0 any difference counts."""
+    settings_ = ControllerSettings(lambda_=20.0, eta=0.0, bounds=NO_UNCERTAINTY)
+    smc = SlidingModeController(settings_)
+    q, v, ref = _random_call(double_pendulum, 4)
+    smc.torque(0.0, double_pendulum, q, v, ref)
+    assert smc.diagnostics(double_pendulum, q + 0.1, v).sliding_violations == 0
+    assert smc.diagnostics(double_pendulum, q, v + 0.1).sliding_violations == 0
+
+
 @pytest.mark.parametrize("phi", ["balanced", 0.05])
 @pytest.mark.parametrize("switching", ["sat", "sign"])
 def test_no_margin_and_no_uncertainty_gives_the_nominal_torque(
