@@ -29,6 +29,7 @@ from __future__ import annotations
 import numpy as np
 
 from biped9.model.parameters import SIDES
+from biped9.model.phase_model import PhaseModel
 from biped9.model.robot import Robot
 from biped9.model.urdf import other_side
 
@@ -49,7 +50,12 @@ def sole_pitches(robot: Robot, support: str, j: np.ndarray) -> np.ndarray:
     Relative to the support toe segment (the kick model's root), at the joint angles j (8,);
     positive raises the segment's front end.
     """
-    points = robot.model(support, "kick").frame_positions(j, _SOLE_POINTS[other_side(support)])
+    return _pitches(robot.model(support, "kick"), _SOLE_POINTS[other_side(support)], j)
+
+
+def _pitches(kick: PhaseModel, swing_points: tuple[str, str, str], j: np.ndarray) -> np.ndarray:
+    """`sole_pitches` in the support's kick model, of the swing sole's A, M, B frames."""
+    points = kick.frame_positions(j, swing_points)
     run, rise = points[1:, 0] - points[:2, 0], points[1:, 1] - points[:2, 1]  # A->M, M->B
     return np.arctan2(rise, run)
 
@@ -65,6 +71,10 @@ class SoleLeveling:
     def __init__(self, nominal: Robot, gain: float = LEVELING_GAIN) -> None:
         self.nominal, self.gain = nominal, gain
         self._G_inv: dict[str, np.ndarray] = {}
+        # what `sole_pitches` looks up, once per support: the kick model and the swing sole
+        self._soles = {
+            side: (nominal.model(side, "kick"), _SOLE_POINTS[other_side(side)]) for side in SIDES
+        }
         self.reset(0.0)
 
     def reset(self, t: float) -> None:
@@ -104,9 +114,8 @@ class SoleLeveling:
         self._t = t
         self._rate = np.zeros(2)
         if swinging and self.gain > 0.0:
-            error = sole_pitches(self.nominal, support, j) - sole_pitches(
-                self.nominal, support, ref_j
-            )
+            kick, swing_points = self._soles[support]
+            error = _pitches(kick, swing_points, j) - _pitches(kick, swing_points, ref_j)
             self._rate = -self.gain * self._inverse_sensitivity(support, j) @ error
         angles, rates = np.zeros(8), np.zeros(8)
         angles[_SWING_FOOT], rates[_SWING_FOOT] = self._offset, self._rate

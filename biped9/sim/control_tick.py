@@ -19,6 +19,7 @@ from biped9.control.flat_view import FlatView
 from biped9.control.reference import Reference
 from biped9.control.sole_leveling import SoleLeveling
 from biped9.gait.step_reference import StepReference
+from biped9.model.parameters import SIDES
 from biped9.model.robot import Robot
 from biped9.model.urdf import other_side
 from biped9.sim.config import WalkConfig
@@ -65,6 +66,13 @@ class ControlTick:
         self.leveling = SoleLeveling(nominal)
         self.flat_view = FlatView(nominal)
         self.contact_filter = ContactFilter(nominal) if config.settings.contact_filter else None
+        # each tick's (nominal, true) phase models, looked up once: `Robot.model` checks its
+        # arguments at every call
+        self._models = {
+            (side, phase): (nominal.model(side, phase), true.model(side, phase))
+            for side in SIDES
+            for phase in ("foot_flat", "kick")
+        }
         #: the largest torque change of the last tick's contact filter [N m] (0: none)
         self.filter_change = 0.0
         self.span = span
@@ -174,7 +182,7 @@ class ControlTick:
         """
         support = step.support
         cut = phase_slice(phase)
-        nom = self.nominal.model(support, phase)
+        nom = self._models[support, phase][0]
         q, v = j[cut].copy(), jd[cut].copy()
         (j_nom, jd_nom, jdd_nom), (dj, djd, djdd) = (
             self.nominal_reference(step, local),
@@ -215,4 +223,5 @@ class ControlTick:
         The controller's own diagnostics of its last tick (`Controller.diagnostics`), against
         the true robot's model of the same phase (the simulator knows it; the controller not).
         """
-        return self.controller.diagnostics(self.true.model(support, phase), q, v).sliding_violations
+        plant = self._models[support, phase][1]
+        return self.controller.diagnostics(plant, q, v).sliding_violations
