@@ -1,4 +1,4 @@
-"""The scripts run (quickly): the model figures and the model benchmark."""
+"""The scripts run (quickly): the model figures, the model benchmark, the step convergence ..."""
 
 from __future__ import annotations
 
@@ -60,3 +60,17 @@ def test_make_impact_states_reproduces_the_stored_states(
         assert made["support"].tolist() == kept["support"].tolist()
         for name in kept.files[1:]:  # to the bit here; another machine's BLAS may round apart
             np.testing.assert_allclose(made[name], kept[name], rtol=0, atol=1e-9)
+
+
+@pytest.mark.slow
+def test_step_convergence_shrinks_with_the_step(capsys: pytest.CaptureFixture[str]) -> None:
+    """RK4 is 4th order: each halving of the plant's step brings a walk nearer the finest one."""
+    argv = ["--seeds", "0", "--steps", "1", "--finest", "4", "--no-corners"]
+    assert load("step_convergence.py")["main"](argv) == 0
+    rows = [line.split(" | ") for line in capsys.readouterr().out.splitlines()[2:]]
+    assert [row[1] for row in rows] == ["1", "2", "4"] and {row[2] for row in rows} == {"ok"}
+    (_, _, _, same_1, pose_1, _, _), (_, _, _, same_2, pose_2, _, _) = rows[:2]
+    assert same_1 == same_2 == "yes"
+    # measured: 2.0e-9 and 1.2e-10 rad (16x: h^4), far below any tracking error
+    assert 4.0 * float(pose_2) < float(pose_1) < 1e-7
+    assert 0.0 < float(pose_2) < 1e-8
