@@ -164,11 +164,7 @@ def advance(
         step, or at the event (located to `EVENT_TIME_TOL_S`) before it is applied.
     """
     mode = state.mode
-    tau_tree = plant.tree_torque(mode, tau, side_of_tau)
-
-    def acceleration(_t: float, q: np.ndarray, v: np.ndarray) -> np.ndarray:
-        return plant.acceleration(mode, q, v, tau_tree)
-
+    acceleration = plant.dynamics(mode, plant.tree_torque(mode, tau, side_of_tau))
     start_guards = start if start is not None else guards(plant, state, tau, side_of_tau)
 
     def step(s: float) -> PlantState:

@@ -36,6 +36,7 @@ from biped9.hybrid.contacts import (
     constraint_rows,
     held_both_ways,
 )
+from biped9.hybrid.integrator import Acceleration
 from biped9.hybrid.lcp import solve_contact_rows
 from biped9.model.coordinates import swap_support
 from biped9.model.phase_model import PhaseModel
@@ -280,6 +281,18 @@ class Plant:
             return pin.aba(model.model, model.data, q, v, tau_tree)
         J, drift = self._rows(mode, q, v)
         return pin.forwardDynamics(model.model, model.data, q, v, tau_tree, J, drift, 0.0).copy()
+
+    def dynamics(self, mode: PlantMode, tau_tree: np.ndarray) -> Acceleration:
+        """`acceleration` under the held ``tau_tree`` as f(t, q, v), for `integrator.rk4_step`.
+
+        Without rows it is the tree's ABA itself, without the `acceleration` and `tree` calls
+        around it: RK4 calls it three times a substep, and the walk is mostly in such modes.
+        """
+        if mode.rows:
+            return lambda _t, q, v: self.acceleration(mode, q, v, tau_tree)
+        model = self.tree(mode)
+        pm, data, aba = model.model, model.data, pin.aba
+        return lambda _t, q, v: aba(pm, data, q, v, tau_tree)
 
     def contact_forces(
         self, state: PlantState, a: np.ndarray, tau: np.ndarray, side_of_tau: str
