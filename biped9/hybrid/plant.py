@@ -117,8 +117,8 @@ class Plant:
         self._trees: dict[tuple[str, str], PhaseModel] = {}
         # the last state `to_air` converted, per side, and its (q, v) there
         self._world: dict[str, tuple[PlantState, np.ndarray, np.ndarray]] = {}
-        # the last fixed-base mode's contact rows and force solver (`_force_solver`)
-        self._solver: tuple[PlantMode, list[Row], np.ndarray] | None = None
+        # the last fixed-base mode's force slots and solver (`_force_solver`)
+        self._solver: tuple[PlantMode, np.ndarray, np.ndarray] | None = None
 
     # --- modes ---------------------------------------------------------------------------------
     def tree(self, mode: PlantMode) -> PhaseModel:
@@ -317,14 +317,15 @@ class Plant:
         a_air = a if mode.phase == "air" else _padded(a)
         generalized = pin.rnea(air.model, air.data, q_air, v_air, a_air)
         generalized[3:] -= tau if side_of_tau == mode.side else -tau[::-1]
-        rows, solver = self._force_solver(mode, q_air)
+        slots, solver = self._force_solver(mode, q_air)
         points = mode.contacts.points
         forces = np.zeros((len(points), 2))
-        forces.flat[_force_slots(tuple(rows), points)] = np.dot(solver, generalized)
-        return dict(zip(points, forces, strict=True))
+        forces.flat[slots] = np.dot(solver, generalized)
+        # a row per point by construction; strict's end check would cost the array's IndexError
+        return dict(zip(points, forces, strict=False))
 
-    def _force_solver(self, mode: PlantMode, q_air: np.ndarray) -> tuple[list[Row], np.ndarray]:
-        """The contact rows and (J J^T)^-1 J, which maps RNEA - tau to their forces.
+    def _force_solver(self, mode: PlantMode, q_air: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """The rows' places in the forces (`_force_slots`) and (J J^T)^-1 J: RNEA - tau to forces.
 
         J^T lambda = RNEA - tau holds exactly (the motion keeps the rows) and J has full row
         rank, so lambda = (J J^T)^-1 J (RNEA - tau). A fixed-base tree without extra rows has
@@ -337,14 +338,15 @@ class Plant:
         fixed = mode.phase != "air" and not mode.rows
         if fixed and self._solver is not None and self._solver[0] is mode:
             return self._solver[1], self._solver[2]
-        rows, J = constraint_rows(self._air[mode.side], q_air, mode.contacts.points, mode.sticking)
+        points = mode.contacts.points
+        rows, J = constraint_rows(self._air[mode.side], q_air, points, mode.sticking)
         factor, info = dpotrf(np.dot(J, J.T))
         if info != 0:
             raise PlantStateError(f"the contact rows {rows} are not independent (LAPACK {info})")
-        solver = dpotrs(factor, J)[0]
+        slots, solver = _force_slots(tuple(rows), points), dpotrs(factor, J)[0]
         if fixed:
-            self._solver = (mode, rows, solver)
-        return rows, solver
+            self._solver = (mode, slots, solver)
+        return slots, solver
 
     def with_contacts(
         self, state: PlantState, contacts: ContactSet, sticking: tuple[str, ...] | None = None
