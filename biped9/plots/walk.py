@@ -28,17 +28,18 @@ PAPER_JOINT_NAMES = (
 )
 
 
-#: Fixed margins of the 4 x 2 joint grid (what `tight_layout` finds for it, with room for wider
-#: tick labels). `tight_layout` draws a figure once more to measure it: 0.3-0.6 s per figure of
-#: a walk (the ground reaction's margins are fixed the same way; the stick figure's, whose
-#: aspect is the robot's, are not).
+#: Fixed margins of the 4 x 2 joint grid: the widest `tight_layout` found for it on a walk whose
+#: errors and torques were scaled by 1 to 5,000 (tick labels up to "-0.125" and "1e6"; measured
+#: at left 0.112, wspace 0.295). `tight_layout` draws a figure once more to measure it: 0.3-0.6 s
+#: per figure of a walk (the ground reaction's margins are fixed the same way; the stick
+#: figure's, whose aspect is the robot's, are not).
 _JOINT_GRID_MARGINS = {
-    "left": 0.1,
+    "left": 0.115,
     "right": 0.985,
     "bottom": 0.065,
     "top": 0.945,
-    "wspace": 0.22,
-    "hspace": 0.11,
+    "wspace": 0.3,
+    "hspace": 0.13,
 }
 
 
@@ -172,7 +173,7 @@ def plot_ground_reaction(
     """Normal force, friction ratio and the CoP's margin inside the support vs time."""
     import matplotlib.pyplot as plt
 
-    margins = {"left": 0.09, "right": 0.985, "bottom": 0.1, "top": 0.92, "hspace": 0.14}
+    margins = {"left": 0.1, "right": 0.985, "bottom": 0.1, "top": 0.9, "hspace": 0.14}
     fig, axes = plt.subplots(3, 1, figsize=(10, 6), sharex=True, gridspec_kw=margins)
     fig.suptitle(title)
     axes[0].plot(trajectory.t, trajectory.wrench[:, 1])

@@ -433,7 +433,7 @@ class _Walk:
                 "diverged", f"step {index + 1}: non-finite or runaway state at t={t:.3f} s"
             )
             return
-        angles = [abs(angle) for angle in j.tolist()]  # finite: the state is
+        angles = [abs(angle) for angle in j.tolist()]  # finite: the state passed the check above
         if max(angles) > JOINT_LIMIT_RAD:
             turned = angles.index(max(angles))
             self.log.fail(
