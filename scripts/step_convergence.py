@@ -45,22 +45,30 @@ def robots(seeds: range, corners: bool) -> Iterator[tuple[str, RobotParameters |
         yield f"box {seed}", draw_parameters(nominal, UncertaintyModel(PAPER_ERRORS), seed)
 
 
-def compare(run: WalkResult, finest: WalkResult) -> tuple[bool, float, float]:
-    """(same events, max |q_world difference|, max |torque difference|) over the common ticks."""
+def compare(run: WalkResult, finest: WalkResult) -> tuple[str, float, float]:
+    """(same events, max |q_world difference|, max |torque difference|) of two walks.
+
+    The events are compared by kind and points. The differences need the same ticks (the same
+    events, at the same instants to 1e-6 s); otherwise they are nan. A nan in either walk (it
+    diverged) shows as nan.
+    """
     same_events = [e[1:] for e in run.events] == [e[1:] for e in finest.events]
     a, b = run.trajectory, finest.trajectory
     assert a is not None and b is not None
-    n = min(len(a.t), len(b.t))
-    if not same_events or not np.allclose(a.t[:n], b.t[:n], rtol=0.0, atol=1e-6):
-        return False, float("nan"), float("nan")
-    pose = float(np.nanmax(np.abs(a.q_world[:n] - b.q_world[:n])))
-    return True, pose, float(np.nanmax(np.abs(a.torque[:n] - b.torque[:n])))
+    if not same_events:
+        return "no", float("nan"), float("nan")
+    if a.t.shape != b.t.shape or not np.allclose(a.t, b.t, rtol=0.0, atol=1e-6):
+        return "yes, other ticks", float("nan"), float("nan")
+    pose = float(np.max(np.abs(a.q_world - b.q_world)))
+    return "yes", pose, float(np.max(np.abs(a.torque - b.torque)))
 
 
 def seed_range(text: str) -> range:
-    """ "0-3" -> range(0, 4); "5" -> range(5, 6)."""
-    first, _, last = text.partition("-")
-    return range(int(first), int(last or first) + 1)
+    """The seeds of "0-3" (0, 1, 2, 3) or "5" (5)."""
+    first, dash, last = text.partition("-")
+    if not first.isdigit() or (dash and not last.isdigit()):
+        raise argparse.ArgumentTypeError(f"seeds are N or N-M, got {text!r}")
+    return range(int(first), int(last if dash else first) + 1)
 
 
 def main(argv: Sequence[str] | None = None) -> int:
@@ -72,6 +80,8 @@ def main(argv: Sequence[str] | None = None) -> int:
         "--no-corners", dest="corners", action="store_false", help="box robots only"
     )
     args = parser.parse_args(argv)
+    if args.finest < max(SUBSTEPS):
+        parser.error(f"--finest must be at least {max(SUBSTEPS)}, got {args.finest}")
     print(HEADER)
     for name, params in robots(args.seeds, args.corners):
         compared = sorted({*SUBSTEPS, args.finest})
@@ -85,7 +95,7 @@ def main(argv: Sequence[str] | None = None) -> int:
                 cells = "(the reference) | | "
             else:
                 same, pose, torque = compare(runs[sub], runs[args.finest])
-                cells = f"{'yes' if same else 'NO'} | {pose:.1e} | {torque:.1e} "
+                cells = f"{same} | {pose:.1e} | {torque:.1e} "
             print(f"| {name} | {sub} | {m.status} | {cells}| {m.max_energy_residual_rel:.1e} |")
     return 0
 

@@ -72,5 +72,6 @@ def test_step_convergence_shrinks_with_the_step(capsys: pytest.CaptureFixture[st
     (_, _, _, same_1, pose_1, _, _), (_, _, _, same_2, pose_2, _, _) = rows[:2]
     assert same_1 == same_2 == "yes"
     # measured: 2.0e-9 and 1.2e-10 rad (16x: h^4), far below any tracking error
-    assert 4.0 * float(pose_2) < float(pose_1) < 1e-7
-    assert 0.0 < float(pose_2) < 1e-8
+    assert 1e-9 < float(pose_1) < 4e-9
+    assert 6e-11 < float(pose_2) < 3e-10
+    assert float(pose_1) > 10.0 * float(pose_2)

@@ -20,7 +20,7 @@ class Reference:
     """Desired joint positions, velocities and accelerations at one instant (paper eq. 10-13).
 
     The arrays are copied to read-only float arrays, so a reference cannot change after it is
-    handed to a controller.
+    handed to a controller (`handed_over` makes the arrays it is given read-only, uncopied).
 
     Attributes:
         q: (nv,) desired joint angles q_d [rad].

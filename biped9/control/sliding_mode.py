@@ -31,6 +31,8 @@ class SlidingModeState(NamedTuple):
 
     A named tuple, immutable like a frozen dataclass and made at every control tick in a fifth
     of the time (a frozen dataclass sets each of its eight fields through ``object.__setattr__``).
+    As a tuple it unpacks and indexes; compare its fields, not two states (``==`` of tuples of
+    arrays raises numpy's ambiguous truth value error).
 
     Attributes:
         s: (nv,) sliding variable s = q~' + Lambda q~ (eq. 11) [rad/s].

@@ -321,7 +321,8 @@ class Plant:
         points = mode.contacts.points
         forces = np.zeros((len(points), 2))
         forces.flat[slots] = np.dot(solver, generalized)
-        # a row per point by construction; strict's end check would cost the array's IndexError
+        # forces has a row per point by construction; zip(strict=True) would index past the
+        # array's end to check, an IndexError raised and caught at every call
         return dict(zip(points, forces, strict=False))
 
     def _force_solver(self, mode: PlantMode, q_air: np.ndarray) -> tuple[np.ndarray, np.ndarray]:

@@ -31,8 +31,7 @@ PAPER_JOINT_NAMES = (
 #: Fixed margins of the 4 x 2 joint grid: the widest `tight_layout` found for it on a walk whose
 #: errors and torques were scaled by 1 to 5,000 (tick labels up to "-0.125" and "1e6"; measured
 #: at left 0.112, wspace 0.295). `tight_layout` draws a figure once more to measure it: 0.3-0.6 s
-#: per figure of a walk (the ground reaction's margins are fixed the same way; the stick
-#: figure's, whose aspect is the robot's, are not).
+#: per figure of a walk. The stick figure's margins, whose aspect is the robot's, are not fixed.
 _JOINT_GRID_MARGINS = {
     "left": 0.115,
     "right": 0.985,
@@ -41,6 +40,11 @@ _JOINT_GRID_MARGINS = {
     "wspace": 0.3,
     "hspace": 0.13,
 }
+
+
+#: Fixed margins of the ground reaction's 3 panels, found the same way (forces scaled 1 to 5,000:
+#: tight_layout's left 0.076-0.099, top 0.897-0.922, hspace 0.131-0.135).
+_REACTION_MARGINS = {"left": 0.1, "right": 0.985, "bottom": 0.1, "top": 0.895, "hspace": 0.14}
 
 
 def _joint_grid(title: str) -> tuple[Any, np.ndarray]:
@@ -173,8 +177,7 @@ def plot_ground_reaction(
     """Normal force, friction ratio and the CoP's margin inside the support vs time."""
     import matplotlib.pyplot as plt
 
-    margins = {"left": 0.1, "right": 0.985, "bottom": 0.1, "top": 0.9, "hspace": 0.14}
-    fig, axes = plt.subplots(3, 1, figsize=(10, 6), sharex=True, gridspec_kw=margins)
+    fig, axes = plt.subplots(3, 1, figsize=(10, 6), sharex=True, gridspec_kw=_REACTION_MARGINS)
     fig.suptitle(title)
     axes[0].plot(trajectory.t, trajectory.wrench[:, 1])
     axes[0].set_ylabel("F_z [N]")

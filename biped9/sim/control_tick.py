@@ -192,7 +192,8 @@ class ControlTick:
         level_j, level_jd = self.leveling.offset(t, support, j, ref_j, swinging)
         ref_j, ref_jd = ref_j + level_j, ref_jd + level_jd
         tau = np.zeros(8)
-        # ref_j and ref_jd go back to the caller: the reference gets its own copies
+        # ref_j and ref_jd go back to the caller: the reference gets its own copies (ref_jdd
+        # is this call's own)
         reference = Reference.handed_over(ref_j[cut].copy(), ref_jd[cut].copy(), ref_jdd[cut])
         tau[cut] = self.controller.torque(t, nom, q, v, reference)
         violations = self.premise_violations(support, phase, q, v)

@@ -433,8 +433,8 @@ class _Walk:
                 "diverged", f"step {index + 1}: non-finite or runaway state at t={t:.3f} s"
             )
             return
-        angles = [abs(angle) for angle in j.tolist()]  # finite: the state passed the check above
-        if max(angles) > JOINT_LIMIT_RAD:
+        angles = [abs(angle) for angle in j.tolist()]
+        if any(angle > JOINT_LIMIT_RAD for angle in angles):  # a nan passes, as a nan max did
             turned = angles.index(max(angles))
             self.log.fail(
                 "diverged",
