@@ -139,7 +139,7 @@ class ControlTick:
             return True
         if self.config.kick_trigger == "reference":
             return local >= kick_time - 1e-9
-        kick = self.nominal.model(support, "kick")
+        kick = self._models[support, "kick"][0]
         swing = other_side(support)
         return bool(
             kick.frame_position(j, f"{swing}_K")[0] > kick.frame_position(j, f"{support}_K")[0]
