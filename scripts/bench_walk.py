@@ -8,7 +8,11 @@ Times, interleaved ``--repeat`` times in one run (the best of each is printed, a
   DIR first on its path: the before/after ratio of a change;
 - the MuJoCo-driven loop of ``scripts/bench_mujoco_loop.py`` (issue 11's reference point; skipped
   when MuJoCo is not installed);
-- the SMC controller tick and the CRBA + C + G floor of its nominal model.
+- the SMC controller tick and the CRBA + C + G floor of its nominal model;
+- ``biped9 walk`` (5 steps, nominal) from the shell, as a user runs it: with the nominal
+  references in the disk cache, and with an empty cache (they are built), each beside the
+  ``wall`` the walk prints (its models, references and loop) and the interpreter's start with
+  biped9's imports.
 
     python scripts/bench_walk.py
     python scripts/bench_walk.py --against /work/wt-base --against /work/main --repeat 3
@@ -21,8 +25,11 @@ from __future__ import annotations
 import argparse
 import json
 import os
+import re
 import subprocess
 import sys
+import tempfile
+import time
 import timeit
 from collections.abc import Callable, Sequence
 
@@ -106,6 +113,38 @@ def controller_tick() -> tuple[float, float]:
     return tick, dyn
 
 
+def time_cli(cache_dir: str) -> tuple[float, float]:
+    """(wall of ``biped9 walk`` from the shell, the ``wall`` it prints) [s], cached in cache_dir."""
+    env = dict(os.environ, BIPED9_CACHE_DIR=cache_dir)
+    cli = os.path.join(os.path.dirname(sys.executable), "biped9")
+    start = time.perf_counter()
+    out = subprocess.run([cli, "walk"], env=env, check=True, capture_output=True, text=True)
+    wall = time.perf_counter() - start
+    loop = re.search(r"wall: ([0-9.]+) s", out.stdout)
+    if loop is None:
+        raise SystemExit(f"biped9 walk printed no wall time:\n{out.stdout}")
+    return wall, float(loop.group(1))
+
+
+def time_cli_runs(repeat: int) -> tuple[tuple[float, float], tuple[float, float]]:
+    """The best of ``repeat`` `time_cli` runs: with the references cached, with an empty cache."""
+    warm_runs, cold_runs = [], []
+    with tempfile.TemporaryDirectory() as warm:
+        time_cli(warm)  # fills the cache
+        for _ in range(repeat):
+            warm_runs.append(time_cli(warm))
+            with tempfile.TemporaryDirectory() as cold:
+                cold_runs.append(time_cli(cold))
+    return min(warm_runs), min(cold_runs)
+
+
+def time_imports() -> float:
+    """Wall of an interpreter that starts and imports biped9's walk command [s]."""
+    start = time.perf_counter()
+    subprocess.run([sys.executable, "-c", "import biped9.cli.walk_command"], check=True)
+    return time.perf_counter() - start
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     """Print the loops' costs per simulated second, best of ``--repeat``, and their ratios."""
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
@@ -145,6 +184,13 @@ def main(argv: Sequence[str] | None = None) -> int:
         )
     else:
         print("MuJoCo-driven loop: skipped (MuJoCo is not installed: pip install biped9[mujoco])")
+    warm, cold = time_cli_runs(args.repeat)
+    imports = min(time_imports() for _ in range(args.repeat))
+    print(
+        f"biped9 walk from the shell: {warm[0]:.2f} s with the references cached (target <= "
+        f"1.5 s; the walk {warm[1]:.2f} s of it, interpreter + imports {imports:.2f} s), "
+        f"{cold[0]:.2f} s with an empty cache (the walk {cold[1]:.2f} s)"
+    )
     tick, dyn = controller_tick()
     print(
         f"SMC controller tick: {tick * 1e6:.1f} us (target <= 20 us), "
