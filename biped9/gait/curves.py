@@ -65,7 +65,7 @@ class QuinticSpline:
         self._t = times
         self._h = np.diff(times)
         self._c = np.array([_quintic_coefficients(a, b) for a, b in itertools.pairwise(knots)])
-        # the same numbers as Python floats, for `_at` (a scalar call in the synthesis' RK4)
+        # the same numbers as Python floats, for `values` (a scalar call in the synthesis' RK4)
         self._t_list, self._h_list = times.tolist(), self._h.tolist()
         self._c_list = [tuple(row) for row in self._c.tolist()]
 
@@ -109,8 +109,13 @@ class QuinticSpline:
             acc = np.where(out, k_a, acc)
         return pos, vel, acc
 
-    def _at(self, t: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """`__call__` at a scalar ``t``: the same operations on Python floats (no array calls)."""
+    def values(self, t: float) -> tuple[float, float, float]:
+        """Position, velocity, acceleration at a scalar ``t``, as Python floats.
+
+        The same operations as `__call__`, on floats: the synthesis evaluates every task curve
+        at each of its RK4 stages, where numpy's calls on single numbers cost more than the
+        arithmetic.
+        """
         times, last = self._t_list, len(self._h_list) - 1
         seg = min(max(bisect.bisect_right(times, t) - 1, 0), last)
         h = self._h_list[seg]
@@ -124,5 +129,9 @@ class QuinticSpline:
             dt = t - knot.t
             pos = knot.q + knot.qd * dt + 0.5 * knot.qdd * dt * dt
             vel, acc = knot.qd + knot.qdd * dt, knot.qdd
-        values = np.array((pos, vel, acc))  # numpy scalars, as the array path returns
+        return pos, vel, acc
+
+    def _at(self, t: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """`__call__` at a scalar ``t``: `values` as numpy scalars, as the array path returns."""
+        values = np.array(self.values(t))
         return values[0], values[1], values[2]

@@ -27,7 +27,7 @@ from __future__ import annotations
 
 import functools
 from collections.abc import Callable
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
@@ -94,6 +94,10 @@ class StepDynamics:
     kick: SupportInterval
     kick_cop: float
     pattern: GaitPattern
+    # the designed curves' values at the last few times (`_designed`)
+    _designed_at: dict[float, list[tuple[float, float, float]]] = field(
+        default_factory=dict, init=False, repr=False, compare=False
+    )
 
     @classmethod
     def of(cls, robot: Robot, pattern: GaitPattern, designed: StepReference) -> StepDynamics:
@@ -119,15 +123,32 @@ class StepDynamics:
         In the kick (``ankle_kick`` given) the ankle follows that curve; the free coordinate's
         acceleration is left at 0 (`acceleration` fills it).
         """
-        values = [curve(t) for curve in self.curves]
-        task, task_d, task_dd = (np.array([v_[k] for v_ in values], dtype=float) for k in range(3))
+        task, task_d, task_dd = (
+            np.array(column) for column in zip(*self._designed(t), strict=True)
+        )
         task[KICK], task[ANKLE], task_d[KICK], task_d[ANKLE] = q[0], q[1], v[0], v[1]
         if ankle_kick is None:  # foot flat: the metatarsal is locked, the ankle is free
             task_dd[KICK] = task_dd[ANKLE] = 0.0
         else:  # kick: the toe joint turns, the ankle returns to 90 deg
-            task[ANKLE], task_d[ANKLE], task_dd[ANKLE] = (float(x) for x in ankle_kick(t))
+            task[ANKLE], task_d[ANKLE], task_dd[ANKLE] = ankle_kick.values(t)
             task_dd[KICK] = 0.0
         return task, task_d, task_dd
+
+    def _designed(self, t: float) -> list[tuple[float, float, float]]:
+        """Each task curve's (angle, rate, acceleration) at ``t``; zeros for the free two.
+
+        The free coordinates' come from the state (`task`). Kept for the last few times: RK4's
+        two middle stages share a time, and its last stage's is the next step's first.
+        """
+        values = self._designed_at.get(t)
+        if values is None:
+            if len(self._designed_at) >= 4:
+                self._designed_at.clear()
+            values = self._designed_at[t] = [
+                (0.0, 0.0, 0.0) if k in (KICK, ANKLE) else curve.values(t)
+                for k, curve in enumerate(self.curves)
+            ]
+        return values
 
     def capture_point_cop(self, j: np.ndarray, jd: np.ndarray) -> float:
         """The CoP that brings the c.o.g.'s capture point to rest ``com_lead`` ahead of M [m]."""
@@ -146,8 +167,9 @@ class StepDynamics:
         base = self.ground.wrench(j, jd, TASK_TO_JOINTS @ task_dd)
         per_unit = self.ground.wrench_per_acceleration(j, TASK_TO_JOINTS[:, free])
         cop = self.kick_cop if ankle_kick is not None else self.capture_point_cop(j, jd)
+        # clamped on Python floats (np.clip of one number costs more than the rest of the line)
         a_free = acceleration_for_cop(
-            base, per_unit, float(np.clip(cop, interval.low, interval.high))
+            base, per_unit, min(max(float(cop), interval.low), interval.high)
         )
         if ankle_kick is None:
             return np.array([0.0, a_free])
@@ -241,8 +263,9 @@ def integrate_to_touchdown(
         if ankle_kick is None and t >= t_kick - 1e-12:
             ankle_kick = _start_kick(dynamics, t, q, v, float(end_task[ANKLE]), plan, t_limit)
         acceleration = _phase_acceleration(dynamics, ankle_kick)
-        samples.append((t, q.copy(), v.copy(), acceleration(t, q, v)))
-        q_next, v_next = rk4_step(acceleration, t, q, v, dt)
+        a = acceleration(t, q, v)
+        samples.append((t, q.copy(), v.copy(), a))
+        q_next, v_next = rk4_step(acceleration, t, q, v, dt, a)  # the sample's a: RK4's first stage
         if (
             ankle_kick is not None
             and q_next[KICK] > 0.5 * end_task[KICK]
