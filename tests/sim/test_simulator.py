@@ -330,11 +330,17 @@ def test_a_swing_foot_that_does_not_land_in_time_has_fallen(
 
 def test_a_runaway_state_is_diverged() -> None:
     """A 200 % robot under computed torque (sweep case e2-computed-torque-0000): its torques
-    reach 2.8e5 N m and its rates pass RATE_LIMIT at t = 0.026 s (measured; the same bits under
-    any hash seed, tests/sweep/test_sweep_executors.py)."""
+    reach 2.8e5 N m and its rates pass RATE_LIMIT within tens of ms.
+
+    When depends on the machine's rounding, which the runaway amplifies: t = 0.027 s on the VM
+    of 2026-12-17, 0.035 s on the AMD EPYC VM of 2026-12-22 (the same bits under any hash seed
+    on one machine, tests/sweep/test_sweep_executors.py).
+    """
     from biped9.sweep import SweepSpec
 
     case = SweepSpec(levels=(2.0,), controllers=("computed-torque",), samples=1, steps=1).cases()[0]
     m = walk(case.walk_config()).metrics
     assert m.status == "diverged"
-    assert m.reason == "step 1: non-finite or runaway state at t=0.027 s"
+    found = re.fullmatch(r"step 1: non-finite or runaway state at t=(0\.\d{3}) s", m.reason)
+    assert found is not None, m.reason
+    assert 0.02 <= float(found.group(1)) <= 0.05

@@ -6,13 +6,13 @@ robot's first step: every tick's world pose and torques, the events and the stat
 meant to make the walk faster (issue 11) must leave them as they are.
 
 The tolerances are far below issue 11's 1e-9 rad, and above the rounding of another machine.
-The record was made on 2026-12-17. On the AMD EPYC VM of 2026-12-22 (numpy 2.4.6, whose
-OpenBLAS picks its kernels per CPU) the same code walks the nominal robot 3.4e-12 rad, 9e-13 s
-(an event's time) and 3.3e-9 N m away from it, and the perturbed robot 0 rad and 1e-12 N m
-away. Integrating at 0.67 ms instead of 1 ms (``substeps=3``) moves the nominal walk 1.17e-10
-rad, 1.7e-11 s and 7.6e-8 N m, the perturbed one 1.0e-10 rad and 6.1e-9 N m. So 5e-11 rad,
-1e-11 s and 3e-8 N m: 15x, 11x and 9x another machine's rounding, and a change of the
-integration fails. A speed change is checked bitwise on one machine
+The record was made on 2026-12-17. On the AMD EPYC VM of 2026-12-22 (numpy 2.4.6; its
+OpenBLAS, which picks its kernels per CPU, is the likely cause) the same code walks the nominal
+robot 3.4e-12 rad, 9e-13 s (an event's time) and 3.3e-9 N m away from it, and the perturbed
+robot 0 rad and 1e-12 N m away. Integrating at 0.67 ms instead of 1 ms (``substeps=3``) moves
+the nominal walk 1.17e-10 rad, 1.7e-11 s and 7.6e-8 N m, the perturbed one 1.0e-10 rad and
+6.1e-9 N m. So 5e-11 rad, 1e-11 s and 3e-8 N m: 15x, 11x and 9x another machine's rounding,
+and a change of the integration fails. A speed change is checked bitwise on one machine
 (``python scripts/check_same_results.py --against <record of the code before> --tol 0``).
 """
 
