@@ -187,14 +187,24 @@ class Plant:
 
     def to_air(self, state: PlantState, side: str) -> tuple[np.ndarray, np.ndarray]:
         """(q, v) of the air model rooted at ``side``'s toe: the whole robot in the world, (11,)."""
+        _, q_air, v_air = self._air_of(state, side)
+        return q_air.copy(), v_air.copy()
+
+    def _air_of(self, state: PlantState, side: str) -> tuple[PlantState, np.ndarray, np.ndarray]:
+        """`to_air`'s memo of ``state``: (state, q, v), arrays that no one may write.
+
+        The walk asks for the same state's coordinates several times per tick (its contact
+        forces, then its joints): converted once.
+        """
         memo = self._world.get(side)
         if memo is None or memo[0] is not state:
             q_air, v_air = self._own_air(state)
             if side != state.mode.side:
                 q_air, v_air = swap_support(self.robot, state.mode.side, q_air, v_air)
-            # the walk asks for the same state's coordinates several times per tick
-            memo = self._world[side] = (state, q_air.copy(), v_air.copy())
-        return memo[1].copy(), memo[2].copy()
+            elif state.mode.phase == "air":  # the state's own arrays: the memo keeps its copy
+                q_air, v_air = q_air.copy(), v_air.copy()
+            memo = self._world[side] = (state, q_air, v_air)
+        return memo
 
     def _own_air(self, state: PlantState) -> tuple[np.ndarray, np.ndarray]:
         """(q, v) of the air model rooted at the mode's side; the state's own arrays for air."""
@@ -313,14 +323,14 @@ class Plant:
         if not mode.contacts.points:
             return {}
         air = self._air[mode.side]
-        q_air, v_air = self._own_air(state)
+        _, q_air, v_air = self._air_of(state, mode.side)
         a_air = a if mode.phase == "air" else _padded(a)
         generalized = pin.rnea(air.model, air.data, q_air, v_air, a_air)
         generalized[3:] -= tau if side_of_tau == mode.side else -tau[::-1]
         slots, solver = self._force_solver(mode, q_air)
         points = mode.contacts.points
         forces = np.zeros((len(points), 2))
-        forces.flat[slots] = np.dot(solver, generalized)
+        forces.put(slots, np.dot(solver, generalized))  # `.flat[slots] =` costs twice as much
         # forces has a row per point by construction; zip(strict=True) would index past the
         # array's end to check, an IndexError raised and caught at every call
         return dict(zip(points, forces, strict=False))
