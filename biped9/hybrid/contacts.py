@@ -195,6 +195,6 @@ def heights_and_rates(
     heights, rates = {}, {}
     for p in points:
         fid = model.frame_id(p)
-        heights[p] = float(pin.updateFramePlacement(pm, data, fid).translation[2])
-        rates[p] = float(pin.getFrameVelocity(pm, data, fid, _WORLD).linear[2])
+        heights[p] = pin.updateFramePlacement(pm, data, fid).translation.item(2)
+        rates[p] = pin.getFrameVelocity(pm, data, fid, _WORLD).linear.item(2)
     return heights, rates

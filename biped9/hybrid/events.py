@@ -83,8 +83,24 @@ def guards(
     ``known``: guards under other torques; if they are of this same ``state``, their heights
     and rates (which the torques do not change) are taken, not computed again.
     """
+    return _guards(
+        plant, state, tau, side_of_tau, plant.tree_torque(state.mode, tau, side_of_tau), known
+    )
+
+
+def _guards(
+    plant: Plant,
+    state: PlantState,
+    tau: np.ndarray,
+    side_of_tau: str,
+    tau_tree: np.ndarray,
+    known: Guards | None = None,
+) -> Guards:
+    """`guards`, given the tree's generalized forces (`Plant.tree_torque`) of ``tau``.
+
+    `advance` has them already for its dynamics: not computed again at every substep's end.
+    """
     mode = state.mode
-    tau_tree = plant.tree_torque(mode, tau, side_of_tau)
     a = plant.acceleration(mode, state.q, state.v, tau_tree)
     in_air, lifting = _guarded(mode.contacts)
     if known is not None and known.state is state:
@@ -92,7 +108,7 @@ def guards(
     else:
         heights, rates = heights_and_rates(plant.tree(mode), state.q, state.v, in_air)
     forces = plant.contact_forces(state, a, tau, side_of_tau)
-    loads = {p: float(forces[p][1]) for p in lifting}
+    loads = {p: forces[p].item(1) for p in lifting}
     return Guards(heights, rates, loads, forces, a, state)
 
 
@@ -164,34 +180,43 @@ def advance(
         step, or at the event (located to `EVENT_TIME_TOL_S`) before it is applied.
     """
     mode = state.mode
-    acceleration = plant.dynamics(mode, plant.tree_torque(mode, tau, side_of_tau))
-    start_guards = start if start is not None else guards(plant, state, tau, side_of_tau)
+    tau_tree = plant.tree_torque(mode, tau, side_of_tau)
+    acceleration = plant.dynamics(mode, tau_tree)
+    start_guards = start if start is not None else _guards(plant, state, tau, side_of_tau, tau_tree)
 
     def step(s: float) -> PlantState:
         q, v = rk4_step(acceleration, 0.0, state.q, state.v, s, start_guards.a)
         return plant.project(PlantState(mode, q, v, state.x_base, state.snap))
 
-    before = start_guards.values()
     end_state = step(h)
-    end_guards = guards(plant, end_state, tau, side_of_tau)
+    end_guards = _guards(plant, end_state, tau, side_of_tau, tau_tree)
     # a point left at the ground (its guard ~0) is watched one more depth down from where it
     # starts: a mode change's snap (`Plant.from_air`, up to `ROOT_TOL`) can leave a released
     # point a few depths below the ground, whose guard would otherwise start <= 0 and never
     # cross (a 10 % mismatched robot's heel then sank 0.12 mm through the floor unseen)
     shift = {p: max(TOUCHDOWN_DEPTH_M, -z) for p, z in start_guards.heights.items() if z <= 0.0}
-    at_end = end_guards.values()
-    if shift:
-        before = {p: value + shift.get(p, 0.0) for p, value in before.items()}
-        at_end = {p: value + shift.get(p, 0.0) for p, value in at_end.items()}
-    # (point, where its guard is known to be <= 0): crossed by the end, or dipped inside
-    brackets = [(p, h) for p, value in at_end.items() if value <= 0.0 and before[p] > 0.0]
+    # (point, where its guard is known to be <= 0): crossed by the end, or dipped inside; the
+    # guards (`Guards.values`, plus the shift) are read point by point, not built as dicts
+    # twice a substep
+    crossed: list[tuple[str, float]] = []
+    dipped: list[tuple[str, float]] = []
     for p, z1 in end_guards.heights.items():
-        if before[p] > 0.0 and at_end[p] > 0.0:
-            dip = _dips_below(
-                start_guards.heights[p], start_guards.rates[p], z1, end_guards.rates[p], h
-            )
+        z0, lift = start_guards.heights[p], shift.get(p)
+        before, at_end = z0 + TOUCHDOWN_DEPTH_M, z1 + TOUCHDOWN_DEPTH_M
+        if lift is not None:
+            before, at_end = before + lift, at_end + lift
+        if not before > 0.0:  # (a nan guard brackets nothing)
+            continue
+        if at_end <= 0.0:
+            crossed.append((p, h))
+        elif at_end > 0.0:
+            dip = _dips_below(z0, start_guards.rates[p], z1, end_guards.rates[p], h)
             if dip is not None:
-                brackets.append((p, dip))
+                dipped.append((p, dip))
+    crossed += [
+        (p, h) for p, f1 in end_guards.loads.items() if f1 <= 0.0 and start_guards.loads[p] > 0.0
+    ]
+    brackets = crossed + dipped
     first: tuple[float, str, PlantState] | None = None
     for point, upper in brackets:
 
@@ -199,7 +224,9 @@ def advance(
             if point in start_guards.heights:  # a point in the air: its height alone
                 z = heights_and_rates(plant.tree(mode), s.q, s.v, (point,))[0][point]
                 return z + TOUCHDOWN_DEPTH_M + shift.get(point, 0.0)
-            return guards(plant, s, tau, side_of_tau).values()[point] + shift.get(point, 0.0)
+            return _guards(plant, s, tau, side_of_tau, tau_tree).loads[point] + shift.get(
+                point, 0.0
+            )
 
         if upper < h and guard(step(upper)) > 0.0:
             continue  # the cubic dipped, the trajectory did not
@@ -209,7 +236,7 @@ def advance(
     if first is None:
         return end_state, None, h, end_guards
     after, point, at = first
-    at_guards = guards(plant, at, tau, side_of_tau)
+    at_guards = _guards(plant, at, tau, side_of_tau, tau_tree)
     if point in mode.contacts:
         return at, Event("liftoff", (point,), after), after, at_guards
     together = tuple(p for p, z in at_guards.heights.items() if z <= SIMULTANEOUS_M)
