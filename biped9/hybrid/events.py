@@ -66,6 +66,21 @@ class Guards:
     a: np.ndarray
     state: PlantState
 
+    def __init__(
+        self,
+        heights: dict[str, float],
+        rates: dict[str, float],
+        loads: dict[str, float],
+        forces: dict[str, np.ndarray],
+        a: np.ndarray,
+        state: PlantState,
+    ) -> None:
+        # a frozen dataclass's own __init__ sets each field by object.__setattr__ (~1,000
+        # instructions each): the walk builds three Guards a tick
+        self.__dict__.update(
+            heights=heights, rates=rates, loads=loads, forces=forces, a=a, state=state
+        )
+
     def values(self) -> dict[str, float]:
         """Each point's guard: a height plus the touchdown depth, or a load; > 0 until its event."""
         return {**{p: z + TOUCHDOWN_DEPTH_M for p, z in self.heights.items()}, **self.loads}

@@ -103,6 +103,13 @@ class PlantState:
     x_base: float = 0.0
     snap: float = 0.0
 
+    def __init__(
+        self, mode: PlantMode, q: np.ndarray, v: np.ndarray, x_base: float = 0.0, snap: float = 0.0
+    ) -> None:
+        # a frozen dataclass's own __init__ sets each field by object.__setattr__ (~1,000
+        # instructions each): the walk builds a state per substep
+        self.__dict__.update(mode=mode, q=q, v=v, x_base=x_base, snap=snap)
+
 
 class Plant:
     """The true robot's hybrid dynamics (module doc).

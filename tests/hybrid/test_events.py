@@ -3,6 +3,8 @@ lift-offs; their times agree with a 10x finer step, and the energy balances thro
 
 from __future__ import annotations
 
+import dataclasses
+
 import numpy as np
 import pytest
 from drawn_robots import drawn_robot
@@ -15,6 +17,7 @@ from biped9.hybrid.events import (
     TOUCHDOWN_DEPTH_M,
     _dips_below,
     advance,
+    guards,
     lift_off,
     settle,
     touch_down,
@@ -178,3 +181,16 @@ def test_a_dip_inside_a_step_is_where_the_cubic_goes_below_the_ground(
         # a minimum inside the step, clearly below: found, near the sampled one
         assert dip is not None
         assert abs(dip - s[1 + int(np.argmin(z[1:-1]))]) <= 0.02 * h
+
+
+def test_guards_are_a_frozen_value_of_their_fields(robot: Robot) -> None:
+    # Guards writes its own __init__ (cheaper than the dataclass's): it must still set every
+    # field and refuse assignment
+    plant = Plant(robot)
+    state = dropped(plant, 0.0, 0.01)
+    g = guards(plant, state, np.zeros(8), "left")
+    assert vars(g) == {f.name: getattr(g, f.name) for f in dataclasses.fields(g)}
+    assert g.state is state
+    assert dataclasses.replace(g, loads={}).heights is g.heights
+    with pytest.raises(dataclasses.FrozenInstanceError, match="loads"):
+        g.loads = {}  # type: ignore[misc]

@@ -7,6 +7,8 @@ fixed base and the same toe held by constraint rows give the same motion and the
 
 from __future__ import annotations
 
+import dataclasses
+
 import numpy as np
 import pytest
 from drawn_robots import drawn_robot
@@ -14,7 +16,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from biped9.hybrid.contacts import CONTACT_POINTS, ContactSet, X, Z, constraint_rows
-from biped9.hybrid.plant import Plant, PlantMode, PlantStateError
+from biped9.hybrid.plant import Plant, PlantMode, PlantState, PlantStateError
 from biped9.model import Robot
 
 seeds = st.integers(0, 2**32 - 1)
@@ -193,3 +195,18 @@ def test_a_fixed_tree_s_contact_forces_balance_the_motion_at_any_state(
         rows, J = constraint_rows(air, q, contacts.points, ("left",))
         lam = np.array([forces[p][0 if axis == X else 1] for p, axis in rows])
         np.testing.assert_allclose(J.T @ lam, residual, atol=1e-9 * np.abs(residual).max())
+
+
+def test_a_state_is_a_frozen_value_of_its_fields(robot: Robot) -> None:
+    # PlantState writes its own __init__ (cheaper than the dataclass's): it must still set
+    # every field, keep the defaults, and refuse assignment
+    plant = Plant(robot)
+    state = kick_state(plant, 0)
+    fields = {f.name: getattr(state, f.name) for f in dataclasses.fields(state)}
+    assert vars(state) == fields
+    assert PlantState(state.mode, state.q, state.v).x_base == 0.0
+    assert PlantState(state.mode, state.q, state.v).snap == 0.0
+    assert dataclasses.replace(state, snap=1.0).snap == 1.0
+    assert dataclasses.replace(state, snap=1.0).q is state.q
+    with pytest.raises(dataclasses.FrozenInstanceError, match="snap"):
+        state.snap = 1.0  # type: ignore[misc]
