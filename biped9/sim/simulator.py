@@ -37,6 +37,7 @@ from biped9.hybrid.events import Guards, advance, guards, lift_off, settle, touc
 from biped9.hybrid.exchange import exchange, joints
 from biped9.hybrid.impact import ImpactResult
 from biped9.hybrid.plant import Plant, PlantState, PlantStateError
+from biped9.model.parameters import SIDES
 from biped9.model.robot import Robot
 from biped9.model.urdf import joint_names, other_side
 from biped9.sim.config import WalkConfig
@@ -137,6 +138,15 @@ def walk(
     return _Walk(config, nominal, true, reference, progress).run(started, start)
 
 
+def _tracked(phase: str, held: bool) -> np.ndarray:
+    """(8,) the joints a tick tracks (read-only): its phase's, less a support foot not held."""
+    tracked = np.zeros(8, dtype=bool)
+    tracked[phase_slice(phase)] = True
+    tracked[:2] &= held  # a support foot the ground does not hold is not tracked
+    tracked.flags.writeable = False  # shared by the ticks' rows
+    return tracked
+
+
 def walking_reference(config: WalkConfig) -> WalkingReference:
     """The nominal references a walk of ``config`` tracks (`cached_walking_reference`).
 
@@ -196,6 +206,13 @@ class _Walk:
         self.log = WalkLog(
             self.world_air, config.friction, config.contact == "strict", config.record
         )
+        # per tick, looked up, not built: the support sole's points and the tracked joints
+        self.sole_points = {side: tuple(f"{side}_{p}" for p in "AMB") for side in SIDES}
+        self.tracked = {
+            (phase, held): _tracked(phase, held)
+            for phase in ("foot_flat", "kick")
+            for held in (True, False)
+        }
 
     def run(self, started: float, start: StepStart | None = None) -> WalkResult:
         support, first = "left", 0
@@ -282,8 +299,8 @@ class _Walk:
             sole = None
             if measured is not None:
                 zero = np.zeros(2)
-                sole = np.array([measured.forces.get(f"{support}_{p}", zero) for p in "AMB"])
-            held, j_seen, jd_seen = self.seen(state, support, phase)
+                sole = np.array([measured.forces.get(p, zero) for p in self.sole_points[support]])
+            held, j_seen, jd_seen = self.seen(state, support, phase, (j, jd))
             tau, violations, ref_j, ref_jd = control.torques(
                 t,
                 step_ref,
@@ -298,18 +315,18 @@ class _Walk:
             )
             g: Guards | None = guards(self.plant, state, tau, support, measured)
             assert g is not None
+            j_now = j  # the joints the torque starts to work from
             if min(g.loads.values(), default=1.0) <= 0.0:
                 # a new torque can pull where the last one pushed: those points leave at once
                 log.events.append((t, "liftoff", tuple(p for p, f in g.loads.items() if f <= 0)))
                 state = settle(self.plant, state, tau, support)
                 g = guards(self.plant, state, tau, support)
-            tracked = np.zeros(8, dtype=bool)
-            tracked[phase_slice(phase)] = True
-            tracked[:2] &= held  # a support foot the ground does not hold is not tracked
+                j_now = joints(self.plant, state, support)[0]
             world = self.plant.to_air(state, "left")
             log.tick(
-                t, step, phase, state, world, (j, jd), (ref_j, ref_jd), tau, tracked, g,
-                violations, control.filter_change, mechanical_energy(self.world_air, *world),
+                t, step, phase, state, world, (j, jd), (ref_j, ref_jd), tau,
+                self.tracked[phase, held], g, violations, control.filter_change,
+                mechanical_energy(self.world_air, *world),
             )  # fmt: skip
             tick_state, tick_guards, tick_t = state, g, t
             if t - last_fall_check >= FALL_CHECK_S - 1e-12:
@@ -322,7 +339,6 @@ class _Walk:
             # ends the tick early (the controller sees the collision at once, Section 3.2.4)
             t_next = t0 + (k + 1) * self.dt
             impact_now = False
-            j_now = joints(self.plant, state, support)[0]
             while t < t_next - 1e-12 and log.ok and not impact_now:
                 new, event, done, g = advance(
                     self.plant, state, tau, support, min(self.h, t_next - t), g
@@ -388,18 +404,26 @@ class _Walk:
         return None
 
     def seen(
-        self, state: PlantState, support: str, phase: str
+        self,
+        state: PlantState,
+        support: str,
+        phase: str,
+        measured: tuple[np.ndarray, np.ndarray] | None = None,
     ) -> tuple[bool, np.ndarray, np.ndarray]:
         """Whether the ground holds the support foot, and the angles and rates the controller sees.
 
         The ground holds the segment the phase's model fixes: the whole sole in foot flat, the
-        toe segment in the kick. The angles and rates are `ControlTick.view`'s.
+        toe segment in the kick. The angles and rates are `ControlTick.view`'s, from
+        ``measured`` (the state's `joints` in the ``support`` chain, if the caller has them).
         """
         contacts = state.mode.contacts
         held = contacts.is_flat(support) if phase == "foot_flat" else contacts.holds_toe(support)
-        j, jd = joints(self.plant, state, support)
-        pose, velocity = self.world_air.frame_state(*self.plant.to_air(state, "left"), "trunk")
-        trunk = (float(pose[2]), float(velocity[2]))
+        j, jd = measured if measured is not None else joints(self.plant, state, support)
+        trunk = (0.0, 0.0)  # `ControlTick.view` reads the trunk only for a foot not held
+        if not held:  # a kinematics pass per tick saved while it is held (most ticks)
+            world = self.plant.to_air(state, "left")
+            pose, velocity = self.world_air.frame_state(*world, "trunk")
+            trunk = (float(pose[2]), float(velocity[2]))
         return (held, *self.control.view(support, held, j, jd, trunk))
 
     # --- what the walk watches -------------------------------------------------------------------
