@@ -32,20 +32,45 @@ FIELDS = (
 )
 
 
+#: The fields a step's `StepMetrics` reads.
+_STEP_FIELDS = (
+    "t",
+    "joints",
+    "joints_ref",
+    "tracked",
+    "torque",
+    "wrench",
+    "friction_ratio",
+    "cop_margin",
+    "sliding_violations",
+    "filter_change",
+    "regular",
+)
+
+
 class Recorder:
     """Rows of the walk, one per control tick."""
 
     def __init__(self) -> None:
         self.rows: dict[str, list] = {name: [] for name in FIELDS}
+        self._columns = tuple(self.rows.values())
 
     def add(self, **values: object) -> None:
         """Append one tick (every field of `FIELDS`)."""
         for name, value in values.items():
             self.rows[name].append(value)
 
-    def arrays(self, start: int = 0) -> dict[str, np.ndarray]:
-        """The rows from ``start`` on, as arrays."""
-        return {name: np.array(values[start:]) for name, values in self.rows.items()}
+    def append(self, *row: object) -> None:
+        """Append one tick: `add`, its values given in the order of `FIELDS`.
+
+        Positional for the walk's every tick: 21 keywords cost more than the appends.
+        """
+        for column, value in zip(self._columns, row, strict=True):
+            column.append(value)
+
+    def arrays(self, start: int = 0, names: tuple[str, ...] = FIELDS) -> dict[str, np.ndarray]:
+        """The rows from ``start`` on, as arrays: of the fields ``names`` (default: all)."""
+        return {name: np.array(self.rows[name][start:]) for name in names}
 
     def step_metrics(
         self, index: int, support: str, start: int, duration: float, touchdown: bool
@@ -54,7 +79,7 @@ class Recorder:
 
         The contact figures leave out the ticks an impact cut short (not ``regular``).
         """
-        rows = self.arrays(start)
+        rows = self.arrays(start, _STEP_FIELDS)  # not the world's poses: a step's cost
         regular = rows["regular"]
         return step_metrics(
             index,

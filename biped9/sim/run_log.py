@@ -17,7 +17,7 @@ import numpy as np
 
 from biped9.hybrid.contacts import CONTACT_POINTS
 from biped9.sim.metrics import RunMetrics, StepMetrics
-from biped9.sim.recorder import Recorder
+from biped9.sim.recorder import FIELDS, Recorder
 from biped9.sim.trajectory import Trajectory
 
 #: A support's reaction: (F_x, F_z, M_y) about its M, the CoP from M [m], its margin [m] and
@@ -94,29 +94,18 @@ class RunLog:
             if point in forces:
                 contact_force[i] = forces[point]
         wrench, cop, margin, ratio = reaction
-        self.recorder.add(
-            t=t,
-            step=step.index,
-            support=step.support,
-            phase=phase,
-            joints=measured[0].copy(),
-            rates=measured[1].copy(),
-            joints_ref=reference[0],
-            rates_ref=reference[1],
-            torque=tau.copy(),
-            tracked=tracked,
-            wrench=wrench,
-            cop=cop,
-            cop_margin=margin,
-            friction_ratio=ratio,
-            q_world=world[0] if self.record_world else None,
-            v_world=world[1] if self.record_world else None,
-            contact=np.array([p in on_ground for p in CONTACT_POINTS]),
-            contact_force=contact_force,
-            sliding_violations=violations,
-            filter_change=filter_change,
-            regular=True,
-        )
+        q_world, v_world = world if self.record_world else (None, None)
+        # in the order of `recorder.FIELDS`
+        self.recorder.append(
+            t, step.index, step.support, phase,
+            measured[0].copy(), measured[1].copy(), reference[0], reference[1], tau.copy(),
+            tracked,
+            wrench, cop, margin, ratio,
+            q_world, v_world,
+            np.array([p in on_ground for p in CONTACT_POINTS]), contact_force,
+            violations, filter_change,
+            True,  # regular
+        )  # fmt: skip
 
     def run_result(
         self, started: float, distance: float, status: str, reason: str, **more: Any
@@ -130,7 +119,9 @@ class RunLog:
             reason: what went wrong ("" when ok).
             **more: the plant's own `RunMetrics` fields.
         """
-        rows = self.recorder.arrays()
+        # without a trajectory, only the fields the metrics read are made arrays
+        names = FIELDS if self.record_world else ("t", "sliding_violations", "filter_change")
+        rows = self.recorder.arrays(names=names)
         n = len(rows["t"])
         last = self.steps[-1] if self.steps else None
         metrics = RunMetrics(
