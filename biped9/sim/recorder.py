@@ -55,13 +55,8 @@ class Recorder:
         self.rows: dict[str, list] = {name: [] for name in FIELDS}
         self._columns = tuple(self.rows.values())
 
-    def add(self, **values: object) -> None:
-        """Append one tick (every field of `FIELDS`)."""
-        for name, value in values.items():
-            self.rows[name].append(value)
-
     def append(self, *row: object) -> None:
-        """Append one tick: `add`, its values given in the order of `FIELDS`.
+        """Append one tick: a value for every field, in the order of `FIELDS`.
 
         Positional for the walk's every tick: 21 keywords cost more than the appends.
         """
