@@ -71,6 +71,7 @@ class SoleLeveling:
     def __init__(self, nominal: Robot, gain: float = LEVELING_GAIN) -> None:
         self.nominal, self.gain = nominal, gain
         self._G_inv: dict[str, np.ndarray] = {}
+        self._rate_gain: dict[tuple[str, float], np.ndarray] = {}
         # what `sole_pitches` looks up, once per support: the kick model and the swing sole
         self._soles = {
             side: (nominal.model(side, "kick"), _SOLE_POINTS[other_side(side)]) for side in SIDES
@@ -95,6 +96,13 @@ class SoleLeveling:
             self._G_inv[support] = np.linalg.inv(np.round(G))
         return self._G_inv[support]
 
+    def _rate_per_error(self, support: str, j: np.ndarray) -> np.ndarray:
+        """-k_i G^-1 (2, 2), made once per support and gain (the same product at every tick)."""
+        key = (support, self.gain)
+        if key not in self._rate_gain:
+            self._rate_gain[key] = -self.gain * self._inverse_sensitivity(support, j)
+        return self._rate_gain[key]
+
     def offset(
         self, t: float, support: str, j: np.ndarray, ref_j: np.ndarray, swinging: bool
     ) -> tuple[np.ndarray, np.ndarray]:
@@ -116,7 +124,7 @@ class SoleLeveling:
         if swinging and self.gain > 0.0:
             kick, swing_points = self._soles[support]
             error = _pitches(kick, swing_points, j) - _pitches(kick, swing_points, ref_j)
-            self._rate = -self.gain * self._inverse_sensitivity(support, j) @ error
+            self._rate = self._rate_per_error(support, j) @ error
         angles, rates = np.zeros(8), np.zeros(8)
         angles[_SWING_FOOT], rates[_SWING_FOOT] = self._offset, self._rate
         return angles, rates

@@ -48,6 +48,8 @@ class RigidBodyDynamics:
         self._frame_ids: dict[str, int] = {}
         for i, frame in enumerate(self.model.frames):
             self._frame_ids.setdefault(frame.name, i)
+        # `frame_positions`' ids per tuple of names: a tick asks for the same soles each time
+        self._frame_id_lists: dict[tuple[str, ...], list[int]] = {}
 
     @property
     def nq(self) -> int:
@@ -147,7 +149,11 @@ class RigidBodyDynamics:
 
     def frame_positions(self, q: np.ndarray, names: tuple[str, ...] | list[str]) -> np.ndarray:
         """(len(names), 2): (x, z) of each frame [m] in one kinematics pass (`frame_position`)."""
-        ids = [self.frame_id(name) for name in names]
+        ids = self._frame_id_lists.get(names) if isinstance(names, tuple) else None
+        if ids is None:
+            ids = [self.frame_id(name) for name in names]
+            if isinstance(names, tuple):
+                self._frame_id_lists[names] = ids
         try:
             pin.forwardKinematics(self.model, self.data, q)
         except (ValueError, TypeError) as error:
