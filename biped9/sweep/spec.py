@@ -145,7 +145,8 @@ class SweepSpec(CaseOptions):
         """
         cases = []
         for level in self.levels:
-            options = self.options() | {"draw": self.uncertainty_at(level).draw}  # "auto" resolved
+            # the level's draw, "auto" resolved (typed: mypy 2.5 does not join the values' types)
+            options: dict[str, Any] = {**self.options(), "draw": self.uncertainty_at(level).draw}
             for sample in range(self.samples_at(level)):
                 seed = sample_seed(self.seed, sample)
                 for controller in self.controllers:
