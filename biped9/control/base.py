@@ -77,5 +77,32 @@ class Controller(ABC):
         """
         return NO_DIAGNOSTICS
 
+    def torque_and_diagnostics(
+        self,
+        t: float,
+        model: RigidBodyDynamics,
+        plant: RigidBodyDynamics,
+        q: np.ndarray,
+        v: np.ndarray,
+        ref: Reference,
+    ) -> tuple[np.ndarray, ControllerDiagnostics]:
+        """`torque`, then `diagnostics` against ``plant`` at the same state: a walk's tick.
+
+        A controller may do both at once, from what its `torque` has just computed (the
+        sliding-mode controller does, without checking that the state is the same).
+
+        Args:
+            t: time [s].
+            model: the controller's nominal model of the current phase.
+            plant: the true robot's model of the same phase.
+            q: (nq,) measured joint angles [rad].
+            v: (nv,) measured joint velocities [rad/s].
+            ref: the desired motion at t.
+
+        Returns:
+            the (nv,) joint torques [N m] and the tick's diagnostics.
+        """
+        return self.torque(t, model, q, v, ref), self.diagnostics(plant, q, v)
+
     def reset(self) -> None:  # noqa: B027 -- optional hook, a no-op for stateless controllers
         """Forget what earlier calls left behind (last state, gains fixed at a first call)."""

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+from functools import cache
 from typing import NamedTuple
 
 import numpy as np
@@ -206,12 +207,38 @@ class SlidingModeController(Controller):
             error = state.tau_hat - reference_torque(plant, q, v, state.qd_r, state.qdd_r)
         else:
             error = model_error(plant, self._model, q, v, state.qd_r, state.qdd_r)
-        return ControllerDiagnostics(sliding_violations=state.premise_violations(error))
+        return _diagnostics(state.premise_violations(error))
+
+    def torque_and_diagnostics(
+        self,
+        t: float,
+        model: RigidBodyDynamics,
+        plant: RigidBodyDynamics,
+        q: np.ndarray,
+        v: np.ndarray,
+        ref: Reference,
+    ) -> tuple[np.ndarray, ControllerDiagnostics]:
+        """`torque`, then `diagnostics` at its state; see `Controller.torque_and_diagnostics`.
+
+        The state is the call's own: the nominal part is its tau^, without comparing the
+        states (two array comparisons, a tenth of the premise check's cost).
+        """
+        tau = self.torque(t, model, q, v, ref)
+        state = self.state
+        assert state is not None
+        error = state.tau_hat - reference_torque(plant, state.q, state.v, state.qd_r, state.qdd_r)
+        return tau, _diagnostics(state.premise_violations(error))
 
     def reset(self) -> None:
         """Forget the last state (the per-model precomputations are kept: they are pure)."""
         self.state = None
         self._model = None
+
+
+@cache
+def _diagnostics(sliding_violations: int) -> ControllerDiagnostics:
+    """The diagnostics of a count, made once (immutable; a tick would build one each time)."""
+    return ControllerDiagnostics(sliding_violations=sliding_violations)
 
 
 def _equal(a: np.ndarray, b: np.ndarray) -> bool:

@@ -182,7 +182,7 @@ class ControlTick:
         """
         support = step.support
         cut = phase_slice(phase)
-        nom = self._models[support, phase][0]
+        nom, plant = self._models[support, phase]
         q, v = j[cut].copy(), jd[cut].copy()
         (j_nom, jd_nom, jdd_nom), (dj, djd, djdd) = (
             self.nominal_reference(step, local),
@@ -195,8 +195,12 @@ class ControlTick:
         # ref_j and ref_jd go back to the caller: the reference gets its own copies (ref_jdd
         # is this call's own)
         reference = Reference.handed_over(ref_j[cut].copy(), ref_jd[cut].copy(), ref_jdd[cut])
-        tau[cut] = self.controller.torque(t, nom, q, v, reference)
-        violations = self.premise_violations(support, phase, q, v)
+        # the premise check (`premise_violations`) with the torque: the controller need not
+        # compare the states
+        tau[cut], diagnostics = self.controller.torque_and_diagnostics(
+            t, nom, plant, q, v, reference
+        )
+        violations = diagnostics.sliding_violations
         self.filter_change = 0.0
         tau_1 = None  # the flat support foot's metatarsal: how its load is shared
         if phase == "foot_flat":

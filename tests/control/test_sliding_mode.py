@@ -341,6 +341,19 @@ def test_diagnostics_count_the_premise_violations_of_the_last_call(
     assert smc.diagnostics(double_pendulum, q, v).sliding_violations == 0
 
 
+def test_torque_and_diagnostics_are_torque_then_diagnostics(
+    double_pendulum: RigidBodyDynamics,
+    perturb: Callable[..., RigidBodyDynamics],
+) -> None:
+    plant = perturb(double_pendulum.model, mass=3.0, inertia=3.0)
+    smc = SlidingModeController(ControllerSettings(lambda_=20.0))
+    q, v, ref = _random_call(double_pendulum, 4)
+    tau, diagnostics = smc.torque_and_diagnostics(0.0, double_pendulum, plant, q, v, ref)
+    assert np.array_equal(tau, smc.torque(0.0, double_pendulum, q, v, ref))
+    assert diagnostics == smc.diagnostics(plant, q, v)
+    assert diagnostics.sliding_violations > 0
+
+
 def test_diagnostics_at_another_state_take_the_model_error_there(
     double_pendulum: RigidBodyDynamics,
 ) -> None:
