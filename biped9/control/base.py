@@ -39,6 +39,8 @@ class Controller(ABC):
 
     The nominal model is passed in on every call because the biped's model changes with the
     support and the phase; a controller caches what it derives from a model per model object.
+    The state may be handed over as views of the caller's arrays: a controller copies what of
+    it it keeps.
     """
 
     @abstractmethod

@@ -58,7 +58,7 @@ the ground allows.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from typing import NamedTuple
 
 import numpy as np
 import quadprog
@@ -79,9 +79,10 @@ MIN_POINT_FORCE_N = 20.0
 _PHASES = ("foot_flat", "kick")
 
 
-@dataclass(frozen=True)
-class FilterResult:
+class FilterResult(NamedTuple):
     """What the filter did in one tick.
+
+    A named tuple, immutable like a frozen dataclass and cheaper to make at every tick.
 
     Attributes:
         tau: the torques on the joints the phase drives [N m].
@@ -281,7 +282,9 @@ class ContactFilter:
             x_c = np.empty(n + 1)
             x_c[:n], x_c[n] = tau_c, tau_1c
         slack = b - A @ x_c
-        if (slack >= 0.0).all():  # the sole can give what the feedback asks: most ticks
+        # the sole can give what the feedback asks (most ticks): the least slack is >= 0 (a
+        # ufunc's reduce, without the Python wrapper of ``.all()`` or ``.min()``)
+        if np.minimum.reduce(slack) >= 0.0:
             x, change = x_c.copy(), 0.0
         else:
             x = self._nearest(A, slack, self._metric(D_inv, flat), x_c)

@@ -56,8 +56,8 @@ def sole_pitches(robot: Robot, support: str, j: np.ndarray) -> np.ndarray:
 def _pitches(kick: PhaseModel, swing_points: tuple[str, str, str], j: np.ndarray) -> np.ndarray:
     """`sole_pitches` in the support's kick model, of the swing sole's A, M, B frames."""
     points = kick.frame_positions(j, swing_points)
-    run, rise = points[1:, 0] - points[:2, 0], points[1:, 1] - points[:2, 1]  # A->M, M->B
-    return np.arctan2(rise, run)
+    segments = points[1:] - points[:2]  # (run, rise) of A->M and M->B: one subtraction
+    return np.arctan2(segments[:, 1], segments[:, 0])
 
 
 class SoleLeveling:

@@ -183,7 +183,7 @@ class ControlTick:
         support = step.support
         cut = phase_slice(phase)
         nom, plant = self._models[support, phase]
-        q, v = j[cut].copy(), jd[cut].copy()
+        q, v = j[cut], jd[cut]  # views: a controller copies what it keeps (`Controller`)
         (j_nom, jd_nom, jdd_nom), (dj, djd, djdd) = (
             self.nominal_reference(step, local),
             recovery.offset(t),
