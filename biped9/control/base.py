@@ -91,7 +91,8 @@ class Controller(ABC):
         """`torque`, then `diagnostics` against ``plant`` at the same state: a walk's tick.
 
         A controller may do both at once, from what its `torque` has just computed (the
-        sliding-mode controller does, without checking that the state is the same).
+        sliding-mode controller does, without checking that the state is the same), and may
+        leave the inputs unchecked: the caller hands float arrays that fit ``model``.
 
         Args:
             t: time [s].

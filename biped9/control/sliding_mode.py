@@ -165,6 +165,12 @@ class SlidingModeController(Controller):
     ) -> np.ndarray:
         """Joint torques of eq. (21) (or eq. 16); see `Controller.torque`."""
         q, v = check_state(model, q, v, ref)
+        return self._torque(model, q, v, ref)
+
+    def _torque(
+        self, model: RigidBodyDynamics, q: np.ndarray, v: np.ndarray, ref: Reference
+    ) -> np.ndarray:
+        """`torque` of float arrays that fit the model, unchecked."""
         terms = self._per_model.get(model, self._terms)
         lam = terms.lambda_
         q_err = q - ref.q
@@ -221,9 +227,11 @@ class SlidingModeController(Controller):
         """`torque`, then `diagnostics` at its state; see `Controller.torque_and_diagnostics`.
 
         The state is the call's own: the nominal part is its tau^, without comparing the
-        states (two array comparisons, a tenth of the premise check's cost).
+        states (two array comparisons, a tenth of the premise check's cost). Unchecked, unlike
+        `torque`: q and v are float arrays that fit ``model``, and so is ``ref`` (a walk's tick
+        builds them for the model; the checks cost as much as the sliding variable's arithmetic).
         """
-        tau = self.torque(t, model, q, v, ref)
+        tau = self._torque(model, q, v, ref)
         state = self.state
         assert state is not None
         error = state.tau_hat - reference_torque(plant, state.q, state.v, state.qd_r, state.qdd_r)
