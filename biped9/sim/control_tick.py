@@ -3,7 +3,7 @@
 At each tick the controller knows the nominal robot, the step's nominal references and what it
 measures: the joint angles and rates in the chain rooted at its support foot, and the support
 sole's loads. It does not know the true robot (the simulator uses that only to report the
-sliding condition's premise, `ControlTick.premise_violations`).
+sliding condition's premise, eq. 18: `Controller.torque_and_diagnostics`).
 """
 
 from __future__ import annotations
@@ -48,7 +48,7 @@ class ControlTick:
     Args:
         config: the walk's configuration (controller period, kick trigger).
         nominal: the controller's robot.
-        true: the plant's robot (for `premise_violations` only: what the simulator reports).
+        true: the plant's robot (for the premise check only: what the simulator reports).
         controller: the feedback controller.
         span: how far past a step's planned touchdown its references are sampled [s].
     """
@@ -195,8 +195,8 @@ class ControlTick:
         # ref_j and ref_jd go back to the caller: the reference gets its own copies (ref_jdd
         # is this call's own)
         reference = Reference.handed_over(ref_j[cut].copy(), ref_jd[cut].copy(), ref_jdd[cut])
-        # the premise check (`premise_violations`) with the torque: the controller need not
-        # compare the states
+        # the premise check (eq. 18) against the true robot's model of the same phase, with the
+        # torque: the controller need not compare the states
         tau[cut], diagnostics = self.controller.torque_and_diagnostics(
             t, nom, plant, q, v, reference
         )
@@ -221,12 +221,3 @@ class ControlTick:
         if not held:
             tau[:2] = 0.0
         return tau, violations, ref_j, ref_jd
-
-    def premise_violations(self, support: str, phase: str, q: np.ndarray, v: np.ndarray) -> int:
-        """Joints where the true model's error broke the sliding condition's premise (eq. 18).
-
-        The controller's own diagnostics of its last tick (`Controller.diagnostics`), against
-        the true robot's model of the same phase (the simulator knows it; the controller not).
-        """
-        plant = self._models[support, phase][1]
-        return self.controller.diagnostics(plant, q, v).sliding_violations
