@@ -25,9 +25,9 @@ def mechanical_energy(air: PhaseModel, q: np.ndarray, v: np.ndarray) -> float:
 
     The potential energy is m g z_cog, with z from the ground.
     """
-    kinetic = pin.computeKineticEnergy(air.model, air.data, q, v)
-    potential = pin.computePotentialEnergy(air.model, air.data, q)
-    return float(kinetic + potential)
+    # one kinematics pass for both: the same sums, in the same order, as Pinocchio's
+    # computeKineticEnergy plus computePotentialEnergy (one pass each)
+    return float(pin.computeMechanicalEnergy(air.model, air.data, q, v))
 
 
 @dataclass(frozen=True)

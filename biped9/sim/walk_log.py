@@ -128,7 +128,7 @@ class WalkLog(RunLog):
         inside the span of the points on the ground (0 on a single point).
         """
         points = state.mode.contacts.on(support)
-        x_M, *x = self.world_air.frame_positions(q_world, (f"{support}_M", *points))[:, 0].tolist()
+        x_M, *x = self.world_air.frame_xs(q_world, (f"{support}_M", *points))
         xs = [x_p - x_M for x_p in x]
         F_x, F_z = _total_force(guards.forces, points)
         moment = 0.0  # sum of x_p f_z: M_y = -moment
