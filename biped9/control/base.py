@@ -39,8 +39,8 @@ class Controller(ABC):
 
     The nominal model is passed in on every call because the biped's model changes with the
     support and the phase; a controller caches what it derives from a model per model object.
-    The state may be handed over as views of the caller's arrays: a controller copies what of
-    it it keeps.
+    The state may be handed over as views of the caller's arrays: a controller does not write to
+    them, and copies what it keeps.
     """
 
     @abstractmethod
@@ -90,9 +90,9 @@ class Controller(ABC):
     ) -> tuple[np.ndarray, ControllerDiagnostics]:
         """`torque`, then `diagnostics` against ``plant`` at the same state: a walk's tick.
 
-        A controller may do both at once, from what its `torque` has just computed (the
-        sliding-mode controller does, without checking that the state is the same), and may
-        leave the inputs unchecked: the caller hands float arrays that fit ``model``.
+        A controller may do both at once, from what its `torque` has just computed. The caller
+        (a walk's tick) hands float arrays of the model's sizes and a reference for it: a
+        controller may leave them unchecked, and what it does with other input is undefined.
 
         Args:
             t: time [s].

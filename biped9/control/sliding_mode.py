@@ -209,10 +209,8 @@ class SlidingModeController(Controller):
         state = self.state
         q, v = np.asarray(q), np.asarray(v)
         if _equal(q, state.q) and _equal(v, state.v):
-            # the nominal part is the call's own tau^ (the same model at the same state)
-            error = state.tau_hat - reference_torque(plant, q, v, state.qd_r, state.qdd_r)
-        else:
-            error = model_error(plant, self._model, q, v, state.qd_r, state.qdd_r)
+            return _at_own_state(plant, state)
+        error = model_error(plant, self._model, q, v, state.qd_r, state.qdd_r)
         return _diagnostics(state.premise_violations(error))
 
     def torque_and_diagnostics(
@@ -232,15 +230,23 @@ class SlidingModeController(Controller):
         builds them for the model; the checks cost as much as the sliding variable's arithmetic).
         """
         tau = self._torque(model, q, v, ref)
-        state = self.state
-        assert state is not None
-        error = state.tau_hat - reference_torque(plant, state.q, state.v, state.qd_r, state.qdd_r)
-        return tau, _diagnostics(state.premise_violations(error))
+        assert self.state is not None
+        return tau, _at_own_state(plant, self.state)
 
     def reset(self) -> None:
         """Forget the last state (the per-model precomputations are kept: they are pure)."""
         self.state = None
         self._model = None
+
+
+def _at_own_state(plant: RigidBodyDynamics, state: SlidingModeState) -> ControllerDiagnostics:
+    """`SlidingModeController.diagnostics` at the state of the call that made ``state``.
+
+    The nominal part of the model error is that call's own tau^ (the same model at the same
+    state): one inverse dynamics of the plant, not two.
+    """
+    error = state.tau_hat - reference_torque(plant, state.q, state.v, state.qd_r, state.qdd_r)
+    return _diagnostics(state.premise_violations(error))
 
 
 @cache

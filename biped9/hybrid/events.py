@@ -81,10 +81,6 @@ class Guards:
             heights=heights, rates=rates, loads=loads, forces=forces, a=a, state=state
         )
 
-    def values(self) -> dict[str, float]:
-        """Each point's guard: a height plus the touchdown depth, or a load; > 0 until its event."""
-        return {**{p: z + TOUCHDOWN_DEPTH_M for p, z in self.heights.items()}, **self.loads}
-
 
 def guards(
     plant: Plant,
@@ -210,9 +206,9 @@ def advance(
     # point a few depths below the ground, whose guard would otherwise start <= 0 and never
     # cross (a 10 % mismatched robot's heel then sank 0.12 mm through the floor unseen)
     shift = {p: max(TOUCHDOWN_DEPTH_M, -z) for p, z in start_guards.heights.items() if z <= 0.0}
-    # (point, where its guard is known to be <= 0): crossed by the end, or dipped inside; the
-    # guards (`Guards.values`, plus the shift) are read point by point, not built as dicts
-    # twice a substep
+    # (point, where its guard is known to be <= 0): crossed by the end, or dipped inside; each
+    # point's guard (a height plus the touchdown depth, and the shift; or a load) is read point
+    # by point, not built as dicts twice a substep
     crossed: list[tuple[str, float]] = []
     dipped: list[tuple[str, float]] = []
     for p, z1 in end_guards.heights.items():

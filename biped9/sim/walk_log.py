@@ -108,7 +108,7 @@ class WalkLog(RunLog):
     ) -> None:
         """Record one control tick (its fields: `Trajectory`; `RunLog.record_tick`)."""
         reaction = self.support_reaction(state, step.support, guards, world[0])
-        # the points' tuple as the points on the ground: `in` on it costs less than on the set
+        # the points on the ground as their tuple: `in` on it costs less than on the ContactSet
         self.record_tick(
             t, step, phase, measured, reference, tau, tracked, reaction, world,
             state.mode.contacts.points, guards.forces, violations, filter_change,

@@ -53,6 +53,23 @@ def test_diagnostics_default_to_nothing_to_report(kick: RigidBodyDynamics) -> No
     assert NO_DIAGNOSTICS.sliding_violations == 0
 
 
+def test_torque_and_diagnostics_default_to_torque_then_diagnostics(
+    kick: RigidBodyDynamics,
+) -> None:
+    """The base default: a controller that overrides `diagnostics` alone is asked it."""
+
+    class Reporting(Hold):
+        def diagnostics(
+            self, plant: RigidBodyDynamics, q: np.ndarray, v: np.ndarray
+        ) -> ControllerDiagnostics:
+            return ControllerDiagnostics(sliding_violations=int(q[0]))
+
+    q = np.full(8, 3.0)
+    tau, diagnostics = Reporting().torque_and_diagnostics(0.0, kick, kick, q, q, Reference.hold(q))
+    assert np.array_equal(tau, np.zeros(8))
+    assert diagnostics == ControllerDiagnostics(sliding_violations=3)
+
+
 @pytest.mark.slow
 def test_the_walk_counts_what_the_diagnostics_report(monkeypatch: pytest.MonkeyPatch) -> None:
     """The walk asks the contract, not the controller's class: a computed-torque controller

@@ -12,7 +12,8 @@ robot 3.4e-12 rad, 9e-13 s (an event's time) and 3.3e-9 N m away from it, and th
 robot 0 rad and 1e-12 N m away. Integrating at 0.67 ms instead of 1 ms (``substeps=3``) moves
 the nominal walk 1.17e-10 rad, 1.7e-11 s and 7.6e-8 N m, the perturbed one 1.0e-10 rad and
 6.1e-9 N m. So 5e-11 rad, 1e-11 s and 3e-8 N m: 15x, 11x and 9x another machine's rounding,
-and a change of the integration fails. A speed change is checked bitwise on one machine
+and a change of the integration fails (the nominal walk on all three, the perturbed one on its
+angles). A speed change is checked bitwise on one machine
 (``python scripts/check_same_results.py --against <record of the code before> --tol 0``).
 """
 
