@@ -70,7 +70,6 @@ class SoleLeveling:
 
     def __init__(self, nominal: Robot, gain: float = LEVELING_GAIN) -> None:
         self.nominal, self.gain = nominal, gain
-        self._G_inv: dict[str, np.ndarray] = {}
         self._rate_gain: dict[tuple[str, float], np.ndarray] = {}
         # what `sole_pitches` looks up, once per support: the kick model and the swing sole
         self._soles = {
@@ -84,17 +83,15 @@ class SoleLeveling:
 
     def _inverse_sensitivity(self, support: str, j: np.ndarray) -> np.ndarray:
         """G^-1 (2, 2): a constant matrix of +-1 entries (pitches are sums of joint angles)."""
-        if support not in self._G_inv:
-            G = np.empty((2, 2))
-            for col, joint in enumerate(SWING_FOOT_JOINTS):
-                step = np.zeros(8)
-                step[joint] = 1e-6
-                G[:, col] = (
-                    sole_pitches(self.nominal, support, j + step)
-                    - sole_pitches(self.nominal, support, j - step)
-                ) / 2e-6
-            self._G_inv[support] = np.linalg.inv(np.round(G))
-        return self._G_inv[support]
+        G = np.empty((2, 2))
+        for col, joint in enumerate(SWING_FOOT_JOINTS):
+            step = np.zeros(8)
+            step[joint] = 1e-6
+            G[:, col] = (
+                sole_pitches(self.nominal, support, j + step)
+                - sole_pitches(self.nominal, support, j - step)
+            ) / 2e-6
+        return np.linalg.inv(np.round(G))
 
     def _rate_per_error(self, support: str, j: np.ndarray) -> np.ndarray:
         """-k_i G^-1 (2, 2), made once per support and gain (the same product at every tick)."""
