@@ -34,8 +34,8 @@ this against Pinocchio on randomly perturbed models). The gain of eq. (18) is th
 
     K_i = sum_j dD_ij |q_r''_j| + sum_j dC_ij |q_r'_j| + dG_i + eta_i.
 
-Everything that does not depend on the state is precomputed once per model, so a call is a few
-small matrix products.
+Everything that does not depend on the state is precomputed once per model (`tables`); a call
+is one compiled kernel (`biped9.control.smc_kernel`).
 """
 
 from __future__ import annotations
@@ -43,6 +43,8 @@ from __future__ import annotations
 import numpy as np
 import pinocchio as pin
 
+from biped9.control import smc_kernel
+from biped9.control.smc_kernel import pack_tables
 from biped9.errors import Biped9Error, check_shape
 from biped9.model.uncertainty import PAPER_ERRORS, ParameterErrors
 
@@ -162,10 +164,9 @@ class ModelErrorBound:
         rel = np.array([bounds.length] * (n - 1) + [bounds.com] * n)
         P = len(body)
         rest = np.array([R0[b] @ vec for b, vec in zip(body, local, strict=True)])
-        # a segment in the plane as a complex number u + i w (turning by theta: * exp(i theta)),
-        # and the signed sum of the joint angles up to its body: its angle at q is angle @ q
+        # a segment in the plane as a complex number u + i w (turning by theta: * exp(i theta));
+        # at q it has turned by the signed sum of the joint angles up to its body
         z0 = rest @ e1 + 1j * (rest @ e2)
-        angle = (np.tril(np.ones((n, n))) * sign)[np.array(body) - 1]  # (P, n)
 
         chain = _chain_mask(n)
         mass = np.array([model.inertias[k].mass for k in range(1, n + 1)])
@@ -184,42 +185,49 @@ class ModelErrorBound:
         below = np.tril(np.ones((n, n)))  # below[k, i]: body k descends from joint i
         dD_inertia = bounds.inertia * np.einsum("k,ki,kj->ij", I_axis, below, below)
 
-        # Every term is |Re| or |Im| of a product p = c exp(i phase . q): conj(z_a) z_b for the
-        # pairs of segments (Re: s_a . s_b for dD, Im: s_a x s_b for dD'), g' z_a for gravity
-        # (Re: (axis x s_a) . g, with g' = e2.g + i e1.g), and a constant 1 for eI I_k.
-        # [|Re p|, |Im p|]^T @ weights stacks [vec dD, dG] over [vec dD', -].
+        # Every term is |Re| or |Im| of a product p = c conj(e_a) e_b, e_k = exp(i theta_k) the
+        # turn of body k (theta_k = sum_{j < k} sign_j q_j, the angle of its segments; e_0 = 1):
+        # conj(z_a) z_b for the pairs of segments (Re: s_a . s_b for dD, Im: s_a x s_b for dD'),
+        # g' z_a for gravity (Re: (axis x s_a) . g, with g' = e2.g + i e1.g), and a constant 1
+        # for eI I_k. [|Re p|, |Im p|]^T @ weights stacks [vec dD, dG] over [vec dD', -].
         g = np.asarray(model.gravity.linear)
         g_lever = complex(e2 @ g, e1 @ g)
         used = [(a, b) for a in range(P) for b in range(a, P) if np.any(pair[:, :, a, b])]
         c = [np.conj(z0[a]) * z0[b] for a, b in used] + [g_lever * z for z in z0] + [1.0]
-        phase = [angle[b] - angle[a] for a, b in used] + list(angle) + [np.zeros(n)]
+        first = [body[a] for a, _ in used] + [0] * P + [0]
+        second = [body[b] for _, b in used] + body + [0]
         weights = np.zeros((len(c), n * n + n))
         for row, (a, b) in enumerate(used):
             weights[row, : n * n] = pair[:, :, a, b].ravel()
         weights[len(used) : len(used) + P, n * n :] = single.T
         weights[-1, : n * n] = dD_inertia.ravel()
-        self._c = np.array(c, dtype=complex)
-        self._phase = np.array(phase)  # (terms, n)
-        self._weights = weights
+        self._tables = pack_tables(
+            sign, np.array(c, dtype=complex), np.array(first), np.array(second), weights
+        )
         self._n = n
+        self._no_margin = np.zeros(n)
+
+    @property
+    def tables(self) -> tuple[np.ndarray, np.ndarray]:
+        """The bound's terms packed for `biped9.control.smc_kernel` (read-only arrays)."""
+        return self._tables
 
     # --- the state-dependent part ---------------------------------------------------------------
     def _all(self, q: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """(dD, dD', dG) at q."""
-        p = self._c * np.exp(1j * np.dot(self._phase, q))
-        # p viewed as floats is (Re p_0, Im p_0, Re p_1, ...)
-        out = np.dot(np.abs(p.view(float).reshape(-1, 2)).T, self._weights)
         n = self._n
         nn = n * n
-        return out[0, :nn].reshape(n, n), out[1, :nn].reshape(n, n), out[0, nn:]
+        re, im = np.empty(nn + n), np.empty(nn + n)
+        smc_kernel.bound_terms(*self._tables, q, re, im)
+        return re[:nn].reshape(n, n), im[:nn].reshape(n, n), re[nn:]
 
     def _check_q(self, q: np.ndarray) -> np.ndarray:
-        q = np.asarray(q, dtype=float)
+        q = np.ascontiguousarray(q, dtype=float)
         check_shape("q", q, (self._n,))
         return q
 
     def _check_v(self, name: str, v: np.ndarray) -> np.ndarray:
-        v = np.asarray(v, dtype=float)
+        v = np.ascontiguousarray(v, dtype=float)
         check_shape(name, v, (self._n,))
         return v
 
@@ -273,20 +281,8 @@ class ModelErrorBound:
         Returns:
             (nv,) sum_j dD_ij |q_r''_j| + sum_j dC_ij |q_r'_j| + dG_i.
         """
-        q = self._check_q(q)
-        abs_v = np.abs(self._check_v("v", v))
-        abs_w = np.abs(self._check_v("qd_r", qd_r))
-        abs_a = np.abs(self._check_v("qdd_r", qdd_r))
-        return self.torque_error_abs(q, abs_v, abs_w, abs_a)
-
-    def torque_error_abs(
-        self, q: np.ndarray, abs_v: np.ndarray, abs_w: np.ndarray, abs_a: np.ndarray
-    ) -> np.ndarray:
-        """`torque_error` from |v|, |q_r'|, |q_r''|, (nv,) each, unchecked (a controller's tick)."""
-        dD, dDp, dG = self._all(q)
-        dDp_v = np.dot(dDp, abs_v)
-        # sum_j dC_ij w_j = 0.5 (sum|v| (dD' w)_i + (dD' |v|)_i sum w + w . dD' |v|); np.dot
-        # and np.add.reduce are what @ and .sum() call, without their dispatch (a tick's cost)
-        sum_v, sum_w = np.add.reduce(abs_v), np.add.reduce(abs_w)
-        coriolis = np.dot(dDp, sum_v * abs_w + sum_w * abs_v) + np.dot(abs_w, dDp_v)
-        return np.dot(dD, abs_a) + 0.5 * coriolis + dG
+        out = np.empty(self._n)
+        q, v = self._check_q(q), self._check_v("v", v)
+        qd_r, qdd_r = self._check_v("qd_r", qd_r), self._check_v("qdd_r", qdd_r)
+        smc_kernel.torque_error(*self._tables, q, v, qd_r, qdd_r, self._no_margin, out)
+        return out

@@ -74,11 +74,18 @@ def gain_vector(name: str, gain: Gain, nv: int) -> np.ndarray:
     return array
 
 
+def inverse_mass_matrix(model: RigidBodyDynamics, q: np.ndarray) -> np.ndarray:
+    """D^-1(q): (nv, nv) by Pinocchio's computeMinverse; its upper triangle and diagonal only.
+
+    The lower triangle is not computed (whatever the data held): read it through the upper one.
+    """
+    return pin.computeMinverse(model.model, model.data, q)
+
+
 def effective_inertia(model: RigidBodyDynamics, q: np.ndarray) -> np.ndarray:
     """(nv,) the inertia each joint drives with the others free, m_i = 1 / (D^-1)_ii [kg m^2].
 
     D_ii would overstate a distal joint's (the light foot's) by up to ~170x: gains set from it
-    make the loop unstable at 2 ms. The diagonal of Pinocchio's D^-1 (its upper triangle is
-    computed; the diagonal is whole).
+    make the loop unstable at 2 ms. The diagonal of `inverse_mass_matrix`.
     """
-    return 1.0 / pin.computeMinverse(model.model, model.data, q).diagonal()
+    return 1.0 / inverse_mass_matrix(model, q).diagonal()

@@ -59,7 +59,7 @@ class Reference:
 
     @classmethod
     def handed_over(cls, q: np.ndarray, qd: np.ndarray, qdd: np.ndarray) -> Reference:
-        """A reference of three float (nv,) arrays that nothing else holds, unchecked.
+        """A reference of three C-contiguous float (nv,) arrays that nothing else holds, unchecked.
 
         They are made read-only, not copied or checked: for a control tick, which makes the
         arrays for the reference alone, and where the constructor's copies and checks cost
@@ -86,13 +86,13 @@ class Reference:
 def check_state(
     model: RigidBodyDynamics, q: np.ndarray, v: np.ndarray, ref: Reference
 ) -> tuple[np.ndarray, np.ndarray]:
-    """Check a controller's inputs against ``model``; return q and v as float arrays.
+    """Check a controller's inputs against ``model``; return q and v as C-contiguous float arrays.
 
     Raises:
         ShapeError: naming the array and giving the expected and actual shapes.
     """
-    q = np.asarray(q, dtype=float)
-    v = np.asarray(v, dtype=float)
+    q = np.ascontiguousarray(q, dtype=float)
+    v = np.ascontiguousarray(v, dtype=float)
     nv = model.nv
     check_shape("q", q, (model.nq,))
     check_shape("v", v, (nv,))

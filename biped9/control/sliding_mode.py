@@ -7,9 +7,10 @@ from typing import NamedTuple
 
 import numpy as np
 
+from biped9.control import smc_kernel
 from biped9.control.base import Controller, ControllerDiagnostics
 from biped9.control.bounds import ModelErrorBound
-from biped9.control.gains import Gain, effective_inertia, gain_vector
+from biped9.control.gains import Gain, gain_vector, inverse_mass_matrix
 from biped9.control.per_model import PerModel
 from biped9.control.reference import Reference, check_state
 from biped9.control.settings import ControllerSettings
@@ -172,21 +173,20 @@ class SlidingModeController(Controller):
     ) -> np.ndarray:
         """`torque` of float arrays that fit the model, unchecked."""
         terms = self._per_model.get(model, self._terms)
-        lam = terms.lambda_
-        q_err = q - ref.q
-        v_err = v - ref.qd
-        qd_r = ref.qd - lam * q_err
-        qdd_r = ref.qdd - lam * v_err
-        s = v_err + lam * q_err
+        lam, nv = terms.lambda_, len(q)
+        qd_r, qdd_r, s, K = np.empty(nv), np.empty(nv), np.empty(nv), np.empty(nv)
+        smc_kernel.reference_motion(q, v, ref.q, ref.qd, ref.qdd, lam, qd_r, qdd_r, s)
         tau_hat = reference_torque(model, q, v, qd_r, qdd_r)  # eq. (17)
-        K = terms.bound.torque_error_abs(q, np.abs(v), np.abs(qd_r), np.abs(qdd_r)) + terms.eta
+        smc_kernel.torque_error(*terms.bound.tables, q, v, qd_r, qdd_r, terms.eta, K)  # eq. (18)
         if self.switching == "sat":
             if terms.phi is None:  # balanced: Kbar / Phi = lambda m, with Kbar = K - Phi' ~ K
-                inertia = effective_inertia(model, q)
-                bandwidth = np.where(inertia < LIGHT_JOINT_INERTIA, terms.light_lambda, lam)
                 # K sat(s / Phi) with Phi = K / (bandwidth m) is clip(bandwidth m s, -K, K),
                 # which stays finite where K = 0 (eta = 0, no uncertainty: Phi = 0)
-                tau = tau_hat - np.minimum(np.maximum(bandwidth * inertia * s, -K), K)
+                tau = np.empty(nv)
+                smc_kernel.balanced_law(
+                    tau_hat, K, s, inverse_mass_matrix(model, q), lam, terms.light_lambda,
+                    LIGHT_JOINT_INERTIA, tau,
+                )  # fmt: skip
             else:
                 K_bar = np.maximum(K - terms.phi, 0.0)
                 tau = tau_hat - K_bar * np.minimum(np.maximum(s / terms.phi, -1.0), 1.0)  # sat
@@ -301,11 +301,11 @@ def model_error(
             f"expected models of the same size, got nv={true.nv} (true) and "
             f"nv={nominal.nv} (nominal)"
         )
-    q = np.asarray(q, dtype=float)
+    q = np.ascontiguousarray(q, dtype=float)
     check_shape("q", q, (nominal.nq,))
-    arrays = {"v": v, "qd_r": qd_r, "qdd_r": qdd_r}
-    for name, array in arrays.items():
-        check_shape(name, np.asarray(array), (nominal.nv,))
+    v, qd_r, qdd_r = (np.ascontiguousarray(x, dtype=float) for x in (v, qd_r, qdd_r))
+    for name, array in {"v": v, "qd_r": qd_r, "qdd_r": qdd_r}.items():
+        check_shape(name, array, (nominal.nv,))
     return reference_torque(nominal, q, v, qd_r, qdd_r) - reference_torque(true, q, v, qd_r, qdd_r)
 
 

@@ -1,0 +1,197 @@
+"""The sliding-mode kernels: the compiled ones and their Python twins give the same bits.
+
+Over robots drawn across the paper's box (both legs alike and every link on its own), both
+chains of the tick, and states well beyond a walk's; and each kernel against the numpy
+arithmetic it replaced (the same bits where the order of operations is the same, else
+rounding).
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+from drawn_robots import drawn_robot
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from biped9.control import ModelErrorBound, smc_kernel
+from biped9.control import _smc_kernel as native  # type: ignore[attr-defined]
+from biped9.control.gains import inverse_mass_matrix
+from biped9.model import PhaseModel
+
+PHASES = ("kick", "foot_flat")
+
+
+def _model(seed: int, symmetric: bool, support: str, phase: str) -> PhaseModel:
+    return drawn_robot(seed, symmetric).model(support, phase)
+
+
+@st.composite
+def ticks(draw: st.DrawFn) -> tuple[PhaseModel, ModelErrorBound, list[np.ndarray]]:
+    """A drawn robot's chain, its bound and six (n,) vectors: q, v, q_r', q_r'', s, eta."""
+    model = _model(
+        draw(st.integers(0, 10_000)),
+        draw(st.booleans()),
+        draw(st.sampled_from(("left", "right"))),
+        draw(st.sampled_from(PHASES)),
+    )
+    n = model.nv
+    scales = (3.0, 20.0, 20.0, 500.0, 50.0, 10.0)
+    seed = draw(st.integers(0, 2**32 - 1))
+    rng = np.random.default_rng(seed)
+    vectors = [scale * rng.standard_normal(n) for scale in scales]
+    vectors[5] = np.abs(vectors[5])
+    return model, ModelErrorBound(model.model), vectors
+
+
+@settings(max_examples=40, deadline=None)
+@given(ticks())
+def test_the_twins_give_the_same_bits(tick: tuple) -> None:
+    model, bound, (q, v, w, a, s, eta) = tick
+    n, floats, ints = model.nv, *bound.tables
+    for kernel, twin in ((native.bound_terms, smc_kernel.bound_terms_py),):
+        out = [np.empty(n * n + n) for _ in range(4)]
+        kernel(floats, ints, q, out[0], out[1])
+        twin(floats, ints, q, out[2], out[3])
+        assert np.array_equal(out[0], out[2]) and np.array_equal(out[1], out[3])
+    K, K_py = np.empty(n), np.empty(n)
+    native.torque_error(floats, ints, q, v, w, a, eta, K)
+    smc_kernel.torque_error_py(floats, ints, q, v, w, a, eta, K_py)
+    assert np.array_equal(K, K_py)
+    motion, motion_py = [np.empty(n) for _ in range(3)], [np.empty(n) for _ in range(3)]
+    native.reference_motion(q, v, w, a, s, eta, *motion)
+    smc_kernel.reference_motion_py(q, v, w, a, s, eta, *motion_py)
+    assert all(map(np.array_equal, motion, motion_py))
+    Minv = inverse_mass_matrix(model, q)
+    tau, tau_py = np.empty(n), np.empty(n)
+    native.balanced_law(w, K, s, Minv, eta, 3 * eta, 1e-2, tau)
+    smc_kernel.balanced_law_py(w, K, s, Minv, eta, 3 * eta, 1e-2, tau_py)
+    assert np.array_equal(tau, tau_py)
+
+
+@settings(max_examples=25, deadline=None)
+@given(ticks())
+def test_the_bound_is_the_sum_of_its_terms(tick: tuple) -> None:
+    """dD, dD', dG against the dense formula: |Re|, |Im| of c exp(i phase . q) times the weights."""
+    model, bound, (q, v, w, a, _, eta) = tick
+    n, (floats, ints) = model.nv, bound.tables
+    terms, nnz = int(ints[1]), int(ints[2])
+    sign, c = floats[:n], floats[n : n + terms] + 1j * floats[n + terms : n + 2 * terms]
+    first, second = ints[3 : 3 + terms], ints[3 + terms : 3 + 2 * terms]
+    starts, columns = ints[3 + 2 * terms : 4 + 3 * terms], ints[4 + 3 * terms :]
+    weights = np.zeros((terms, n * n + n))
+    rows = np.repeat(np.arange(terms), np.diff(starts))
+    weights[rows, columns] = floats[n + 2 * terms :]
+    assert len(columns) == nnz
+    theta = np.concatenate([[0.0], np.cumsum(sign * q)])
+    p = c * np.exp(1j * (theta[second] - theta[first]))
+    dense = np.abs(np.stack([p.real, p.imag])) @ weights  # the upper triangles
+    dD, dDp, dG = (bound.mass_matrix(q), bound.mass_matrix_derivative(q), bound.gravity(q))
+    upper = np.triu_indices(n)
+    scale = np.abs(p) @ np.abs(weights)
+    for got, want, sc in (
+        (dD[upper], dense[0, : n * n].reshape(n, n)[upper], scale[: n * n].reshape(n, n)[upper]),
+        (dDp[upper], dense[1, : n * n].reshape(n, n)[upper], scale[: n * n].reshape(n, n)[upper]),
+        (dG, dense[0, n * n :], scale[n * n :]),
+    ):
+        np.testing.assert_allclose(got, want, rtol=0, atol=1e-14 * sc.max() + 1e-300)
+    assert np.array_equal(dD, dD.T) and np.array_equal(dDp, dDp.T)
+    # the bound of eq. (18) from the matrices, as `ModelErrorBound` documents it
+    dC = bound.coriolis_matrix(q, v)
+    want = dD @ np.abs(a) + dC @ np.abs(w) + dG + eta
+    K = np.empty(n)
+    smc_kernel.torque_error(floats, ints, q, v, w, a, eta, K)
+    np.testing.assert_allclose(K, want, rtol=1e-12)
+
+
+@settings(max_examples=25, deadline=None)
+@given(ticks())
+def test_the_law_is_numpys_to_the_bit(tick: tuple) -> None:
+    """reference_motion and balanced_law do numpy's element-wise operations in numpy's order."""
+    model, _, (q, v, q_d, qd_d, qdd_d, lam) = tick
+    n = model.nv
+    qd_r, qdd_r, s = np.empty(n), np.empty(n), np.empty(n)
+    smc_kernel.reference_motion(q, v, q_d, qd_d, qdd_d, lam, qd_r, qdd_r, s)
+    q_err, v_err = q - q_d, v - qd_d
+    assert np.array_equal(qd_r, qd_d - lam * q_err)
+    assert np.array_equal(qdd_r, qdd_d - lam * v_err)
+    assert np.array_equal(s, v_err + lam * q_err)
+    Minv = inverse_mass_matrix(model, q)
+    K = np.abs(qdd_d)
+    K[0] = 0.0  # eta = 0 and no uncertainty: the layer is closed
+    s[1] = np.nan  # a NaN goes through, as numpy's maximum and minimum let it
+    tau = np.empty(n)
+    smc_kernel.balanced_law(qd_r, K, s, Minv, lam, 3 * lam, 1e-2, tau)
+    inertia = 1.0 / Minv.diagonal()
+    bandwidth = np.where(inertia < 1e-2, 3 * lam, lam)
+    want = qd_r - np.minimum(np.maximum(bandwidth * inertia * s, -K), K)
+    assert np.array_equal(tau, want, equal_nan=True) and np.isnan(tau[1])
+
+
+def test_bad_input_is_refused_not_read(robot_bound: tuple) -> None:
+    """Wrong sizes, a broken table or a wrong dtype raise; nothing reads outside a buffer."""
+    bound, n = robot_bound
+    floats, ints = bound.tables
+    q, out, re = np.zeros(n), np.empty(n), np.empty(n * n + n)
+    for kernel in (native.torque_error, smc_kernel.torque_error_py):
+        with pytest.raises(ValueError):
+            kernel(floats, ints, np.zeros(n + 1), q, q, q, q, out)
+    broken = ints.copy()
+    broken[3] = n + 1  # a term's first index beyond the bodies
+    for kernel in (native.bound_terms, smc_kernel.bound_terms_py):
+        with pytest.raises(ValueError, match="outside"):
+            kernel(floats, broken, q, re, re.copy())
+    with pytest.raises(ValueError, match="do not fit"):
+        native.bound_terms(floats[:-1], ints, q, re, re.copy())
+    with pytest.raises(ValueError, match="float64"):
+        native.bound_terms(floats, ints, q.astype(np.float32), re, re.copy())
+    with pytest.raises(ValueError, match="C-contiguous"):
+        native.reference_motion(*[np.zeros(2 * n)[::2]] * 6, out, out.copy(), out.copy())
+    with pytest.raises(TypeError, match="takes 5 arguments"):
+        native.bound_terms(floats, ints, q, re)
+
+
+@pytest.fixture(scope="module")
+def robot_bound() -> tuple[ModelErrorBound, int]:
+    model = _model(0, True, "left", "kick")
+    return ModelErrorBound(model.model), model.nv
+
+
+def test_the_compiled_kernels_are_in_use() -> None:
+    """A build of biped9 with a C compiler uses them (the suite runs on one)."""
+    assert smc_kernel.NATIVE
+    assert smc_kernel.torque_error is native.torque_error
+
+
+@pytest.mark.slow
+def test_a_pure_python_walk_is_the_same_walk() -> None:
+    """BIPED9_PURE_PYTHON=1: the twins walk the robot to the same bits (one step, box robot)."""
+    script = (
+        "import json, numpy as np\n"
+        "from biped9.control import smc_kernel\n"
+        "from biped9.model import PAPER_ERRORS, UncertaintyModel, draw_parameters, "
+        "nominal_parameters\n"
+        "from biped9.sim.config import WalkConfig\n"
+        "from biped9.sim.simulator import walk\n"
+        "params = draw_parameters(nominal_parameters(), "
+        "UncertaintyModel(PAPER_ERRORS, 'uniform', symmetric=True), 3)\n"
+        "r = walk(WalkConfig(steps=1, true_params=params))\n"
+        "print(json.dumps([smc_kernel.NATIVE, r.metrics.status, "
+        "r.trajectory.joints.tobytes().hex()]))\n"
+    )
+    runs = []
+    for pure in ("0", "1"):
+        env = dict(os.environ, BIPED9_PURE_PYTHON=pure)
+        done = subprocess.run(
+            [sys.executable, "-c", script], env=env, capture_output=True, text=True, check=True
+        )
+        runs.append(done.stdout.strip().splitlines()[-1])
+    (native_in_use, status, joints), (twin_native, twin_status, twin_joints) = map(json.loads, runs)
+    assert (native_in_use, twin_native) == (True, False)
+    assert status == twin_status == "ok"
+    assert joints == twin_joints
