@@ -256,37 +256,6 @@ fail:
     return NULL;
 }
 
-/* reference_torque(rnea, C, v, qd_r, out): out = rnea - C (v - qd_r) (eq. 17). */
-static PyObject *py_reference_torque(PyObject *self, PyObject *const *args, Py_ssize_t nargs) {
-    Views views = {.count = 0};
-    Matrix C;
-    if (check_nargs(nargs, 5, "reference_torque") < 0) goto fail;
-    Py_buffer *first = view_of(&views, args[0], PyBUF_C_CONTIGUOUS, "d", "rnea");
-    if (first == NULL) goto fail;
-    const Py_ssize_t n = first->len / 8;
-    const double *rnea = (const double *)first->buf;
-    if (n > MAX_NV || matrix(&views, args[1], n, "C", &C) < 0) {
-        if (!PyErr_Occurred()) PyErr_SetString(PyExc_ValueError, "too many joints");
-        goto fail;
-    }
-    const double *v = vector(&views, args[2], n, 0, "v");
-    const double *qd_r = v ? vector(&views, args[3], n, 0, "qd_r") : NULL;
-    double *out = qd_r ? vector(&views, args[4], n, 1, "out") : NULL;
-    if (out == NULL) goto fail;
-    double dv[MAX_NV];
-    for (Py_ssize_t j = 0; j < n; j++) dv[j] = v[j] - qd_r[j];
-    for (Py_ssize_t i = 0; i < n; i++) {
-        double total = 0.0;
-        for (Py_ssize_t j = 0; j < n; j++) total += AT(C, i, j) * dv[j];
-        out[i] = rnea[i] - total;
-    }
-    release(&views);
-    Py_RETURN_NONE;
-fail:
-    release(&views);
-    return NULL;
-}
-
 /* numpy's maximum and minimum: the first argument wins ties and NaNs. */
 static double maximum(double x, double y) { return (x >= y || isnan(x)) ? x : y; }
 static double minimum(double x, double y) { return (x <= y || isnan(x)) ? x : y; }
@@ -327,7 +296,6 @@ static PyMethodDef methods[] = {
     {"bound_terms", (PyCFunction)(void (*)(void))py_bound_terms, METH_FASTCALL, NULL},
     {"torque_error", (PyCFunction)(void (*)(void))py_torque_error, METH_FASTCALL, NULL},
     {"reference_motion", (PyCFunction)(void (*)(void))py_reference_motion, METH_FASTCALL, NULL},
-    {"reference_torque", (PyCFunction)(void (*)(void))py_reference_torque, METH_FASTCALL, NULL},
     {"balanced_law", (PyCFunction)(void (*)(void))py_balanced_law, METH_FASTCALL, NULL},
     {NULL, NULL, 0, NULL},
 };

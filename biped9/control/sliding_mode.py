@@ -266,6 +266,8 @@ def reference_torque(
     """D q_r'' + C(q, q') q_r' + G (eq. 17 with ``model``'s D, C, G), by the RNEA.
 
     D q_r'' + C q_r' + G = (D q_r'' + C q' + G) - C (q' - q_r'): one RNEA and one Coriolis matrix.
+    The product is numpy's (OpenBLAS's), not a kernel's (`smc_kernel`): a plain loop's order of
+    operations moved box robots' walks by up to 5e-9 rad.
     """
     return model.inverse_dynamics(q, v, qdd_r) - np.dot(model.coriolis_matrix(q, v), v - qd_r)
 

@@ -1,21 +1,24 @@
-"""The sliding-mode controller's arithmetic per tick (eqs. 10-13, 17, 18, 21), compiled or not.
+"""The sliding-mode controller's arithmetic per tick (eqs. 10-13, 18, 21), compiled or not.
 
 A tick of `SlidingModeController` is a few Pinocchio calls (RNEA, Coriolis matrix, D^-1) and
-arithmetic on 8-element arrays between them; done with numpy, the arithmetic (a few dozen
-small operations, ~1 us each, most of it numpy's call overhead) cost ten times the Pinocchio
-calls. Here each equation's arithmetic is one call:
+arithmetic on 7- or 8-element arrays between them. Done with numpy, the arithmetic (a few dozen
+small operations, most of their cost numpy's call overhead) took 48 of the tick's 56 us. Here
+each equation's arithmetic is one call:
 
 - `reference_motion`: q_r', q_r'' and s from the state and the reference (eqs. 10-13);
-- `reference_torque`: D q_r'' + C q_r' + G from the RNEA at (q, q', q_r'') and C (eq. 17);
-- `bound_terms`, `torque_error`: the bound of eq. (18) (`ModelErrorBound`);
+- `bound_terms`, `torque_error`: the bound of eq. (18) and K (`ModelErrorBound`);
 - `balanced_law`: tau = tau^ - clip(lambda m s, -K, K), eq. (21) with the balanced layer.
 
-Each exists twice, with the same signature: in C (``_smc_kernel.c``, built when biped9 is
-installed) and below in Python, operation for operation in the same order, so that the two
+The nominal part tau^ (eq. 17) stays numpy's: its product C (q' - q_r') is OpenBLAS's, whose
+order of operations no plain loop repeats, and a loop's moved box robots' walks by up to 5e-9
+rad (`SlidingModeController`'s `reference_torque`).
+
+Each kernel exists twice, with the same signature: in C (``_smc_kernel.c``, built when biped9
+is installed) and below in Python, operation for operation in the same order, so that the two
 give the same bits (the tests draw states and compare them with ``np.array_equal``). The C
 one is used when it was built; ``BIPED9_PURE_PYTHON=1`` in the environment (read at import)
-selects the Python one, as does a build that failed (with a warning: the walk is then ~5x
-slower, its results the same). `NATIVE` says which is in use.
+selects the Python one, as does a build that failed (with a warning: the same results, a
+slower walk). `NATIVE` says which is in use.
 
 Outputs are written into arrays the caller passes (float64, C-contiguous); matrices may have
 any strides (Pinocchio's are column-major). The bound's tables are `pack_tables`'.
@@ -196,18 +199,6 @@ def reference_motion_py(
         s[i] = v_err + lam_i * q_err
 
 
-def reference_torque_py(
-    rnea: np.ndarray, C: np.ndarray, v: np.ndarray, qd_r: np.ndarray, out: np.ndarray
-) -> None:
-    """Write rnea - C (q' - q_r') into out: D q_r'' + C q_r' + G from the RNEA at q_r'' (eq. 17)."""
-    dv = [v_j - w_j for v_j, w_j in zip(v.tolist(), qd_r.tolist(), strict=True)]
-    for i, (rnea_i, row) in enumerate(zip(rnea.tolist(), C.tolist(), strict=True)):
-        total = 0.0
-        for c_ij, dv_j in zip(row, dv, strict=True):
-            total += c_ij * dv_j
-        out[i] = rnea_i - total
-
-
 def _maximum(x: float, y: float) -> float:
     """The maximum as numpy's: the first argument wins ties and NaNs."""
     return x if (x >= y or math.isnan(x)) else y
@@ -266,8 +257,5 @@ bound_terms = _native.bound_terms if _native else bound_terms_py  # type: ignore
 torque_error = _native.torque_error if _native else torque_error_py  # type: ignore[attr-defined]
 reference_motion = (
     _native.reference_motion if _native else reference_motion_py  # type: ignore[attr-defined]
-)
-reference_torque = (
-    _native.reference_torque if _native else reference_torque_py  # type: ignore[attr-defined]
 )
 balanced_law = _native.balanced_law if _native else balanced_law_py  # type: ignore[attr-defined]
