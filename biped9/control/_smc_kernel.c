@@ -293,10 +293,16 @@ fail:
 }
 
 static PyMethodDef methods[] = {
-    {"bound_terms", (PyCFunction)(void (*)(void))py_bound_terms, METH_FASTCALL, NULL},
-    {"torque_error", (PyCFunction)(void (*)(void))py_torque_error, METH_FASTCALL, NULL},
-    {"reference_motion", (PyCFunction)(void (*)(void))py_reference_motion, METH_FASTCALL, NULL},
-    {"balanced_law", (PyCFunction)(void (*)(void))py_balanced_law, METH_FASTCALL, NULL},
+    {"bound_terms", (PyCFunction)(void (*)(void))py_bound_terms, METH_FASTCALL,
+     "bound_terms(floats, ints, q, re, im): see smc_kernel.bound_terms_py."},
+    {"torque_error", (PyCFunction)(void (*)(void))py_torque_error, METH_FASTCALL,
+     "torque_error(floats, ints, q, v, qd_r, qdd_r, margin, out): see smc_kernel.torque_error_py."},
+    {"reference_motion", (PyCFunction)(void (*)(void))py_reference_motion, METH_FASTCALL,
+     "reference_motion(q, v, q_d, qd_d, qdd_d, lambda, qd_r, qdd_r, s): see "
+     "smc_kernel.reference_motion_py."},
+    {"balanced_law", (PyCFunction)(void (*)(void))py_balanced_law, METH_FASTCALL,
+     "balanced_law(tau_hat, K, s, Minv, lambda, light_lambda, light_inertia, tau): see "
+     "smc_kernel.balanced_law_py."},
     {NULL, NULL, 0, NULL},
 };
 
