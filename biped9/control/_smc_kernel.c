@@ -2,61 +2,19 @@
  *
  * Each function here is its Python twin in smc_kernel.py, operation for operation and in the same
  * order, so that the two give the same bits (tests/control/test_smc_kernel.py): built with
- * -ffp-contract=off (no fused multiply-adds) and without -ffast-math (setup in pyproject.toml);
- * cos, sin and fabs are the C library's, as Python's math module's are.
+ * -ffp-contract=off (no fused multiply-adds), without -ffast-math, and with cos and sin the C
+ * library's functions, not merged into sincos (setup in pyproject.toml), as Python's math
+ * module calls them.
  *
  * Arrays arrive through the buffer protocol: vectors are C-contiguous float64, matrices any
- * strided (nv, nv) float64 (Pinocchio's are column-major), tables as `smc_kernel` packs them.
+ * strided (nv, nv) float64, tables as `smc_kernel` packs them. An output may be an input of the
+ * same call (each element is read before it is written), except re and im of bound_terms.
  * Sizes and indices are checked on every call (a few hundred comparisons): a bad table raises
  * ValueError, it never reads outside its buffers.
  */
-#define PY_SSIZE_T_CLEAN
-#include <Python.h>
-#include <math.h>
-#include <stdint.h>
-#include <string.h>
+#include "../_buffers.h"
 
 #define MAX_NV 64 /* the biped's chains have 7 or 8 joints */
-#define MAX_VIEWS 16
-
-typedef struct {
-    Py_buffer views[MAX_VIEWS];
-    int count;
-} Views;
-
-static void release(Views *views) {
-    for (int i = 0; i < views->count; i++) PyBuffer_Release(&views->views[i]);
-    views->count = 0;
-}
-
-/* A view of obj with itemsize 8 and a format in `formats`, or NULL with an exception set. */
-static Py_buffer *view_of(Views *views, PyObject *obj, int flags, const char *formats,
-                          const char *name) {
-    Py_buffer *view = &views->views[views->count];
-    if (PyObject_GetBuffer(obj, view, flags | PyBUF_FORMAT) < 0) return NULL;
-    views->count++;
-    const char *format = view->format;
-    if (format[0] == '<' || format[0] == '=' || format[0] == '@') format++;
-    if (view->itemsize != 8 || strlen(format) != 1 || strchr(formats, format[0]) == NULL) {
-        PyErr_Format(PyExc_ValueError, "%s: expected an array of %s, got format %s", name,
-                     formats[0] == 'd' ? "float64" : "int64", view->format);
-        return NULL;
-    }
-    return view;
-}
-
-/* A C-contiguous float64 vector of length n (writable if asked), or NULL. */
-static double *vector(Views *views, PyObject *obj, Py_ssize_t n, int writable, const char *name) {
-    int flags = PyBUF_C_CONTIGUOUS | (writable ? PyBUF_WRITABLE : 0);
-    Py_buffer *view = view_of(views, obj, flags, "d", name);
-    if (view == NULL) return NULL;
-    if (view->len != n * 8) {
-        PyErr_Format(PyExc_ValueError, "%s: expected %zd values, got %zd", name, n,
-                     view->len / 8);
-        return NULL;
-    }
-    return (double *)view->buf;
-}
 
 /* An (n, n) float64 matrix, any strides: element (i, j) at base + i s0 + j s1 (bytes). */
 typedef struct {
@@ -98,6 +56,7 @@ static int tables(Views *views, PyObject *floats, PyObject *ints, Tables *t) {
     t->terms = (Py_ssize_t)head[1];
     t->nnz = (Py_ssize_t)head[2];
     if (t->n < 1 || t->n > MAX_NV || t->terms < 0 || t->nnz < 0) goto bad;
+    if (t->terms > n_ints || t->nnz > n_ints) goto bad; /* and the sums below cannot overflow */
     if (n_ints != 3 + 3 * t->terms + 1 + t->nnz) goto bad;
     if (n_floats != t->n + 2 * t->terms + t->nnz) goto bad;
     t->sign = (const double *)fv->buf;
@@ -155,12 +114,6 @@ bad:
     return -1;
 }
 
-static int check_nargs(Py_ssize_t nargs, Py_ssize_t expected, const char *name) {
-    if (nargs == expected) return 0;
-    PyErr_Format(PyExc_TypeError, "%s() takes %zd arguments (%zd given)", name, expected, nargs);
-    return -1;
-}
-
 /* bound_terms(floats, ints, q, re, im) */
 static PyObject *py_bound_terms(PyObject *self, PyObject *const *args, Py_ssize_t nargs) {
     Views views = {.count = 0};
@@ -171,6 +124,10 @@ static PyObject *py_bound_terms(PyObject *self, PyObject *const *args, Py_ssize_
     const double *q = vector(&views, args[2], t.n, 0, "q");
     double *re = q ? vector(&views, args[3], columns, 1, "re") : NULL;
     double *im = re ? vector(&views, args[4], columns, 1, "im") : NULL;
+    if (im != NULL && re < im + columns && im < re + columns) {
+        PyErr_SetString(PyExc_ValueError, "re and im overlap");
+        goto fail;
+    }
     if (im == NULL || bound_terms(&t, q, re, im) < 0) goto fail;
     release(&views);
     Py_RETURN_NONE;
@@ -243,11 +200,12 @@ static PyObject *py_reference_motion(PyObject *self, PyObject *const *args, Py_s
     double *qdd_r = qd_r ? vector(&views, args[7], n, 1, "qdd_r") : NULL;
     double *s = qdd_r ? vector(&views, args[8], n, 1, "s") : NULL;
     if (s == NULL) goto fail;
-    for (Py_ssize_t i = 0; i < n; i++) {
-        double q_err = q[i] - q_d[i], v_err = v[i] - qd_d[i];
-        qd_r[i] = qd_d[i] - lam[i] * q_err;
-        qdd_r[i] = qdd_d[i] - lam[i] * v_err;
-        s[i] = v_err + lam[i] * q_err;
+    for (Py_ssize_t i = 0; i < n; i++) { /* every input read before an output is written */
+        double q_err = q[i] - q_d[i], v_err = v[i] - qd_d[i], lam_i = lam[i];
+        double w = qd_d[i] - lam_i * q_err, a = qdd_d[i] - lam_i * v_err;
+        qd_r[i] = w;
+        qdd_r[i] = a;
+        s[i] = v_err + lam_i * q_err;
     }
     release(&views);
     Py_RETURN_NONE;
@@ -256,9 +214,9 @@ fail:
     return NULL;
 }
 
-/* numpy's maximum and minimum: the first argument wins ties and NaNs. */
-static double maximum(double x, double y) { return (x >= y || isnan(x)) ? x : y; }
-static double minimum(double x, double y) { return (x <= y || isnan(x)) ? x : y; }
+/* numpy's maximum and minimum: a NaN first argument wins, the second wins ties (+0 and -0). */
+static double maximum(double x, double y) { return (x > y || isnan(x)) ? x : y; }
+static double minimum(double x, double y) { return (x < y || isnan(x)) ? x : y; }
 
 /* balanced_law(tau_hat, K, s, Minv, lambda, light_lambda, light_inertia, tau): eq. (21) with
  * the balanced boundary layer (sliding_mode.SlidingModeController). */

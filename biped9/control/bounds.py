@@ -35,7 +35,7 @@ this against Pinocchio on randomly perturbed models). The gain of eq. (18) is th
     K_i = sum_j dD_ij |q_r''_j| + sum_j dC_ij |q_r'_j| + dG_i + eta_i.
 
 Everything that does not depend on the state is precomputed once per model (`tables`); a call
-is one compiled kernel (`biped9.control.smc_kernel`).
+is one kernel call (`biped9.control.smc_kernel`).
 """
 
 from __future__ import annotations
@@ -206,6 +206,7 @@ class ModelErrorBound:
         )
         self._n = n
         self._no_margin = np.zeros(n)
+        self._no_margin.flags.writeable = False
 
     @property
     def tables(self) -> tuple[np.ndarray, np.ndarray]:

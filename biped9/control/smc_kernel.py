@@ -11,26 +11,31 @@ each equation's arithmetic is one call:
 
 The nominal part tau^ (eq. 17) stays numpy's: its product C (q' - q_r') is OpenBLAS's, whose
 order of operations no plain loop repeats, and a loop's moved box robots' walks by up to 5e-9
-rad (`SlidingModeController`'s `reference_torque`).
+rad (`biped9.control.sliding_mode.reference_torque`).
 
 Each kernel exists twice, with the same signature: in C (``_smc_kernel.c``, built when biped9
 is installed) and below in Python, operation for operation in the same order, so that the two
 give the same bits (the tests draw states and compare them with ``np.array_equal``). The C
-one is used when it was built; ``BIPED9_PURE_PYTHON=1`` in the environment (read at import)
-selects the Python one, as does a build that failed (with a warning: the same results, a
-slower walk). `NATIVE` says which is in use.
+one is used when it was built (`biped9.native`: ``BIPED9_PURE_PYTHON=1`` selects the Python
+one). `NATIVE` says which is in use.
 
-Outputs are written into arrays the caller passes (float64, C-contiguous); matrices may have
-any strides (Pinocchio's are column-major). The bound's tables are `pack_tables`'.
+Outputs are written into arrays the caller passes (float64, C-contiguous); an output may be an
+input of the same call, except `bound_terms`' two. Matrices may have any strides. The bound's
+tables are `pack_tables`'. The twins check the sizes as the C kernels do, not the dtypes and
+strides (they read any numbers).
 """
 
 from __future__ import annotations
 
 import math
-import os
-import warnings
 
 import numpy as np
+
+from biped9 import native
+from biped9.errors import ShapeError
+
+#: The most joints a chain may have (the C kernels' fixed buffers; the biped's have 7 or 8).
+MAX_NV = 64
 
 
 def pack_tables(
@@ -58,10 +63,24 @@ def pack_tables(
         the rows' starts (T + 1), the nonzero weights' columns].
     """
     n, terms = len(sign), len(c)
+    if (
+        not 1 <= n <= MAX_NV
+        or len(a) != terms
+        or len(b) != terms
+        or weights.shape
+        != (
+            terms,
+            n * n + n,
+        )
+    ):
+        raise ShapeError(
+            f"pack_tables: expected 1 <= n <= {MAX_NV} (got {n}), {terms} a and b, and weights "
+            f"of shape ({terms}, {n * n + n}) (got {len(a)}, {len(b)}, {weights.shape})"
+        )
     weights = weights.copy()
     block = weights[:, : n * n].reshape(terms, n, n)
     if not np.array_equal(block, block.transpose(0, 2, 1)):
-        raise ValueError("the weights' (n, n) blocks are not symmetric")
+        raise ShapeError("pack_tables: the weights' (n, n) blocks are not symmetric")
     block[:, *np.tril_indices(n, -1)] = 0.0  # mirrored from the upper triangle
     rows, columns = np.nonzero(weights)  # row-major order: row by row, columns ascending
     starts = np.searchsorted(rows, np.arange(terms + 1))
@@ -91,8 +110,9 @@ def _bound_terms(floats: np.ndarray, ints: np.ndarray, q: np.ndarray) -> tuple[l
     e_re, e_im, theta = [1.0], [0.0], 0.0
     for k, q_k in enumerate(q.tolist()):
         theta += fs[k] * q_k
-        e_re.append(math.cos(theta))
-        e_im.append(math.sin(theta))
+        finite = math.isfinite(theta)  # C's cos and sin of inf are NaN; math's raise
+        e_re.append(math.cos(theta) if finite else math.nan)
+        e_im.append(math.sin(theta) if finite else math.nan)
     re, im = [0.0] * columns, [0.0] * columns
     for t in range(terms):
         ka, kb, first, last = a[t], b[t], row[t], row[t + 1]
@@ -125,6 +145,8 @@ def bound_terms_py(
     (n, n) blocks are made symmetric (their lower triangles copy the upper ones). For
     `ModelErrorBound`'s tables, re holds vec dD then dG, im vec dD' (and zeros).
     """
+    if np.shares_memory(re, im):
+        raise ValueError("re and im overlap")
     re[:], im[:] = _bound_terms(floats, ints, q)
 
 
@@ -200,13 +222,13 @@ def reference_motion_py(
 
 
 def _maximum(x: float, y: float) -> float:
-    """The maximum as numpy's: the first argument wins ties and NaNs."""
-    return x if (x >= y or math.isnan(x)) else y
+    """The maximum as numpy's: a NaN x wins, y wins ties (+0 and -0)."""
+    return x if (x > y or math.isnan(x)) else y
 
 
 def _minimum(x: float, y: float) -> float:
-    """The minimum as numpy's: the first argument wins ties and NaNs."""
-    return x if (x <= y or math.isnan(x)) else y
+    """The minimum as numpy's: a NaN x wins, y wins ties (+0 and -0)."""
+    return x if (x < y or math.isnan(x)) else y
 
 
 def balanced_law_py(
@@ -224,38 +246,27 @@ def balanced_law_py(
     The bandwidth is light_lam_i where m_i < light_inertia, lam_i elsewhere
     (`SlidingModeController`).
     """
-    rows = zip(tau_hat.tolist(), K.tolist(), s.tolist(), strict=True)
-    if Minv.shape != (len(tau), len(tau)) or len(tau) != len(tau_hat):
+    n = len(tau)
+    if (
+        Minv.shape != (n, n)
+        or not len(tau_hat) == len(K) == len(s) == len(lam) == len(light_lam) == n
+    ):
         raise ValueError("balanced_law: the arrays differ in size")
-    for i, (tau_i, K_i, s_i) in enumerate(rows):
-        inertia = 1.0 / float(Minv[i, i])
-        bandwidth = float(light_lam[i]) if inertia < light_inertia else float(lam[i])
+    rows = zip(
+        tau_hat.tolist(), K.tolist(), s.tolist(), lam.tolist(), light_lam.tolist(), strict=True
+    )
+    for i, (tau_i, K_i, s_i, lam_i, light_i) in enumerate(rows):
+        with np.errstate(divide="ignore"):  # 1 / 0 is inf, as in C
+            inertia = float(1.0 / np.float64(Minv[i, i]))
+        bandwidth = light_i if inertia < light_inertia else lam_i
         layer = bandwidth * inertia * s_i
         tau[i] = tau_i - _minimum(_maximum(layer, -K_i), K_i)
 
 
-def _load_native() -> object | None:
-    if os.environ.get("BIPED9_PURE_PYTHON", "") == "1":
-        return None
-    try:
-        from biped9.control import _smc_kernel  # type: ignore[attr-defined]
-    except ImportError:
-        warnings.warn(
-            "biped9's compiled sliding-mode kernel is not built (no C compiler when biped9 was "
-            "installed?); using its Python twin: the same results, a slower walk",
-            RuntimeWarning,
-            stacklevel=2,
-        )
-        return None
-    return _smc_kernel
-
-
-_native = _load_native()
+_native = native.load("biped9.control._smc_kernel")
 #: Whether the compiled kernels are in use (else their Python twins).
 NATIVE = _native is not None
-bound_terms = _native.bound_terms if _native else bound_terms_py  # type: ignore[attr-defined]
-torque_error = _native.torque_error if _native else torque_error_py  # type: ignore[attr-defined]
-reference_motion = (
-    _native.reference_motion if _native else reference_motion_py  # type: ignore[attr-defined]
-)
-balanced_law = _native.balanced_law if _native else balanced_law_py  # type: ignore[attr-defined]
+bound_terms = _native.bound_terms if _native else bound_terms_py
+torque_error = _native.torque_error if _native else torque_error_py
+reference_motion = _native.reference_motion if _native else reference_motion_py
+balanced_law = _native.balanced_law if _native else balanced_law_py

@@ -14,6 +14,7 @@ from typing import TypeVar
 import numpy as np
 from scipy.optimize import brentq
 
+from biped9 import native
 from biped9.errors import Biped9Error
 
 #: q'' = f(t, q, q'): accelerations from time [s], positions and velocities.
@@ -24,6 +25,45 @@ Acceleration = Callable[[float, np.ndarray, np.ndarray], np.ndarray]
 EVENT_TIME_TOL_S = 1e-12
 
 S = TypeVar("S")
+
+
+def rk4_stage_py(
+    q: np.ndarray,
+    v: np.ndarray,
+    w: np.ndarray,
+    a: np.ndarray,
+    c: float,
+    q_out: np.ndarray,
+    v_out: np.ndarray,
+) -> None:
+    """Write q + c w into q_out and v + c a into v_out (a stage's start: numpy's operations)."""
+    q_out[:], v_out[:] = q + c * w, v + c * a
+
+
+def rk4_combine_py(
+    q: np.ndarray,
+    v: np.ndarray,
+    v2: np.ndarray,
+    v3: np.ndarray,
+    v4: np.ndarray,
+    a1: np.ndarray,
+    a2: np.ndarray,
+    a3: np.ndarray,
+    a4: np.ndarray,
+    sixth: float,
+    q_out: np.ndarray,
+    v_out: np.ndarray,
+) -> None:
+    """Write RK4's q + h/6 (v + 2 (v2 + v3) + v4) and v + h/6 (a1 + 2 (a2 + a3) + a4)."""
+    q_out[:] = q + sixth * (v + 2.0 * (v2 + v3) + v4)
+    v_out[:] = v + sixth * (a1 + 2.0 * (a2 + a3) + a4)
+
+
+_native = native.load("biped9.hybrid._rk4_kernel")
+# the compiled twins: the same operations on each element, without numpy's ~0.6 us per
+# operation on a dozen numbers (RK4's arithmetic was half of a plant substep's glue)
+_stage = _native.rk4_stage if _native else rk4_stage_py
+_combine = _native.rk4_combine if _native else rk4_combine_py
 
 
 def rk4_step(
@@ -45,18 +85,20 @@ def rk4_step(
         a_start: acceleration(t, q, v), if the caller has it (the first stage is then free).
 
     Returns:
-        (q, v) at t + h.
+        (q, v) at t + h: new arrays (rows of one block, which also holds the stages).
     """
+    q, v = np.ascontiguousarray(q, dtype=float), np.ascontiguousarray(v, dtype=float)
     half = 0.5 * h
     a1 = a_start if a_start is not None else acceleration(t, q, v)
-    v2 = v + half * a1
-    a2 = acceleration(t + half, q + half * v, v2)
-    v3 = v + half * a2
-    a3 = acceleration(t + half, q + half * v2, v3)
-    v4 = v + h * a3
-    a4 = acceleration(t + h, q + h * v3, v4)
-    sixth = h / 6.0
-    return q + sixth * (v + 2.0 * (v2 + v3) + v4), v + sixth * (a1 + 2.0 * (a2 + a3) + a4)
+    q2, v2, q3, v3, q4, v4, q_end, v_end = np.empty((8, len(q)))
+    _stage(q, v, v, a1, half, q2, v2)
+    a2 = acceleration(t + half, q2, v2)
+    _stage(q, v, v2, a2, half, q3, v3)
+    a3 = acceleration(t + half, q3, v3)
+    _stage(q, v, v3, a3, h, q4, v4)
+    a4 = acceleration(t + h, q4, v4)
+    _combine(q, v, v2, v3, v4, a1, a2, a3, a4, h / 6.0, q_end, v_end)
+    return q_end, v_end
 
 
 def locate_event(

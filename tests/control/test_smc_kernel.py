@@ -8,13 +8,9 @@ rounding).
 
 from __future__ import annotations
 
-import json
-import os
-import subprocess
-import sys
-
 import numpy as np
 import pytest
+from bits import same_bits
 from drawn_robots import drawn_robot
 from hypothesis import given, settings
 from hypothesis import strategies as st
@@ -58,11 +54,11 @@ def test_the_twins_give_the_same_bits(tick: tuple) -> None:
         out = [np.empty(n * n + n) for _ in range(4)]
         kernel(floats, ints, q, out[0], out[1])
         twin(floats, ints, q, out[2], out[3])
-        assert np.array_equal(out[0], out[2]) and np.array_equal(out[1], out[3])
+        assert same_bits(out[0], out[2]) and same_bits(out[1], out[3])
     K, K_py = np.empty(n), np.empty(n)
     native.torque_error(floats, ints, q, v, w, a, eta, K)
     smc_kernel.torque_error_py(floats, ints, q, v, w, a, eta, K_py)
-    assert np.array_equal(K, K_py)
+    assert same_bits(K, K_py)
     motion, motion_py = [np.empty(n) for _ in range(3)], [np.empty(n) for _ in range(3)]
     native.reference_motion(q, v, w, a, s, eta, *motion)
     smc_kernel.reference_motion_py(q, v, w, a, s, eta, *motion_py)
@@ -71,7 +67,7 @@ def test_the_twins_give_the_same_bits(tick: tuple) -> None:
     tau, tau_py = np.empty(n), np.empty(n)
     native.balanced_law(w, K, s, Minv, eta, 3 * eta, 1e-2, tau)
     smc_kernel.balanced_law_py(w, K, s, Minv, eta, 3 * eta, 1e-2, tau_py)
-    assert np.array_equal(tau, tau_py)
+    assert same_bits(tau, tau_py)
 
 
 @settings(max_examples=25, deadline=None)
@@ -100,7 +96,7 @@ def test_the_bound_is_the_sum_of_its_terms(tick: tuple) -> None:
         (dG, dense[0, n * n :], scale[n * n :]),
     ):
         np.testing.assert_allclose(got, want, rtol=0, atol=1e-14 * sc.max() + 1e-300)
-    assert np.array_equal(dD, dD.T) and np.array_equal(dDp, dDp.T)
+    assert same_bits(dD, dD.T) and same_bits(dDp, dDp.T)
     # the bound of eq. (18) from the matrices, as `ModelErrorBound` documents it
     dC = bound.coriolis_matrix(q, v)
     want = dD @ np.abs(a) + dC @ np.abs(w) + dG + eta
@@ -118,9 +114,9 @@ def test_the_law_is_numpys_to_the_bit(tick: tuple) -> None:
     qd_r, qdd_r, s = np.empty(n), np.empty(n), np.empty(n)
     smc_kernel.reference_motion(q, v, q_d, qd_d, qdd_d, lam, qd_r, qdd_r, s)
     q_err, v_err = q - q_d, v - qd_d
-    assert np.array_equal(qd_r, qd_d - lam * q_err)
-    assert np.array_equal(qdd_r, qdd_d - lam * v_err)
-    assert np.array_equal(s, v_err + lam * q_err)
+    assert same_bits(qd_r, qd_d - lam * q_err)
+    assert same_bits(qdd_r, qdd_d - lam * v_err)
+    assert same_bits(s, v_err + lam * q_err)
     Minv = inverse_mass_matrix(model, q)
     K = np.abs(qdd_d)
     K[0] = 0.0  # eta = 0 and no uncertainty: the layer is closed
@@ -130,7 +126,7 @@ def test_the_law_is_numpys_to_the_bit(tick: tuple) -> None:
     inertia = 1.0 / Minv.diagonal()
     bandwidth = np.where(inertia < 1e-2, 3 * lam, lam)
     want = qd_r - np.minimum(np.maximum(bandwidth * inertia * s, -K), K)
-    assert np.array_equal(tau, want, equal_nan=True) and np.isnan(tau[1])
+    assert same_bits(tau, want) and np.isnan(tau[1])
 
 
 def test_bad_input_is_refused_not_read(robot_bound: tuple) -> None:
@@ -162,36 +158,40 @@ def robot_bound() -> tuple[ModelErrorBound, int]:
     return ModelErrorBound(model.model), model.nv
 
 
-def test_the_compiled_kernels_are_in_use() -> None:
-    """A build of biped9 with a C compiler uses them (the suite runs on one)."""
-    assert smc_kernel.NATIVE
-    assert smc_kernel.torque_error is native.torque_error
+@pytest.mark.parametrize("bad", [np.inf, -np.inf, np.nan, 1e308])
+def test_the_twins_agree_beyond_finite_angles(robot_bound: tuple, bad: float) -> None:
+    """An infinite or overflowing angle gives NaN bounds in both (C's cos of inf is NaN)."""
+    bound, n = robot_bound
+    q = np.zeros(n)
+    q[:2] = bad
+    outs = [np.empty(n * n + n) for _ in range(4)]
+    native.bound_terms(*bound.tables, q, outs[0], outs[1])
+    smc_kernel.bound_terms_py(*bound.tables, q, outs[2], outs[3])
+    assert same_bits(outs[0], outs[2]) and same_bits(outs[1], outs[3])
+    assert np.isnan(outs[0]).any()
 
 
-@pytest.mark.slow
-def test_a_pure_python_walk_is_the_same_walk() -> None:
-    """BIPED9_PURE_PYTHON=1: the twins walk the robot to the same bits (one step, box robot)."""
-    script = (
-        "import json, numpy as np\n"
-        "from biped9.control import smc_kernel\n"
-        "from biped9.model import PAPER_ERRORS, UncertaintyModel, draw_parameters, "
-        "nominal_parameters\n"
-        "from biped9.sim.config import WalkConfig\n"
-        "from biped9.sim.simulator import walk\n"
-        "params = draw_parameters(nominal_parameters(), "
-        "UncertaintyModel(PAPER_ERRORS, 'uniform', symmetric=True), 3)\n"
-        "r = walk(WalkConfig(steps=1, true_params=params))\n"
-        "print(json.dumps([smc_kernel.NATIVE, r.metrics.status, "
-        "r.trajectory.joints.tobytes().hex()]))\n"
-    )
-    runs = []
-    for pure in ("0", "1"):
-        env = dict(os.environ, BIPED9_PURE_PYTHON=pure)
-        done = subprocess.run(
-            [sys.executable, "-c", script], env=env, capture_output=True, text=True, check=True
-        )
-        runs.append(done.stdout.strip().splitlines()[-1])
-    (native_in_use, status, joints), (twin_native, twin_status, twin_joints) = map(json.loads, runs)
-    assert (native_in_use, twin_native) == (True, False)
-    assert status == twin_status == "ok"
-    assert joints == twin_joints
+def test_signed_zeros_and_nans_are_numpys() -> None:
+    """The clip of eq. (21) at K = 0 keeps numpy's sign of zero; a NaN goes through."""
+    values = np.array([0.0, -0.0, 1.0, -1.0, np.nan, np.inf])
+    s, K = np.meshgrid(values, np.abs(values))
+    s, K = s.ravel(), K.ravel()
+    n = len(s)
+    tau_hat, lam, Minv = np.zeros(n), np.ones(n), np.eye(n)
+    want = tau_hat - np.minimum(np.maximum(lam * 1.0 * s, -K), K)
+    for law in (native.balanced_law, smc_kernel.balanced_law_py):
+        tau = np.empty(n)
+        law(tau_hat, K, s, Minv, lam, lam, 0.0, tau)
+        assert same_bits(tau, want)
+
+
+def test_outputs_may_be_inputs() -> None:
+    """reference_motion reads an element before it writes one: in-place calls agree."""
+    rng = np.random.default_rng(2)
+    for kernel in (native.reference_motion, smc_kernel.reference_motion_py):
+        arrays = [rng.standard_normal(8) for _ in range(6)]
+        want = [np.empty(8) for _ in range(3)]
+        kernel(*arrays, *want)
+        kernel(*arrays, arrays[5], arrays[4], arrays[0])  # qd_r into lambda, s into q
+        assert same_bits(arrays[5], want[0]) and same_bits(arrays[4], want[1])
+        assert same_bits(arrays[0], want[2])

@@ -1,0 +1,38 @@
+"""biped9's compiled kernels: the C extensions, or their Python twins.
+
+A few hot paths of the closed loop are small C extensions, each beside a Python twin that does
+the same operations in the same order and so gives the same bits (their tests compare the two):
+the sliding-mode controller's arithmetic (`biped9.control.smc_kernel`) and RK4's
+(`biped9.hybrid.integrator`). They are built when biped9 is installed (pyproject.toml). The
+twins run instead when ``BIPED9_PURE_PYTHON=1`` is in the environment at import, or when a
+build failed (no C compiler), with a warning: the same results, a slower walk.
+"""
+
+from __future__ import annotations
+
+import importlib
+import os
+import warnings
+from types import ModuleType
+
+#: Whether ``BIPED9_PURE_PYTHON=1`` asked for the Python twins.
+PURE_PYTHON = os.environ.get("BIPED9_PURE_PYTHON", "") == "1"
+
+
+def load(name: str) -> ModuleType | None:
+    """The compiled extension ``name`` (e.g. "biped9.hybrid._rk4_kernel"), or None.
+
+    None when `PURE_PYTHON`, or (with a RuntimeWarning) when it was not built.
+    """
+    if PURE_PYTHON:
+        return None
+    try:
+        return importlib.import_module(name)
+    except ImportError:
+        warnings.warn(
+            f"biped9's compiled kernel {name} is not built (no C compiler when biped9 was "
+            "installed?); using its Python twin: the same results, a slower walk",
+            RuntimeWarning,
+            stacklevel=2,
+        )
+        return None

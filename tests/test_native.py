@@ -1,0 +1,73 @@
+"""The compiled kernels are in use, and the Python twins walk a robot to the same bits."""
+
+from __future__ import annotations
+
+import importlib
+import json
+import os
+import pathlib
+import subprocess
+import sys
+
+import pytest
+
+from biped9.control import smc_kernel
+from biped9.hybrid import integrator
+
+
+def test_the_compiled_kernels_are_in_use() -> None:
+    """A build of biped9 with a C compiler uses them (the suite runs on one)."""
+    from biped9.control import _smc_kernel  # type: ignore[attr-defined]
+    from biped9.hybrid import _rk4_kernel  # type: ignore[attr-defined]
+
+    assert smc_kernel.NATIVE
+    assert smc_kernel.torque_error is _smc_kernel.torque_error
+    assert integrator._stage is _rk4_kernel.rk4_stage
+
+
+@pytest.mark.parametrize(
+    ("name", "source"),
+    [
+        ("biped9.control._smc_kernel", "_smc_kernel.c"),
+        ("biped9.hybrid._rk4_kernel", "_rk4_kernel.c"),
+    ],
+)
+def test_the_built_kernels_are_not_older_than_their_sources(name: str, source: str) -> None:
+    """A C edit without a rebuild (``pip install -e .``) would run, and test, the old kernel."""
+    built = pathlib.Path(importlib.import_module(name).__file__ or "")
+    sources = [built.parent / source, built.parents[1] / "_buffers.h"]
+    if not all(path.exists() for path in sources):
+        pytest.skip("an installed biped9, not a source tree")
+    newest = max(path.stat().st_mtime for path in sources)
+    assert built.stat().st_mtime >= newest, f"rebuild {built.name}: pip install -e ."
+
+
+@pytest.mark.slow
+def test_a_pure_python_walk_is_the_same_walk() -> None:
+    """BIPED9_PURE_PYTHON=1: the twins walk a box robot one step to the same bits."""
+    script = (
+        "import json\n"
+        "from biped9.control import smc_kernel\n"
+        "from biped9.hybrid import integrator\n"
+        "from biped9.model import PAPER_ERRORS, UncertaintyModel, draw_parameters, "
+        "nominal_parameters\n"
+        "from biped9.sim.config import WalkConfig\n"
+        "from biped9.sim.simulator import walk\n"
+        "params = draw_parameters(nominal_parameters(), "
+        "UncertaintyModel(PAPER_ERRORS, 'uniform', symmetric=True), 3)\n"
+        "r = walk(WalkConfig(steps=1, true_params=params))\n"
+        "native = [smc_kernel.NATIVE, integrator._native is not None]\n"
+        "print(json.dumps([native, r.metrics.status, r.trajectory.joints.tobytes().hex(), "
+        "r.trajectory.torque.tobytes().hex()]))\n"
+    )
+    runs = []
+    for pure in ("0", "1"):
+        env = dict(os.environ, BIPED9_PURE_PYTHON=pure)
+        done = subprocess.run(
+            [sys.executable, "-c", script], env=env, capture_output=True, text=True, check=True
+        )
+        runs.append(json.loads(done.stdout.strip().splitlines()[-1]))
+    (compiled, status, *arrays), (twins, twin_status, *twin_arrays) = runs
+    assert compiled == [True, True] and twins == [False, False]
+    assert status == twin_status == "ok"
+    assert arrays == twin_arrays
