@@ -8,6 +8,8 @@ Times, interleaved ``--repeat`` times in one run (the best of each is printed, a
   DIR first on its path: the before/after ratio of a change;
 - the MuJoCo-driven loop of ``scripts/bench_mujoco_loop.py`` (issue 11's reference point; skipped
   when MuJoCo is not installed);
+- the Pinocchio calls of biped9's closed loop alone (recorded in a walk, replayed): the floor of
+  any loop that makes the same calls from Python;
 - the SMC controller tick and the CRBA + C + G floor of its nominal model;
 - ``biped9 walk`` (5 steps, nominal) from the shell, as a user runs it: with the nominal
   references in the disk cache, and with an empty cache (they are built), each beside the
@@ -52,6 +54,50 @@ wall, cpu = time.perf_counter() - wall, time.process_time() - cpu
 sim, status = result.metrics.sim_time_s, result.metrics.status
 print(json.dumps({{"wall": wall / sim * 1e3, "cpu": cpu / sim * 1e3, "status": status}}))
 """
+
+
+#: What a subprocess runs to find the floor the loop's Pinocchio calls set: every call a walk
+#: makes to pinocchio's functions is recorded (function and arguments), then replayed alone, best
+#: of 3; prints {"calls": per tick, "ms": per simulated second}. The arguments are those of the
+#: calls (arrays a caller reuses hold their last values: the same work, other numbers).
+_PINOCCHIO_FLOOR = """
+import json, time
+import pinocchio as pin
+from biped9.gait.pattern import GaitPattern
+from biped9.gait.walking_reference import cached_walking_reference
+from biped9.model.parameters import nominal_parameters
+from biped9.sim.config import WalkConfig
+from biped9.sim.simulator import walk
+cached_walking_reference(nominal_parameters(), GaitPattern())
+calls = []
+def recording(f):
+    def call(*args, **kwargs):
+        calls.append((f, args, kwargs))
+        return f(*args, **kwargs)
+    return call
+originals = {{n: f for n, f in vars(pin).items()
+             if n[:1].islower() and type(f).__module__ == "Boost.Python"}}
+for name, f in originals.items():
+    setattr(pin, name, recording(f))
+result = walk(WalkConfig(steps={steps}, record=False))
+for name, f in originals.items():
+    setattr(pin, name, f)
+best = float("inf")
+for _ in range(3):
+    start = time.perf_counter()
+    for f, args, kwargs in calls:
+        f(*args, **kwargs)
+    best = min(best, time.perf_counter() - start)
+sim = result.metrics.sim_time_s
+print(json.dumps({{"calls": len(calls) / (sim / 0.002), "ms": best / sim * 1e3}}))
+"""
+
+
+def pinocchio_floor(steps: int) -> dict[str, float]:
+    """The loop's Pinocchio calls alone: {"calls": per tick, "ms": per simulated second}."""
+    script = _PINOCCHIO_FLOOR.format(steps=steps)
+    out = subprocess.run([sys.executable, "-c", script], check=True, capture_output=True)
+    return dict(json.loads(out.stdout.decode().strip().splitlines()[-1]))
 
 
 def best(stmt: Callable[[], object], number: int = 2000, repeat: int = 5) -> float:
@@ -184,6 +230,11 @@ def main(argv: Sequence[str] | None = None) -> int:
         )
     else:
         print("MuJoCo-driven loop: skipped (MuJoCo is not installed: pip install biped9[mujoco])")
+    floor = pinocchio_floor(args.steps)
+    print(
+        f"its Pinocchio calls alone:  {floor['ms']:7.1f};  {floor['calls']:.0f} calls per tick "
+        f"(the floor of a loop that makes them from Python)"
+    )
     warm, cold = time_cli_runs(args.repeat)
     imports = min(time_imports() for _ in range(args.repeat))
     print(

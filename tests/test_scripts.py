@@ -75,3 +75,12 @@ def test_step_convergence_shrinks_with_the_step(capsys: pytest.CaptureFixture[st
     assert 1e-9 < float(pose_1) < 4e-9
     assert 6e-11 < float(pose_2) < 3e-10
     assert float(pose_1) > 10.0 * float(pose_2)
+
+
+@pytest.mark.slow
+def test_the_pinocchio_floor_replays_a_walks_calls() -> None:
+    """bench_walk's floor records the loop's Pinocchio calls and replays them: ABA (RK4's
+    stages), RNEA (the contact forces, the SMC), kinematics (the guards) every tick."""
+    floor = load("bench_walk.py")["pinocchio_floor"](1)
+    assert 30 < floor["calls"] < 120  # 57 per tick on the nominal walk (2026-12-22)
+    assert 0 < floor["ms"] < 1000

@@ -76,7 +76,7 @@ bad:
 /* re, im (n n + n each) = sum over terms of |Re p|, |Im p| times the term's weights, the two
  * (n, n) blocks symmetric (see smc_kernel.bound_terms). */
 static int bound_terms(const Tables *t, const double *q, double *re, double *im) {
-    const Py_ssize_t n = t->n, nn = n * n, columns = nn + n;
+    const Py_ssize_t n = t->n, columns = n * n + n;
     double e_re[MAX_NV + 1], e_im[MAX_NV + 1], theta = 0.0;
     e_re[0] = 1.0;
     e_im[0] = 0.0;
@@ -99,7 +99,7 @@ static int bound_terms(const Tables *t, const double *q, double *re, double *im)
             int64_t column = t->col[k];
             if (column < 0 || column >= columns) goto bad;
             re[column] += p_re * t->w[k];
-            if (column < nn) im[column] += p_im * t->w[k];
+            im[column] += p_im * t->w[k];
         }
     }
     for (Py_ssize_t i = 0; i < n; i++) { /* the symmetric blocks: the lower triangle mirrors */

@@ -54,9 +54,9 @@ def pack_tables(
             theta_k) and e_0 = 1.
         a: (T,) the index a of each term (0..n).
         b: (T,) the index b of each term (0..n).
-        weights: (T, n n + n): |Re p_t| adds weights[t] to the Re accumulators, |Im p_t| its
-            first n n columns to the Im ones (`bound_terms`). Those n n columns are two
-            symmetric (n, n) blocks (row-major): only their upper triangles are read.
+        weights: (T, n n + n): |Re p_t| and |Im p_t| times weights[t] add to the Re and Im
+            accumulators (`bound_terms`). The first n n columns are a symmetric (n, n) block
+            (row-major): only its upper triangle is read.
 
     Returns:
         floats = [sign, Re c, Im c, the nonzero weights row by row], ints = [n, T, nnz, a, b,
@@ -101,7 +101,7 @@ def _bound_terms(floats: np.ndarray, ints: np.ndarray, q: np.ndarray) -> tuple[l
     """(re, im) as lists: see `bound_terms`."""
     n, fs, ix = _unpacked(floats, ints)
     terms, nnz = ix[1], ix[2]
-    nn, columns = n * n, n * n + n
+    columns = n * n + n
     c_re, c_im, w = fs[n : n + terms], fs[n + terms : n + 2 * terms], fs[n + 2 * terms :]
     a, b = ix[3 : 3 + terms], ix[3 + terms : 3 + 2 * terms]
     row, col = ix[3 + 2 * terms : 4 + 3 * terms], ix[4 + 3 * terms :]
@@ -127,8 +127,7 @@ def _bound_terms(floats: np.ndarray, ints: np.ndarray, q: np.ndarray) -> tuple[l
             if not 0 <= column < columns:
                 raise ValueError("the bound's tables index outside their arrays")
             re[column] += p_re * w[k]
-            if column < nn:
-                im[column] += p_im * w[k]
+            im[column] += p_im * w[k]
     for i in range(n):  # the symmetric blocks: the lower triangle mirrors
         for j in range(i + 1, n):
             re[j * n + i] = re[i * n + j]
@@ -139,11 +138,12 @@ def _bound_terms(floats: np.ndarray, ints: np.ndarray, q: np.ndarray) -> tuple[l
 def bound_terms_py(
     floats: np.ndarray, ints: np.ndarray, q: np.ndarray, re: np.ndarray, im: np.ndarray
 ) -> None:
-    """Write sum_t |Re p_t| weights[t] into re, sum_t |Im p_t| weights[t, :n n] into im.
+    """Write sum_t |Re p_t| weights[t] into re and sum_t |Im p_t| weights[t] into im.
 
     With `pack_tables`' terms p_t at the joint angles q (n,), summed over t in order; the two
     (n, n) blocks are made symmetric (their lower triangles copy the upper ones). For
-    `ModelErrorBound`'s tables, re holds vec dD then dG, im vec dD' (and zeros).
+    `ModelErrorBound`'s tables, re holds vec dD then dG, im vec dD' (then terms it does not
+    use).
     """
     if np.shares_memory(re, im):
         raise ValueError("re and im overlap")
