@@ -20,19 +20,24 @@ PURE_PYTHON = os.environ.get("BIPED9_PURE_PYTHON", "") == "1"
 
 
 def load(name: str) -> ModuleType | None:
-    """The compiled extension ``name`` (e.g. "biped9.hybrid._rk4_kernel"), or None.
+    """The compiled extension ``name``, or None for its Python twin.
 
-    None when `PURE_PYTHON`, or (with a RuntimeWarning) when it was not built.
+    Args:
+        name: the extension's module, e.g. "biped9.hybrid._rk4_kernel".
+
+    Returns:
+        the module; None when `PURE_PYTHON`, or (with a RuntimeWarning that says why) when it
+        cannot be imported: not built, or built for another Python.
     """
     if PURE_PYTHON:
         return None
     try:
         return importlib.import_module(name)
-    except ImportError:
+    except ImportError as error:
         warnings.warn(
-            f"biped9's compiled kernel {name} is not built (no C compiler when biped9 was "
-            "installed?); using its Python twin: the same results, a slower walk",
+            f"biped9's compiled kernel {name} cannot be imported ({error}; was biped9 installed "
+            "without a C compiler?); using its Python twin: the same results, a slower walk",
             RuntimeWarning,
-            stacklevel=2,
+            stacklevel=3,  # the module that loads it is imported by the user's import
         )
         return None

@@ -11,10 +11,12 @@ import sys
 
 import pytest
 
+from biped9 import native
 from biped9.control import smc_kernel
 from biped9.hybrid import integrator
 
 
+@pytest.mark.skipif(native.PURE_PYTHON, reason="BIPED9_PURE_PYTHON=1 asks for the twins")
 def test_the_compiled_kernels_are_in_use() -> None:
     """A build of biped9 with a C compiler uses them (the suite runs on one)."""
     from biped9.control import _smc_kernel  # type: ignore[attr-defined]
@@ -36,8 +38,8 @@ def test_the_built_kernels_are_not_older_than_their_sources(name: str, source: s
     """A C edit without a rebuild (``pip install -e .``) would run, and test, the old kernel."""
     built = pathlib.Path(importlib.import_module(name).__file__ or "")
     sources = [built.parent / source, built.parents[1] / "_buffers.h"]
-    if not all(path.exists() for path in sources):
-        pytest.skip("an installed biped9, not a source tree")
+    if not (built.parents[2] / ".git").exists():
+        pytest.skip("an installed biped9, not a checkout built in place")
     newest = max(path.stat().st_mtime for path in sources)
     assert built.stat().st_mtime >= newest, f"rebuild {built.name}: pip install -e ."
 

@@ -7,8 +7,9 @@
  * module calls them.
  *
  * Arrays arrive through the buffer protocol: vectors are C-contiguous float64, matrices any
- * strided (nv, nv) float64, tables as `smc_kernel` packs them. An output may be an input of the
- * same call (each element is read before it is written), except re and im of bound_terms.
+ * strided (nv, nv) float64, tables as `smc_kernel` packs them. An output may be the same array
+ * as an input of the call (each element is read before it is written), except re and im of
+ * bound_terms. Unlike numpy, no floating-point warning is raised.
  * Sizes and indices are checked on every call (a few hundred comparisons): a bad table raises
  * ValueError, it never reads outside its buffers.
  */
@@ -224,6 +225,9 @@ static PyObject *py_balanced_law(PyObject *self, PyObject *const *args, Py_ssize
     Views views = {.count = 0};
     Matrix Minv;
     if (check_nargs(nargs, 8, "balanced_law") < 0) goto fail;
+    /* the scalar first: its __float__ may run Python code, which must not see our views */
+    double light_inertia = PyFloat_AsDouble(args[6]);
+    if (light_inertia == -1.0 && PyErr_Occurred()) goto fail;
     Py_buffer *first = view_of(&views, args[0], PyBUF_C_CONTIGUOUS, "d", "tau_hat");
     if (first == NULL) goto fail;
     const Py_ssize_t n = first->len / 8;
@@ -233,8 +237,7 @@ static PyObject *py_balanced_law(PyObject *self, PyObject *const *args, Py_ssize
     if (s == NULL || matrix(&views, args[3], n, "Minv", &Minv) < 0) goto fail;
     const double *lam = vector(&views, args[4], n, 0, "lambda");
     const double *light = lam ? vector(&views, args[5], n, 0, "light_lambda") : NULL;
-    double light_inertia = light ? PyFloat_AsDouble(args[6]) : -1.0;
-    if (light == NULL || (light_inertia == -1.0 && PyErr_Occurred())) goto fail;
+    if (light == NULL) goto fail;
     double *tau = vector(&views, args[7], n, 1, "tau");
     if (tau == NULL) goto fail;
     for (Py_ssize_t i = 0; i < n; i++) {

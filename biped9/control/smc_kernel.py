@@ -19,10 +19,10 @@ give the same bits (the tests draw states and compare them with ``np.array_equal
 one is used when it was built (`biped9.native`: ``BIPED9_PURE_PYTHON=1`` selects the Python
 one). `NATIVE` says which is in use.
 
-Outputs are written into arrays the caller passes (float64, C-contiguous); an output may be an
-input of the same call, except `bound_terms`' two. Matrices may have any strides. The bound's
-tables are `pack_tables`'. The twins check the sizes as the C kernels do, not the dtypes and
-strides (they read any numbers).
+Outputs are written into arrays the caller passes (float64, C-contiguous); an output may be the
+same array as an input of the call, except `bound_terms`' two. Matrices may have any strides.
+The bound's tables are `pack_tables`'. The twins check the sizes as the C kernels do, not the
+dtypes and strides (they read any numbers).
 """
 
 from __future__ import annotations

@@ -66,6 +66,11 @@ _stage = _native.rk4_stage if _native else rk4_stage_py
 _combine = _native.rk4_combine if _native else rk4_combine_py
 
 
+def _floats(a: np.ndarray) -> np.ndarray:
+    """``a`` as the kernels read it: C-contiguous float64 (itself when it is, as ABA's are)."""
+    return np.ascontiguousarray(a, dtype=float)
+
+
 def rk4_step(
     acceleration: Acceleration,
     t: float,
@@ -76,6 +81,8 @@ def rk4_step(
 ) -> tuple[np.ndarray, np.ndarray]:
     """One classic RK4 step of q'' = acceleration(t, q, q') over h.
 
+    The arithmetic is in float64 (what biped9's models give and take).
+
     Args:
         acceleration: f(t, q, v) -> (n,) accelerations.
         t: time at the start [s].
@@ -85,18 +92,18 @@ def rk4_step(
         a_start: acceleration(t, q, v), if the caller has it (the first stage is then free).
 
     Returns:
-        (q, v) at t + h: new arrays (rows of one block, which also holds the stages).
+        (q, v) at t + h: new float64 arrays (rows of one block, which also holds the stages).
     """
     q, v = np.ascontiguousarray(q, dtype=float), np.ascontiguousarray(v, dtype=float)
     half = 0.5 * h
-    a1 = a_start if a_start is not None else acceleration(t, q, v)
+    a1 = _floats(a_start if a_start is not None else acceleration(t, q, v))
     q2, v2, q3, v3, q4, v4, q_end, v_end = np.empty((8, len(q)))
     _stage(q, v, v, a1, half, q2, v2)
-    a2 = acceleration(t + half, q2, v2)
+    a2 = _floats(acceleration(t + half, q2, v2))
     _stage(q, v, v2, a2, half, q3, v3)
-    a3 = acceleration(t + half, q3, v3)
+    a3 = _floats(acceleration(t + half, q3, v3))
     _stage(q, v, v3, a3, h, q4, v4)
-    a4 = acceleration(t + h, q4, v4)
+    a4 = _floats(acceleration(t + h, q4, v4))
     _combine(q, v, v2, v3, v4, a1, a2, a3, a4, h / 6.0, q_end, v_end)
     return q_end, v_end
 

@@ -16,10 +16,10 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from biped9.control import ModelErrorBound, smc_kernel
-from biped9.control import _smc_kernel as native  # type: ignore[attr-defined]
 from biped9.control.gains import inverse_mass_matrix
 from biped9.model import PhaseModel
 
+native = pytest.importorskip("biped9.control._smc_kernel", reason="not built (no C compiler)")
 PHASES = ("kick", "foot_flat")
 
 

@@ -9,9 +9,9 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 from hypothesis.extra import numpy as hnp
 
-from biped9.hybrid import _rk4_kernel as native  # type: ignore[attr-defined]
 from biped9.hybrid.integrator import rk4_combine_py, rk4_stage_py, rk4_step
 
+native = pytest.importorskip("biped9.hybrid._rk4_kernel", reason="not built (no C compiler)")
 floats = st.floats(allow_nan=True, allow_infinity=True, width=64)
 vectors = st.integers(1, 12).flatmap(
     lambda n: st.lists(hnp.arrays(np.float64, n, elements=floats), min_size=9, max_size=9)
@@ -64,7 +64,12 @@ def test_outputs_may_be_the_inputs() -> None:
     q, v, w, a = (np.arange(4.0) + k for k in range(4))
     want_q, want_v = q + 0.5 * w, v + 0.5 * a
     native.rk4_stage(q, v, w, a, 0.5, q, v)  # in place
-    assert np.array_equal(q, want_q) and np.array_equal(v, want_v)
+    assert same_bits(q, want_q) and same_bits(v, want_v)
+    arrays = [np.arange(4.0) * k - 1 for k in range(9)]
+    want = [np.empty(4), np.empty(4)]
+    native.rk4_combine(*arrays, 0.1, *want)
+    native.rk4_combine(*arrays, 0.1, arrays[0], arrays[1])  # into q and v
+    assert same_bits(arrays[0], want[0]) and same_bits(arrays[1], want[1])
 
 
 def test_bad_input_is_refused() -> None:
@@ -75,11 +80,11 @@ def test_bad_input_is_refused() -> None:
         native.rk4_stage(np.zeros(6)[::2], x, x, x, 0.1, x.copy(), x.copy())
     with pytest.raises(ValueError, match="float64"):
         native.rk4_stage(x.astype(np.float32), x, x, x, 0.1, x.copy(), x.copy())
+    read_only = x.copy()
+    read_only.flags.writeable = False
     with pytest.raises(ValueError, match=r"read-only|writable"):
-        read_only = x.copy()
-        read_only.flags.writeable = False
         native.rk4_stage(x, x, x, x, 0.1, read_only, x.copy())
     with pytest.raises(TypeError, match="takes 12 arguments"):
         native.rk4_combine(x, x, 0.1)
-    with pytest.raises(TypeError):
+    with pytest.raises(TypeError, match="must be real number"):
         native.rk4_stage(x, x, x, x, "h", x.copy(), x.copy())
