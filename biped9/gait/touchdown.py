@@ -12,11 +12,11 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.optimize import brentq
 
 from biped9.errors import Biped9Error
 from biped9.gait.pattern import GaitPattern
 from biped9.hybrid.contacts import sole_height
+from biped9.hybrid.integrator import brentq
 from biped9.model.robot import Robot
 from biped9.model.urdf import other_side
 

@@ -8,11 +8,11 @@ same RK4 step: the located state is exactly the state the integrator reaches the
 
 from __future__ import annotations
 
+import math
 from collections.abc import Callable
 from typing import TypeVar
 
 import numpy as np
-from scipy.optimize import brentq
 
 from biped9 import native
 from biped9.errors import Biped9Error
@@ -106,6 +106,96 @@ def rk4_step(
     a4 = _floats(acceleration(t + h, q4, v4))
     _combine(q, v, v2, v3, v4, a1, a2, a3, a4, h / 6.0, q_end, v_end)
     return q_end, v_end
+
+
+def _signbit(x: float) -> bool:
+    return math.copysign(1.0, x) < 0.0
+
+
+def brentq(
+    f: Callable[[float], float],
+    a: float,
+    b: float,
+    xtol: float = 2e-12,
+    rtol: float = 4 * np.finfo(float).eps,
+    maxiter: int = 100,
+) -> float:
+    """A root of f in [a, b] by Brent's method: scipy.optimize.brentq's, to the bit.
+
+    The same algorithm as scipy's (Brent 1973, chapter 4, as scipy's ``brentq.c`` writes it:
+    inverse quadratic interpolation or the secant, else bisection), operation for operation,
+    so that it returns the same doubles (the tests compare the two on drawn functions). Here
+    so that a walk does not import scipy.optimize, a quarter of a second of `biped9 walk`'s
+    start.
+
+    Args:
+        f: the function; f(a) and f(b) of opposite signs (or one of them zero).
+        a: one end of the bracket.
+        b: the other end.
+        xtol: absolute tolerance on the root (> 0).
+        rtol: relative tolerance on the root (>= 4 eps).
+        maxiter: the most iterations.
+
+    Returns:
+        x with |x - root| <= xtol + rtol |x| (or f(x) == 0).
+
+    Raises:
+        ValueError: for f(a), f(b) of the same sign, a NaN value, or tolerances out of range.
+        RuntimeError: if it did not converge within maxiter iterations.
+    """
+    if maxiter < 0:
+        raise ValueError("maxiter must be >= 0")
+    if xtol <= 0:
+        raise ValueError(f"xtol too small ({xtol:g} <= 0)")
+    if rtol < 4 * np.finfo(float).eps:
+        raise ValueError(f"rtol too small ({rtol:g} < {4 * np.finfo(float).eps:g})")
+
+    xtol, rtol = float(xtol), float(rtol)  # Python floats throughout, as scipy's C doubles
+
+    def value(x: float) -> float:
+        fx = float(f(x))
+        if math.isnan(fx):
+            raise ValueError(f"the function is NaN at x={x!r}")
+        return fx
+
+    x_pre, x_cur = float(a), float(b)
+    x_blk, f_blk, s_pre, s_cur = 0.0, 0.0, 0.0, 0.0
+    f_pre, f_cur = value(x_pre), value(x_cur)
+    if f_pre * f_cur > 0:  # scipy's test (its product may underflow to 0: then no error)
+        raise ValueError("f(a) and f(b) must have different signs")
+    if f_pre == 0:
+        return x_pre
+    if f_cur == 0:
+        return x_cur
+    for _ in range(maxiter):
+        if f_pre != 0 and f_cur != 0 and _signbit(f_pre) != _signbit(f_cur):
+            x_blk, f_blk = x_pre, f_pre
+            s_pre = s_cur = x_cur - x_pre
+        if abs(f_blk) < abs(f_cur):
+            x_pre, x_cur, x_blk = x_cur, x_blk, x_cur
+            f_pre, f_cur, f_blk = f_cur, f_blk, f_cur
+        delta = (xtol + rtol * abs(x_cur)) / 2
+        s_bis = (x_blk - x_cur) / 2
+        if f_cur == 0 or abs(s_bis) < delta:
+            return x_cur
+        if abs(s_pre) > delta and abs(f_cur) < abs(f_pre):
+            if x_pre == x_blk:  # interpolate (secant)
+                s_try = -f_cur * (x_cur - x_pre) / (f_cur - f_pre)
+            else:  # extrapolate (inverse quadratic)
+                d_pre = (f_pre - f_cur) / (x_pre - x_cur)
+                d_blk = (f_blk - f_cur) / (x_blk - x_cur)
+                s_try = -f_cur * (f_blk * d_blk - f_pre * d_pre) / (d_blk * d_pre * (f_blk - f_pre))
+            limit = abs(s_pre) if abs(s_pre) < 3 * abs(s_bis) - delta else 3 * abs(s_bis) - delta
+            if 2 * abs(s_try) < limit:  # a good short step
+                s_pre, s_cur = s_cur, s_try
+            else:
+                s_pre = s_cur = s_bis
+        else:
+            s_pre = s_cur = s_bis
+        x_pre, f_pre = x_cur, f_cur
+        x_cur += s_cur if abs(s_cur) > delta else (delta if s_bis > 0 else -delta)
+        f_cur = value(x_cur)
+    raise RuntimeError(f"brentq: no convergence in {maxiter} iterations (at x={x_cur!r})")
 
 
 def locate_event(

@@ -10,10 +10,10 @@ from __future__ import annotations
 import functools
 
 import numpy as np
-from scipy.optimize import brentq
 
 from biped9.gait.curves import Knot, QuinticSpline
 from biped9.hybrid.contacts import sole_height
+from biped9.hybrid.integrator import brentq
 from biped9.model.robot import Robot
 from biped9.model.urdf import other_side
 

@@ -2,12 +2,16 @@
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 import pinocchio as pin
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from biped9.errors import Biped9Error
-from biped9.hybrid.integrator import EVENT_TIME_TOL_S, locate_event, rk4_step
+from biped9.hybrid.integrator import EVENT_TIME_TOL_S, brentq, locate_event, rk4_step
 from biped9.model import PhaseModel, Robot
 from biped9.sim.config import WalkConfig
 
@@ -124,3 +128,43 @@ def test_a_guard_already_down_is_an_event_at_once() -> None:
 def test_a_guard_that_did_not_cross_is_refused() -> None:
     with pytest.raises(Biped9Error, match="did not cross zero"):
         locate_event(falling(1.0), lambda state: float(state[0][0]), 0.01)
+
+
+@settings(max_examples=300, deadline=None)
+@given(
+    st.lists(st.floats(-3.0, 3.0), min_size=1, max_size=5),
+    st.floats(0.1, 5.0),
+    st.floats(-2.0, 2.0),
+    st.sampled_from([2e-12, 1e-9, 1e-3]),
+)
+def test_brentq_is_scipys_to_the_bit(
+    roots: list[float], scale: float, shift: float, xtol: float
+) -> None:
+    """On polynomials and their sines, brackets from drawn numbers: the same root, or error."""
+    import scipy.optimize
+
+    def f(x: float) -> float:
+        return float(np.sin(scale * np.prod([x - r for r in roots])) + 0.01 * shift)
+
+    for a, b in ((-4.0, 4.0), (min(roots) - 0.5, max(roots) + 0.3), (shift, 4.0)):
+        try:
+            want: float | type[Exception] = scipy.optimize.brentq(f, a, b, xtol=xtol)
+        except (ValueError, RuntimeError) as error:
+            want = type(error)
+        try:
+            got: float | type[Exception] = brentq(f, a, b, xtol=xtol)
+        except (ValueError, RuntimeError) as error:
+            got = type(error)
+        assert got == want and type(got) is type(want)
+
+
+def test_brentq_refuses_what_scipy_refuses() -> None:
+    with pytest.raises(ValueError, match="different signs"):
+        brentq(lambda x: x * x + 1.0, -1.0, 1.0)
+    with pytest.raises(ValueError, match="NaN"):
+        brentq(lambda x: math.nan, -1.0, 1.0)
+    with pytest.raises(ValueError, match="xtol"):
+        brentq(lambda x: x, -1.0, 1.0, xtol=0.0)
+    with pytest.raises(RuntimeError, match="no convergence"):
+        brentq(lambda x: x**3 - 0.3, -1.0, 1.0, maxiter=2)
+    assert brentq(lambda x: x, 0.0, 1.0) == 0.0  # a root at an end
