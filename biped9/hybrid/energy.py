@@ -69,7 +69,9 @@ class EnergyAudit:
 
     def add_work(self, tau: np.ndarray, dj: np.ndarray) -> None:
         """Add the work tau . dj of torques held over a joint displacement (8,) each."""
-        self.work += float(tau @ dj)
+        # `ndarray.dot`, not `@`: the same product of two vectors (matmul hands it to the same
+        # dot) without the ufunc machinery, about half the cost per substep
+        self.work += float(tau.dot(dj))
 
     def add_impact(self, loss: float) -> None:
         """Add the kinetic energy an impact took [J]."""

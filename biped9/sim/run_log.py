@@ -9,6 +9,7 @@ both plants; `biped9.sim.walk_log.WalkLog` (the ideal plant) and
 
 from __future__ import annotations
 
+import functools
 import time
 from collections.abc import Container, Mapping
 from typing import Any, Protocol
@@ -23,6 +24,24 @@ from biped9.sim.trajectory import Trajectory
 #: A support's reaction: (F_x, F_z, M_y) about its M, the CoP from M [m], its margin [m] and
 #: the friction ratio |F_x| / F_z.
 Reaction = tuple[np.ndarray, float, float, float]
+
+
+def _on_ground_mask(on_ground: Container[str]) -> np.ndarray:
+    """(len(CONTACT_POINTS),) which contact points are ``on_ground``.
+
+    A tuple of points (the ideal plant's contact set) gets its mask once (`_points_mask`).
+    """
+    if isinstance(on_ground, tuple):
+        return _points_mask(on_ground)
+    return np.array([p in on_ground for p in CONTACT_POINTS])
+
+
+@functools.cache
+def _points_mask(points: tuple[str, ...]) -> np.ndarray:
+    """`_on_ground_mask` of a tuple, read-only: one array shared by the ticks' rows."""
+    mask = np.array([p in points for p in CONTACT_POINTS])
+    mask.flags.writeable = False
+    return mask
 
 
 class LoggedStep(Protocol):
@@ -102,7 +121,7 @@ class RunLog:
             tracked,
             wrench, cop, margin, ratio,
             q_world, v_world,
-            np.array([p in on_ground for p in CONTACT_POINTS]), contact_force,
+            _on_ground_mask(on_ground), contact_force,
             violations, filter_change,
             True,  # regular
         )  # fmt: skip

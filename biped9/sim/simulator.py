@@ -66,6 +66,9 @@ LANDING_GRACE_S = 1.0
 #: ends "inconsistent" (a landing has fewer than 10; an endless cycle of touchdowns and
 #: lift-offs, each a new tick at the impact, would never reach the next tick).
 MAX_TICK_EVENTS = 50
+#: The force (f_x, f_z) of a sole point off the ground (read-only: shared by every tick).
+_NO_FORCE = np.zeros(2)
+_NO_FORCE.flags.writeable = False
 
 
 @dataclass(frozen=True)
@@ -298,8 +301,8 @@ class _Walk:
                 phase = "kick"
             sole = None
             if measured is not None:
-                zero = np.zeros(2)
-                sole = np.array([measured.forces.get(p, zero) for p in self.sole_points[support]])
+                forces, points = measured.forces, self.sole_points[support]
+                sole = np.array([forces.get(p, _NO_FORCE) for p in points])
             held, j_seen, jd_seen = self.seen(state, support, phase, (j, jd))
             tau, violations, ref_j, ref_jd = control.torques(
                 t,

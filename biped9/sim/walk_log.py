@@ -73,6 +73,8 @@ class WalkLog(RunLog):
         self.infeasible_ticks = 0
         self.max_snap = 0.0
         self.max_energy_residual = 0.0
+        # `support_reaction`'s frames: (support, its points on the ground) -> (its M, *points)
+        self._reaction_frames: dict[tuple[str, tuple[str, ...]], tuple[str, ...]] = {}
 
     def impact(self, step: StepLog, impact: ImpactResult, state: PlantState) -> None:
         """Note an impact and the state it left (its coordinates' snap)."""
@@ -128,12 +130,19 @@ class WalkLog(RunLog):
         inside the span of the points on the ground (0 on a single point).
         """
         points = state.mode.contacts.on(support)
-        x_M, *x = self.world_air.frame_xs(q_world, (f"{support}_M", *points))
+        frames = self._reaction_frames.get((support, points))
+        if frames is None:  # the frames per support and points, not built again every tick
+            frames = self._reaction_frames[support, points] = (f"{support}_M", *points)
+        x_M, *x = self.world_air.frame_xs(q_world, frames)
         xs = [x_p - x_M for x_p in x]
-        F_x, F_z = _total_force(guards.forces, points)
-        moment = 0.0  # sum of x_p f_z: M_y = -moment
+        # one pass over the points: the force's sums as `_total_force` adds them, and the
+        # moment's, each in the points' order
+        F_x = F_z = moment = 0.0  # moment: sum of x_p f_z, M_y = -moment
         for x_p, p in zip(xs, points, strict=True):
-            moment += x_p * guards.forces[p].item(1)
+            f_x, f_z = guards.forces[p].tolist()
+            F_x += f_x
+            F_z += f_z
+            moment += x_p * f_z
         M_y = -moment
         wrench = np.array([F_x, F_z, M_y])
         if F_z <= 0.0:
