@@ -14,6 +14,7 @@ import pytest
 from biped9 import native
 from biped9.control import smc_kernel
 from biped9.hybrid import integrator
+from biped9.sim import simulator
 
 
 @pytest.mark.skipif(native.PURE_PYTHON, reason="BIPED9_PURE_PYTHON=1 asks for the twins")
@@ -21,10 +22,12 @@ def test_the_compiled_kernels_are_in_use() -> None:
     """A build of biped9 with a C compiler uses them (the suite runs on one)."""
     from biped9.control import _smc_kernel  # type: ignore[attr-defined]
     from biped9.hybrid import _rk4_kernel  # type: ignore[attr-defined]
+    from biped9.sim import _watch_kernel  # type: ignore[attr-defined]
 
     assert smc_kernel.NATIVE
     assert smc_kernel.torque_error is _smc_kernel.torque_error
     assert integrator._stage is _rk4_kernel.rk4_stage
+    assert simulator._divergence is _watch_kernel.divergence
 
 
 @pytest.mark.parametrize(
@@ -32,6 +35,7 @@ def test_the_compiled_kernels_are_in_use() -> None:
     [
         ("biped9.control._smc_kernel", "_smc_kernel.c"),
         ("biped9.hybrid._rk4_kernel", "_rk4_kernel.c"),
+        ("biped9.sim._watch_kernel", "_watch_kernel.c"),
     ],
 )
 def test_the_built_kernels_are_not_older_than_their_sources(name: str, source: str) -> None:
@@ -58,7 +62,9 @@ def test_a_pure_python_walk_is_the_same_walk() -> None:
         "params = draw_parameters(nominal_parameters(), "
         "UncertaintyModel(PAPER_ERRORS, 'uniform', symmetric=True), 3)\n"
         "r = walk(WalkConfig(steps=1, true_params=params))\n"
-        "native = [smc_kernel.NATIVE, integrator._native is not None]\n"
+        "from biped9.sim import simulator\n"
+        "native = [smc_kernel.NATIVE, integrator._native is not None, "
+        "simulator._native is not None]\n"
         "print(json.dumps([native, r.metrics.status, r.trajectory.joints.tobytes().hex(), "
         "r.trajectory.torque.tobytes().hex()]))\n"
     )
@@ -70,6 +76,6 @@ def test_a_pure_python_walk_is_the_same_walk() -> None:
         )
         runs.append(json.loads(done.stdout.strip().splitlines()[-1]))
     (compiled, status, *arrays), (twins, twin_status, *twin_arrays) = runs
-    assert compiled == [True, True] and twins == [False, False]
+    assert compiled == [True, True, True] and twins == [False, False, False]
     assert status == twin_status == "ok"
     assert arrays == twin_arrays

@@ -27,6 +27,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from biped9 import native
 from biped9.control.registry import make_controller
 from biped9.errors import ParameterError
 from biped9.gait.step_reference import StepReference
@@ -69,6 +70,29 @@ MAX_TICK_EVENTS = 50
 #: The force (f_x, f_z) of a sole point off the ground (read-only: shared by every tick).
 _NO_FORCE = np.zeros(2)
 _NO_FORCE.flags.writeable = False
+
+
+def divergence_py(
+    v: np.ndarray, q: np.ndarray, j: np.ndarray, rate_limit: float, joint_limit: float
+) -> int:
+    """How a state diverged: 1 runaway or non-finite, 2 a joint folded, 0 not at all.
+
+    1 if a rate of ``v`` is not within +-``rate_limit`` (a nan is not) or a coordinate of ``q``
+    is not finite; else 2 if an angle of ``j`` is beyond +-``joint_limit`` (a nan is not); else
+    0. The twin of the compiled ``biped9.sim._watch_kernel.divergence`` (`biped9.native`).
+    """
+    # on Python floats: a few numbers per substep cost less than numpy's reductions (a nan
+    # rate fails its comparison, as a nan maximum did; a nan angle passes, as a nan max did)
+    runaway = not all(abs(rate) <= rate_limit for rate in v.tolist())
+    if runaway or not all(map(math.isfinite, q.tolist())):
+        return 1
+    return 2 if any(abs(angle) > joint_limit for angle in j.tolist()) else 0
+
+
+_native = native.load("biped9.sim._watch_kernel")
+# compiled: the walk checks every substep, and the twin's three passes over Python floats
+# were most of `_Walk.watch`'s cost
+_divergence = _native.divergence if _native else divergence_py
 
 
 @dataclass(frozen=True)
@@ -452,16 +476,14 @@ class _Walk:
 
         ``j`` is the state's joint angles in the ``support`` chain.
         """
-        # on Python floats: a few numbers per substep cost less than numpy's reductions
-        # (a nan rate fails its comparison, as a nan maximum did)
-        runaway = not all(abs(rate) <= RATE_LIMIT for rate in state.v.tolist())
-        if runaway or not all(map(math.isfinite, state.q.tolist())):
+        diverged = _divergence(state.v, state.q, j, RATE_LIMIT, JOINT_LIMIT_RAD)
+        if diverged == 1:
             self.log.fail(
                 "diverged", f"step {index + 1}: non-finite or runaway state at t={t:.3f} s"
             )
             return
-        angles = [abs(angle) for angle in j.tolist()]
-        if any(angle > JOINT_LIMIT_RAD for angle in angles):  # a nan passes, as a nan max did
+        if diverged == 2:
+            angles = [abs(angle) for angle in j.tolist()]
             turned = angles.index(max(angles))
             self.log.fail(
                 "diverged",
