@@ -2,10 +2,11 @@
 
 A few hot paths of the closed loop are small C extensions, each beside a Python twin that does
 the same operations in the same order and so gives the same bits (their tests compare the two):
-the sliding-mode controller's arithmetic (`biped9.control.smc_kernel`) and RK4's
-(`biped9.hybrid.integrator`). They are built when biped9 is installed (pyproject.toml). The
-twins run instead when ``BIPED9_PURE_PYTHON=1`` is in the environment at import, or when a
-build failed (no C compiler), with a warning: the same results, a slower walk.
+the sliding-mode controller's arithmetic (`biped9.control.smc_kernel`), RK4's
+(`biped9.hybrid.integrator`) and the walk's divergence check per substep
+(`biped9.sim.simulator.divergence_py`). They are built when biped9 is installed
+(pyproject.toml). The twins run instead when ``BIPED9_PURE_PYTHON=1`` is in the environment at
+import, or when a build failed (no C compiler), with a warning: the same results, a slower walk.
 """
 
 from __future__ import annotations

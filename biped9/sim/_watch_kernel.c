@@ -21,14 +21,15 @@ static PyObject *py_divergence(PyObject *self, PyObject *const *args, Py_ssize_t
     Views views = {.count = 0};
     Py_ssize_t nv = 0, nq = 0, nj = 0;
     if (check_nargs(nargs, 5, "divergence") < 0) goto fail;
-    const double *v = any_vector(&views, args[0], &nv, "v");
-    const double *q = v ? any_vector(&views, args[1], &nq, "q") : NULL;
-    const double *j = q ? any_vector(&views, args[2], &nj, "j") : NULL;
-    if (j == NULL) goto fail;
+    /* the scalars first: their __float__ may run Python code, which must not see our views */
     double rate_limit = PyFloat_AsDouble(args[3]);
     if (rate_limit == -1.0 && PyErr_Occurred()) goto fail;
     double joint_limit = PyFloat_AsDouble(args[4]);
     if (joint_limit == -1.0 && PyErr_Occurred()) goto fail;
+    const double *v = any_vector(&views, args[0], &nv, "v");
+    const double *q = v ? any_vector(&views, args[1], &nq, "q") : NULL;
+    const double *j = q ? any_vector(&views, args[2], &nj, "j") : NULL;
+    if (j == NULL) goto fail;
     long code = 0;
     for (Py_ssize_t i = 0; i < nv; i++)
         if (!(fabs(v[i]) <= rate_limit)) code = 1;

@@ -8,9 +8,9 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 from hypothesis.extra import numpy as hnp
 
-from biped9.sim import _watch_kernel as native  # type: ignore[attr-defined]
 from biped9.sim.simulator import JOINT_LIMIT_RAD, RATE_LIMIT, divergence_py
 
+native = pytest.importorskip("biped9.sim._watch_kernel", reason="not built (no C compiler)")
 floats = st.floats(allow_nan=True, allow_infinity=True, width=64)
 # around the limits, where a comparison could tip: the limits themselves and their neighbours
 edges = st.sampled_from(
@@ -58,5 +58,9 @@ def test_what_diverged(v: list[float], q: list[float], j: list[float], expected:
 def test_the_kernel_refuses_what_is_not_a_float_vector() -> None:
     with pytest.raises(ValueError, match="v: expected an array of float64"):
         native.divergence(np.zeros(3, dtype=np.int32), np.zeros(3), np.zeros(3), 1.0, 1.0)
+    with pytest.raises(ValueError, match="contiguous"):
+        native.divergence(np.zeros(3), np.zeros(3), np.zeros(6)[::2], 1.0, 1.0)
     with pytest.raises(TypeError, match=r"divergence\(\) takes 5 arguments"):
         native.divergence(np.zeros(3), np.zeros(3), np.zeros(3), 1.0)
+    with pytest.raises(TypeError, match="must be real number"):
+        native.divergence(np.zeros(3), np.zeros(3), np.zeros(3), "500", 1.0)
