@@ -26,6 +26,8 @@ j_ref + o with rate j_ref' + o'. Nothing of the true robot is used.
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 from biped9.model.parameters import SIDES
@@ -38,8 +40,6 @@ from biped9.model.urdf import other_side
 LEVELING_GAIN = 20.0
 #: The swing ankle's and metatarsal's indices in the 8-joint chain (support mtp ... swing mtp).
 SWING_FOOT_JOINTS = (6, 7)
-#: `SWING_FOOT_JOINTS` as a slice (cheaper to index with than a list).
-_SWING_FOOT = slice(SWING_FOOT_JOINTS[0], SWING_FOOT_JOINTS[-1] + 1)
 #: The frames of each sole's heel A, metatarsal joint M and toe tip B, heel first.
 _SOLE_POINTS = {side: (f"{side}_A", f"{side}_M", f"{side}_B") for side in SIDES}
 
@@ -50,14 +50,19 @@ def sole_pitches(robot: Robot, support: str, j: np.ndarray) -> np.ndarray:
     Relative to the support toe segment (the kick model's root), at the joint angles j (8,);
     positive raises the segment's front end.
     """
-    return _pitches(robot.model(support, "kick"), _SOLE_POINTS[other_side(support)], j)
+    return np.array(_pitches(robot.model(support, "kick"), _SOLE_POINTS[other_side(support)], j))
 
 
-def _pitches(kick: PhaseModel, swing_points: tuple[str, str, str], j: np.ndarray) -> np.ndarray:
-    """`sole_pitches` in the support's kick model, of the swing sole's A, M, B frames."""
-    points = kick.frame_positions(j, swing_points)
-    segments = points[1:] - points[:2]  # (run, rise) of A->M and M->B: one subtraction
-    return np.arctan2(segments[:, 1], segments[:, 0])
+def _pitches(
+    kick: PhaseModel, swing_points: tuple[str, str, str], j: np.ndarray
+) -> tuple[float, float]:
+    """`sole_pitches` in the support's kick model, of the swing sole's A, M, B frames.
+
+    On Python floats: for six numbers, arrays cost more than the arithmetic (``math.atan2`` is
+    the C library's ``atan2``, as ``np.arctan2`` is).
+    """
+    (x_A, z_A), (x_M, z_M), (x_B, z_B) = kick.frame_points(j, swing_points)
+    return math.atan2(z_M - z_A, x_M - x_A), math.atan2(z_B - z_M, x_B - x_M)
 
 
 class SoleLeveling:
@@ -79,7 +84,8 @@ class SoleLeveling:
 
     def reset(self, t: float) -> None:
         """Start a step at time t [s] with no offset."""
-        self._offset, self._rate, self._t = np.zeros(2), np.zeros(2), t
+        # (heel, toe) as Python floats: for two numbers, arrays cost more than the arithmetic
+        self._offset, self._rate, self._t = (0.0, 0.0), (0.0, 0.0), t
 
     def _inverse_sensitivity(self, support: str, j: np.ndarray) -> np.ndarray:
         """G^-1 (2, 2): a constant matrix of +-1 entries (pitches are sums of joint angles)."""
@@ -115,13 +121,22 @@ class SoleLeveling:
             ref_j: (8,) the reference's joint angles without this offset [rad].
             swinging: whether the swing foot is off the ground (otherwise the offset is held).
         """
-        self._offset = self._offset + self._rate * (t - self._t)
+        dt = t - self._t
+        (heel, toe), (heel_rate, toe_rate) = self._offset, self._rate
+        self._offset = (heel + heel_rate * dt, toe + toe_rate * dt)
         self._t = t
-        self._rate = np.zeros(2)
+        self._rate = (0.0, 0.0)
         if swinging and self.gain > 0.0:
             kick, swing_points = self._soles[support]
-            error = _pitches(kick, swing_points, j) - _pitches(kick, swing_points, ref_j)
-            self._rate = self._rate_per_error(support, j) @ error
+            (heel, toe), (heel_ref, toe_ref) = (
+                _pitches(kick, swing_points, j),
+                _pitches(kick, swing_points, ref_j),
+            )
+            error = np.array([heel - heel_ref, toe - toe_ref])
+            heel_rate, toe_rate = (self._rate_per_error(support, j) @ error).tolist()
+            self._rate = (heel_rate, toe_rate)
         angles, rates = np.zeros(8), np.zeros(8)
-        angles[_SWING_FOOT], rates[_SWING_FOOT] = self._offset, self._rate
+        ankle, mtp = SWING_FOOT_JOINTS
+        angles[ankle], angles[mtp] = self._offset
+        rates[ankle], rates[mtp] = self._rate
         return angles, rates
