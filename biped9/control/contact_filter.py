@@ -139,7 +139,8 @@ class ContactFilter:
 
     def reset(self) -> None:
         """Forget the last prediction (a step starts, an impact changed the state)."""
-        self._predicted: np.ndarray | None = None
+        # (w, tau_lock) the model predicted for the last applied torques, as Python floats
+        self._predicted: list[float] | None = None
         self._tau_1: float | None = None
 
     def measured_wrench(self, support: str, sole: np.ndarray) -> np.ndarray:
@@ -152,7 +153,7 @@ class ContactFilter:
         (fx_A, fz_A), (fx_M, fz_M), (fx_B, fz_B) = sole
         return fx_A + fx_M + fx_B, fz_A + fz_M + fz_B, -(x_A * fz_A + x_B * fz_B)
 
-    def _measured(self, support: str, sole: np.ndarray) -> np.ndarray:
+    def _measured(self, support: str, sole: np.ndarray) -> list[float]:
         """The measured wrench and the lock torque the heel's load means under the last tau_1.
 
         tau_lock = tau_1 - x_A f_A (`FlatFootSharing`'s balance); the predicted one when no
@@ -161,10 +162,8 @@ class ContactFilter:
         assert self._predicted is not None
         forces = sole.tolist()
         x_A = self._feet[support][0]
-        lock = (
-            float(self._predicted[3]) if self._tau_1 is None else self._tau_1 - x_A * forces[0][1]
-        )
-        return np.array([*self._sole_wrench(support, forces), lock])
+        lock = self._predicted[3] if self._tau_1 is None else self._tau_1 - x_A * forces[0][1]
+        return [*self._sole_wrench(support, forces), lock]
 
     def conditions(
         self, support: str, phase: str, j: np.ndarray, jd: np.ndarray, cut: slice
@@ -200,20 +199,23 @@ class ContactFilter:
 
     def _point_loads(
         self, support: str, S: np.ndarray, c: np.ndarray
-    ) -> tuple[np.ndarray, np.ndarray]:
+    ) -> tuple[list[list[float]], list[float]]:
         """(L, l): the loads (f_A, f_B) of a flat sole = L (tau, tau_1) + l.
 
-        The heel segment's balance about M gives f_A = (tau_lock - tau_1) / (-x_A); the sole's
-        moment about M, M_y = -(x_A f_A + x_B f_B), gives f_B (M, on the joint's axis, takes
-        what is left of F_z; held both ways by the sole's stop, it may pull).
+        L (2 rows of n + 1) and l (2,) as Python floats: two dozen divisions cost less than the
+        arrays. The heel segment's balance about M gives f_A = (tau_lock - tau_1) / (-x_A); the
+        sole's moment about M, M_y = -(x_A f_A + x_B f_B), gives f_B (M, on the joint's axis,
+        takes what is left of F_z; held both ways by the sole's stop, it may pull).
         """
         x_A, x_B = self._feet[support]
-        n = S.shape[1]
-        L, l = np.zeros((2, n + 1)), np.zeros(2)
-        L[0, :n], L[0, n], l[0] = S[3] / -x_A, 1.0 / x_A, c[3] / -x_A
+        S_M, S_lock = S[2:].tolist()  # the rows of M_y and tau_lock
+        c_M, c_lock = c[2:].tolist()
+        heel = [s / -x_A for s in S_lock]
+        heel.append(1.0 / x_A)
         # f_B = (-M_y - x_A f_A) / x_B = (tau_lock - tau_1 - M_y) / x_B
-        L[1, :n], L[1, n], l[1] = (S[3] - S[2]) / x_B, -1.0 / x_B, (c[3] - c[2]) / x_B
-        return L, l
+        toe = [(s - m) / x_B for s, m in zip(S_lock, S_M, strict=True)]
+        toe.append(-1.0 / x_B)
+        return [heel, toe], [c_lock / -x_A, (c_lock - c_M) / x_B]
 
     def _wrench_bounds(self, support: str, phase: str) -> tuple[np.ndarray, np.ndarray]:
         """The conditions G w <= h on the wrench (G (5, 3), h (5,))."""
@@ -265,8 +267,11 @@ class ContactFilter:
         G, h = self._bounds[support, phase]
         c_seen = c
         if sole is not None and self._predicted is not None:
-            bias = self._measured(support, sole) - self._predicted
-            c_seen = c + bias
+            # c + the bias (measured - predicted), on Python floats: four numbers
+            measured, predicted = self._measured(support, sole), self._predicted
+            c_seen = np.array(
+                [c_i + (m - p) for c_i, m, p in zip(c.tolist(), measured, predicted, strict=True)]
+            )
         n = len(tau_c)
         # the conditions A x <= b on x = tau (n), and tau_1 in foot flat
         A, b = G @ S[:3], h - G @ c_seen[:3]
@@ -277,21 +282,22 @@ class ContactFilter:
         if tau_1c is not None:
             L, l = self._point_loads(support, S, c_seen)
             A_flat = np.zeros((len(A) + 2, n + 1))  # tau_1 is not in the wrench's conditions
-            A_flat[: len(A), :n], A_flat[len(A) :] = A, -L
-            A, b = A_flat, np.concatenate([b, l - MIN_POINT_FORCE_N])
-            x_c = np.empty(n + 1)
-            x_c[:n], x_c[n] = tau_c, tau_1c
+            A_flat[: len(A), :n], A_flat[len(A) :] = A, [[-x for x in row] for row in L]
+            A = A_flat
+            b = np.array([*b.tolist(), l[0] - MIN_POINT_FORCE_N, l[1] - MIN_POINT_FORCE_N])
+            x_c = np.array([*tau_c.tolist(), tau_1c])
         slack = b - A @ x_c
         # the sole can give what the feedback asks (most ticks): the least slack is >= 0 (a
         # ufunc's reduce, without the Python wrapper of ``.all()`` or ``.min()``)
         if np.minimum.reduce(slack) >= 0.0:
-            x, change = x_c.copy(), 0.0
+            x, change = (x_c if flat else x_c.copy()), 0.0  # in foot flat, x_c is this call's
         else:
             x = self._nearest(A, slack, self._metric(D_inv, flat), x_c)
             change = float(np.abs(x - x_c).max())
         tau = x[:n]
         self._tau_1 = float(x[n]) if flat else None
-        self._predicted = S @ tau + c  # what the model alone predicts for the applied torques
+        # what the model alone predicts for the applied torques
+        self._predicted = (S @ tau + c).tolist()
         return FilterResult(tau, change > 0.0, change, self._tau_1)
 
     @staticmethod

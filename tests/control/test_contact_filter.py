@@ -145,7 +145,7 @@ def test_the_point_loads_balance_the_feet_segments(
     tau += np.random.default_rng(seed + 3).uniform(-30.0, 30.0, model.nv)
     contact = ContactFilter(robot)
     S, c, _ = contact._affine("left", "foot_flat", j, jd, cut)
-    L, l = contact._point_loads("left", S, c)
+    L, l = map(np.array, contact._point_loads("left", S, c))
     f_A, f_B = L @ np.append(tau, tau_1) + l
     F_x, F_z, _ = (S @ tau + c)[:3]
     air = robot.model("left", "air")
@@ -181,7 +181,7 @@ def test_a_sharing_that_would_lift_the_heel_is_moved(robot: Robot) -> None:
         if np.all(G @ (S @ tau_c + c) <= h):
             break
     S, c, _ = contact._affine("left", "foot_flat", j, jd, cut)
-    L, l = contact._point_loads("left", S, c)
+    L, l = map(np.array, contact._point_loads("left", S, c))
     lock = (S @ tau_c + c)[3]  # tau_1 = lock unloads the heel exactly
     # tau_1 trades the loads of A and B against M's: raising it unloads both
     for tau_1c in (lock, lock + 50.0):
