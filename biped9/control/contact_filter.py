@@ -287,9 +287,9 @@ class ContactFilter:
             b = np.array([*b.tolist(), l[0] - MIN_POINT_FORCE_N, l[1] - MIN_POINT_FORCE_N])
             x_c = np.array([*tau_c.tolist(), tau_1c])
         slack = b - A @ x_c
-        # the sole can give what the feedback asks (most ticks): the least slack is >= 0 (a
-        # ufunc's reduce, without the Python wrapper of ``.all()`` or ``.min()``)
-        if np.minimum.reduce(slack) >= 0.0:
+        # the sole can give what the feedback asks (most ticks): every slack is >= 0 (not NaN),
+        # tested on Python floats (half the cost of np.minimum.reduce on 5 to 7 numbers)
+        if all(s >= 0.0 for s in slack.tolist()):
             x, change = (x_c if flat else x_c.copy()), 0.0  # in foot flat, x_c is this call's
         else:
             x = self._nearest(A, slack, self._metric(D_inv, flat), x_c)

@@ -46,9 +46,14 @@ def max_min_loads(F_z: float, cop: float, x_A: float, x_B: float) -> np.ndarray:
 
     Outside [x_A, x_B] (or with F_z <= 0) some load is negative: no sharing can hold the foot.
     """
-    f_B = max(F_z * (2 * cop - x_A) / (2 * x_B - x_A), F_z * (cop - x_A) / (x_B - 2 * x_A))
-    f_A = (cop * F_z - x_B * f_B) / x_A
+    f_A, f_B = _heel_and_toe_loads(F_z, cop, x_A, x_B)
     return np.array([f_A, F_z - f_A - f_B, f_B])
+
+
+def _heel_and_toe_loads(F_z: float, cop: float, x_A: float, x_B: float) -> tuple[float, float]:
+    """(f_A, f_B) of `max_min_loads`, as floats (a tick reads f_A alone: no array for it)."""
+    f_B = max(F_z * (2 * cop - x_A) / (2 * x_B - x_A), F_z * (cop - x_A) / (x_B - 2 * x_A))
+    return (cop * F_z - x_B * f_B) / x_A, f_B
 
 
 class FlatFootSharing:
@@ -90,7 +95,7 @@ class FlatFootSharing:
             return 0.0
         x_A, x_B = self._x[support]
         cop = (x_A * f_A + x_B * f_B) / total
-        target = max_min_loads(total, cop, x_A, x_B)
+        target_A, _ = _heel_and_toe_loads(total, cop, x_A, x_B)
         # dz_A / dq_1 = -x_A for a rotation of the heel about M (+y pitches it forward)
-        self._last -= x_A * (f_A - float(target[0]))
+        self._last -= x_A * (f_A - target_A)
         return self._last
