@@ -203,7 +203,8 @@ def test_wrong_shapes_say_which_input(robot: Robot, call, message: str) -> None:
 
 @pytest.mark.parametrize("phase", ["kick", "air"])
 def test_one_pass_kinematics_give_the_per_frame_numbers(robot: Robot, phase: str) -> None:
-    """`frame_positions` and `frame_state` are `frame_position`, `frame_pitch`, `frame_velocity`."""
+    """`frame_positions`, `frame_points` and `frame_state` are `frame_position`, `frame_pitch`,
+    `frame_velocity`."""
     model = robot.model("left", phase)
     rng = np.random.default_rng(3)
     names = ("right_A", "right_M", "right_toe", "trunk_top")
@@ -211,6 +212,7 @@ def test_one_pass_kinematics_give_the_per_frame_numbers(robot: Robot, phase: str
         q, v = rng.normal(0.0, 0.4, model.nq), rng.normal(0.0, 2.0, model.nv)
         expected = np.array([model.frame_position(q, name) for name in names])
         np.testing.assert_array_equal(model.frame_positions(q, names), expected)
+        assert model.frame_points(q, names) == [(x, z) for x, z in expected.tolist()]
         pose, velocity = model.frame_state(q, v, "right_toe")
         np.testing.assert_array_equal(pose[:2], model.frame_position(q, "right_toe"))
         assert pose[2] == model.frame_pitch(q, "right_toe")
