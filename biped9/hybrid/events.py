@@ -113,7 +113,7 @@ def _guards(
     """
     mode = state.mode
     a = plant.acceleration(mode, state.q, state.v, tau_tree)
-    in_air, lifting = _guarded(mode.contacts)
+    in_air, lifting = _guarded(mode.contacts.points)
     if known is not None and known.state is state:
         heights, rates = known.heights, known.rates
     else:
@@ -124,13 +124,14 @@ def _guards(
 
 
 @functools.cache
-def _guarded(contacts: ContactSet) -> tuple[tuple[str, ...], tuple[str, ...]]:
-    """(the points in the air, the contacts that may lift off) of a contact set.
+def _guarded(points: tuple[str, ...]) -> tuple[tuple[str, ...], tuple[str, ...]]:
+    """(the points in the air, the contacts that may lift off) of a contact set's ``points``.
 
-    A metatarsal held both ways by its sole's stop has no lift-off of its own.
+    A metatarsal held both ways by its sole's stop has no lift-off of its own. Keyed by the
+    points, not the `ContactSet`: a tuple of names hashes in C, the dataclass in Python.
     """
-    in_air = tuple(p for p in CONTACT_POINTS if p not in contacts)
-    return in_air, tuple(p for p in contacts.points if not held_both_ways(p, contacts.points))
+    in_air = tuple(p for p in CONTACT_POINTS if p not in points)
+    return in_air, tuple(p for p in points if not held_both_ways(p, points))
 
 
 def _dips_below(z0: float, w0: float, z1: float, w1: float, h: float) -> float | None:

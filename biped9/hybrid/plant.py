@@ -126,6 +126,8 @@ class Plant:
         self._world: dict[str, tuple[PlantState, np.ndarray, np.ndarray]] = {}
         # the last fixed-base mode's force slots and solver (`_force_solver`)
         self._solver: tuple[PlantMode, np.ndarray, np.ndarray] | None = None
+        # the last mode asked for its contact forces, and what they need of it (`_plan_of`)
+        self._plan: _ForcePlan | None = None
 
     # --- modes ---------------------------------------------------------------------------------
     def tree(self, mode: PlantMode) -> PhaseModel:
@@ -329,18 +331,22 @@ class Plant:
         mode = state.mode
         if not mode.contacts.points:
             return {}
-        air = self._air[mode.side]
+        plan = self._plan
+        if plan is None or plan.mode is not mode:
+            plan = self._plan = _ForcePlan(mode, self._air[mode.side])
         _, q_air, v_air = self._air_of(state, mode.side)
-        a_air = a if mode.phase == "air" else _padded(a)
-        generalized = pin.rnea(air.model, air.data, q_air, v_air, a_air)
+        a_air = a
+        if plan.a_tail is not None:  # the fixed base's rates are zero: only the tail is written
+            plan.a_tail[...] = a
+            a_air = plan.a_air
+        generalized = pin.rnea(plan.model, plan.data, q_air, v_air, a_air)
         generalized[3:] -= tau if side_of_tau == mode.side else -tau[::-1]
         slots, solver = self._force_solver(mode, q_air)
-        points = mode.contacts.points
-        forces = np.zeros((len(points), 2))
+        forces = np.zeros((len(plan.points), 2))
         forces.put(slots, np.dot(solver, generalized))  # `.flat[slots] =` costs twice as much
         # forces has a row per point by construction; zip(strict=True) would index past the
         # array's end to check, an IndexError raised and caught at every call
-        return dict(zip(points, forces, strict=False))
+        return dict(zip(plan.points, forces, strict=False))
 
     def _force_solver(self, mode: PlantMode, q_air: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """The rows' places in the forces (`_force_slots`) and (J J^T)^-1 J: RNEA - tau to forces.
@@ -454,6 +460,30 @@ class Plant:
         if not mode.rows:
             return 0.0
         return float(np.abs(self._row_positions(mode, state.q) - np.array(mode.anchors)).max())
+
+
+class _ForcePlan:
+    """What `Plant.contact_forces` needs of a mode, looked up once while the mode lasts.
+
+    Attributes:
+        mode: the mode.
+        model, data: the Pinocchio model and data of the air model rooted at the mode's side.
+        points: the mode's contact points.
+        a_air: (11,) the air model's accelerations for a fixed-base tree's (zeros in front of
+            ``a_tail``, which each call writes), or None for an air mode (its own).
+        a_tail: the view of ``a_air`` that holds the tree's accelerations.
+    """
+
+    __slots__ = ("mode", "model", "data", "points", "a_air", "a_tail")
+
+    def __init__(self, mode: PlantMode, air: PhaseModel) -> None:
+        self.mode, self.model, self.data = mode, air.model, air.data
+        self.points = mode.contacts.points
+        self.a_air: np.ndarray | None = None
+        self.a_tail: np.ndarray | None = None
+        if mode.phase != "air":
+            self.a_air = np.zeros(11)
+            self.a_tail = self.a_air[4 if mode.phase == "foot_flat" else 3 :]
 
 
 @functools.cache
