@@ -335,10 +335,11 @@ class Plant:
         if plan is None or plan.mode is not mode:
             plan = self._plan = _ForcePlan(mode, self._air[mode.side])
         _, q_air, v_air = self._air_of(state, mode.side)
-        a_air = a
-        if plan.a_tail is not None:  # the fixed base's rates are zero: only the tail is written
-            plan.a_tail[...] = a
-            a_air = plan.a_air
+        a_air, a_tail = plan.a_air, plan.a_tail
+        if a_air is None or a_tail is None:  # an air mode: its own
+            a_air = a
+        else:  # the fixed base's accelerations are zero: only the tail is written
+            a_tail[...] = a
         generalized = pin.rnea(plan.model, plan.data, q_air, v_air, a_air)
         generalized[3:] -= tau if side_of_tau == mode.side else -tau[::-1]
         slots, solver = self._force_solver(mode, q_air)
@@ -474,7 +475,7 @@ class _ForcePlan:
         a_tail: the view of ``a_air`` that holds the tree's accelerations.
     """
 
-    __slots__ = ("mode", "model", "data", "points", "a_air", "a_tail")
+    __slots__ = ("a_air", "a_tail", "data", "mode", "model", "points")
 
     def __init__(self, mode: PlantMode, air: PhaseModel) -> None:
         self.mode, self.model, self.data = mode, air.model, air.data
