@@ -92,12 +92,15 @@ def rk4_step(
         a_start: acceleration(t, q, v), if the caller has it (the first stage is then free).
 
     Returns:
-        (q, v) at t + h: new float64 arrays (rows of one block, which also holds the stages).
+        (q, v) at t + h: new float64 arrays.
     """
     q, v = np.ascontiguousarray(q, dtype=float), np.ascontiguousarray(v, dtype=float)
     half = 0.5 * h
     a1 = _floats(a_start if a_start is not None else acceleration(t, q, v))
-    q2, v2, q3, v3, q4, v4, q_end, v_end = np.empty((8, len(q)))
+    # eight arrays, not the rows of one block: unpacking a block's rows costs twice as much
+    n, empty = len(q), np.empty
+    q2, v2, q3, v3 = empty(n), empty(n), empty(n), empty(n)
+    q4, v4, q_end, v_end = empty(n), empty(n), empty(n), empty(n)
     _stage(q, v, v, a1, half, q2, v2)
     a2 = _floats(acceleration(t + half, q2, v2))
     _stage(q, v, v2, a2, half, q3, v3)
