@@ -1,5 +1,6 @@
 /* The buffer-protocol plumbing of biped9's C kernels (control/_smc_kernel.c,
- * hybrid/_rk4_kernel.c): the views a call takes, released together, and checked vectors.
+ * hybrid/_rk4_kernel.c, sim/_watch_kernel.c): the views a call takes, released together, and
+ * checked vectors.
  */
 #ifndef BIPED9_BUFFERS_H
 #define BIPED9_BUFFERS_H

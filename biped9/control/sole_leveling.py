@@ -58,8 +58,9 @@ def _pitches(
 ) -> tuple[float, float]:
     """`sole_pitches` in the support's kick model, of the swing sole's A, M, B frames.
 
-    On Python floats: for six numbers, arrays cost more than the arithmetic (``math.atan2`` is
-    the C library's ``atan2``, as ``np.arctan2`` is).
+    On Python floats: for six numbers, arrays cost more than the arithmetic. ``math.atan2`` is
+    the C library's ``atan2``, which is what ``np.arctan2`` computed here before (x86-64 without
+    AVX-512); where numpy has an AVX-512 ``arctan2`` loop, the two may differ in the last bit.
     """
     (x_A, z_A), (x_M, z_M), (x_B, z_B) = kick.frame_points(j, swing_points)
     return math.atan2(z_M - z_A, x_M - x_A), math.atan2(z_B - z_M, x_B - x_M)

@@ -48,7 +48,7 @@ class RigidBodyDynamics:
         self._frame_ids: dict[str, int] = {}
         for i, frame in enumerate(self.model.frames):
             self._frame_ids.setdefault(frame.name, i)
-        # `frame_positions`' ids per tuple of names: a tick asks for the same soles each time
+        # `_frames_at`'s ids per tuple of names: a tick asks for the same soles each time
         self._frame_id_lists: dict[tuple[str, ...], list[int]] = {}
 
     @property

@@ -10,6 +10,11 @@
 static const double *any_vector(Views *views, PyObject *obj, Py_ssize_t *n, const char *name) {
     Py_buffer *view = view_of(views, obj, PyBUF_C_CONTIGUOUS, "d", name);
     if (view == NULL) return NULL;
+    if (view->ndim != 1) { /* the twin iterates a 1-D array's numbers */
+        PyErr_Format(PyExc_ValueError, "%s: expected a 1-D array, got %d dimensions", name,
+                     view->ndim);
+        return NULL;
+    }
     *n = view->len / 8;
     return (const double *)view->buf;
 }

@@ -10,7 +10,7 @@ from hypothesis.extra import numpy as hnp
 
 from biped9.sim.simulator import JOINT_LIMIT_RAD, RATE_LIMIT, divergence_py
 
-native = pytest.importorskip("biped9.sim._watch_kernel", reason="not built (no C compiler)")
+kernel = pytest.importorskip("biped9.sim._watch_kernel", reason="not built (no C compiler)")
 floats = st.floats(allow_nan=True, allow_infinity=True, width=64)
 # around the limits, where a comparison could tip: the limits themselves and their neighbours
 edges = st.sampled_from(
@@ -32,7 +32,7 @@ def test_the_twins_give_the_same_answer(
     arrays: list[np.ndarray], rate_limit: float, joint_limit: float
 ) -> None:
     v, q, j = arrays
-    assert native.divergence(v, q, j, rate_limit, joint_limit) == divergence_py(
+    assert kernel.divergence(v, q, j, rate_limit, joint_limit) == divergence_py(
         v, q, j, rate_limit, joint_limit
     )
 
@@ -51,16 +51,21 @@ def test_the_twins_give_the_same_answer(
 )
 def test_what_diverged(v: list[float], q: list[float], j: list[float], expected: int) -> None:
     arrays = [np.array(x, dtype=float) for x in (v, q, j)]
-    assert native.divergence(*arrays, RATE_LIMIT, JOINT_LIMIT_RAD) == expected
+    assert kernel.divergence(*arrays, RATE_LIMIT, JOINT_LIMIT_RAD) == expected
     assert divergence_py(*arrays, RATE_LIMIT, JOINT_LIMIT_RAD) == expected
 
 
 def test_the_kernel_refuses_what_is_not_a_float_vector() -> None:
     with pytest.raises(ValueError, match="v: expected an array of float64"):
-        native.divergence(np.zeros(3, dtype=np.int32), np.zeros(3), np.zeros(3), 1.0, 1.0)
+        kernel.divergence(np.zeros(3, dtype=np.int32), np.zeros(3), np.zeros(3), 1.0, 1.0)
     with pytest.raises(ValueError, match="contiguous"):
-        native.divergence(np.zeros(3), np.zeros(3), np.zeros(6)[::2], 1.0, 1.0)
+        kernel.divergence(np.zeros(3), np.zeros(3), np.zeros(6)[::2], 1.0, 1.0)
     with pytest.raises(TypeError, match=r"divergence\(\) takes 5 arguments"):
-        native.divergence(np.zeros(3), np.zeros(3), np.zeros(3), 1.0)
+        kernel.divergence(np.zeros(3), np.zeros(3), np.zeros(3), 1.0)
     with pytest.raises(TypeError, match="must be real number"):
-        native.divergence(np.zeros(3), np.zeros(3), np.zeros(3), "500", 1.0)
+        kernel.divergence(np.zeros(3), np.zeros(3), np.zeros(3), "500", 1.0)
+
+
+def test_only_vectors_are_read() -> None:
+    with pytest.raises(ValueError, match="1-D"):
+        kernel.divergence(np.zeros((2, 3)), np.zeros(3), np.zeros(3), 1.0, 1.0)
