@@ -44,7 +44,6 @@ import numpy as np
 import pinocchio as pin
 
 from biped9.control import smc_kernel
-from biped9.control.smc_kernel import pack_tables
 from biped9.errors import Biped9Error, check_shape
 from biped9.model.uncertainty import PAPER_ERRORS, ParameterErrors
 
@@ -201,7 +200,7 @@ class ModelErrorBound:
             weights[row, : n * n] = pair[:, :, a, b].ravel()
         weights[len(used) : len(used) + P, n * n :] = single.T
         weights[-1, : n * n] = dD_inertia.ravel()
-        self._tables = pack_tables(
+        self._tables = smc_kernel.pack_tables(
             sign, np.array(c, dtype=complex), np.array(first), np.array(second), weights
         )
         self._n = n

@@ -75,9 +75,9 @@ def gain_vector(name: str, gain: Gain, nv: int) -> np.ndarray:
 
 
 def inverse_mass_matrix(model: RigidBodyDynamics, q: np.ndarray) -> np.ndarray:
-    """D^-1(q): (nv, nv) by Pinocchio's computeMinverse; its upper triangle and diagonal only.
+    """D^-1(q): (nv, nv) by Pinocchio's computeMinverse; read its upper triangle and diagonal.
 
-    The lower triangle is not computed (whatever the data held): read it through the upper one.
+    Pinocchio documents only those as computed: read the lower triangle through the upper one.
     """
     return pin.computeMinverse(model.model, model.data, q)
 

@@ -333,7 +333,7 @@ class Plant:
             return {}
         plan = self._plan
         if plan is None or plan.mode is not mode:
-            plan = self._plan = _ForcePlan(mode, self._air[mode.side])
+            plan = self._plan = _ForcePlan(mode, self._air[mode.side], self.tree(mode).nv)
         _, q_air, v_air = self._air_of(state, mode.side)
         a_air, a_tail = plan.a_air, plan.a_tail
         if a_air is None or a_tail is None:  # an air mode: its own
@@ -466,6 +466,11 @@ class Plant:
 class _ForcePlan:
     """What `Plant.contact_forces` needs of a mode, looked up once while the mode lasts.
 
+    Args:
+        mode: the mode.
+        air: the air model rooted at the mode's side.
+        nv: the mode's tree's number of joints.
+
     Attributes:
         mode: the mode.
         model, data: the Pinocchio model and data of the air model rooted at the mode's side.
@@ -477,14 +482,14 @@ class _ForcePlan:
 
     __slots__ = ("a_air", "a_tail", "data", "mode", "model", "points")
 
-    def __init__(self, mode: PlantMode, air: PhaseModel) -> None:
+    def __init__(self, mode: PlantMode, air: PhaseModel, nv: int) -> None:
         self.mode, self.model, self.data = mode, air.model, air.data
         self.points = mode.contacts.points
         self.a_air: np.ndarray | None = None
         self.a_tail: np.ndarray | None = None
-        if mode.phase != "air":
-            self.a_air = np.zeros(11)
-            self.a_tail = self.a_air[4 if mode.phase == "foot_flat" else 3 :]
+        if mode.phase != "air":  # the tree's nv joints are the air model's last, as `_padded`
+            self.a_air = np.zeros(air.nv)
+            self.a_tail = self.a_air[air.nv - nv :]
 
 
 @functools.cache
