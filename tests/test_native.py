@@ -13,7 +13,7 @@ import pytest
 
 from biped9 import native
 from biped9.control import smc_kernel
-from biped9.hybrid import integrator
+from biped9.hybrid import integrator, substep
 from biped9.sim import simulator
 
 
@@ -21,13 +21,14 @@ from biped9.sim import simulator
 def test_the_compiled_kernels_are_in_use() -> None:
     """A build of biped9 with a C compiler uses them (the suite runs on one)."""
     from biped9.control import _smc_kernel  # type: ignore[attr-defined]
-    from biped9.hybrid import _rk4_kernel  # type: ignore[attr-defined]
+    from biped9.hybrid import _rk4_kernel, _substep  # type: ignore[attr-defined]
     from biped9.sim import _watch_kernel  # type: ignore[attr-defined]
 
     assert smc_kernel.NATIVE
     assert smc_kernel.torque_error is _smc_kernel.torque_error
     assert integrator._stage is _rk4_kernel.rk4_stage
     assert simulator._divergence is _watch_kernel.divergence
+    assert substep._native is _substep
 
 
 @pytest.mark.parametrize(
@@ -36,10 +37,12 @@ def test_the_compiled_kernels_are_in_use() -> None:
         ("biped9.control._smc_kernel", "_smc_kernel.c"),
         ("biped9.hybrid._rk4_kernel", "_rk4_kernel.c"),
         ("biped9.sim._watch_kernel", "_watch_kernel.c"),
+        ("biped9.hybrid._substep", "_substep.cpp"),
     ],
 )
 def test_the_built_kernels_are_not_older_than_their_sources(name: str, source: str) -> None:
-    """A C edit without a rebuild (``pip install -e .``) would run, and test, the old kernel."""
+    """A C or C++ edit without a rebuild (``pip install -e .``) would run, and test, the old
+    kernel."""
     built = pathlib.Path(importlib.import_module(name).__file__ or "")
     sources = [built.parent / source, built.parents[1] / "_buffers.h"]
     if not (built.parents[2] / ".git").exists():
@@ -54,7 +57,7 @@ def test_a_pure_python_walk_is_the_same_walk() -> None:
     script = (
         "import json\n"
         "from biped9.control import smc_kernel\n"
-        "from biped9.hybrid import integrator\n"
+        "from biped9.hybrid import integrator, substep\n"
         "from biped9.model import PAPER_ERRORS, UncertaintyModel, draw_parameters, "
         "nominal_parameters\n"
         "from biped9.sim.config import WalkConfig\n"
@@ -64,7 +67,7 @@ def test_a_pure_python_walk_is_the_same_walk() -> None:
         "r = walk(WalkConfig(steps=1, true_params=params))\n"
         "from biped9.sim import simulator\n"
         "native = [smc_kernel.NATIVE, integrator._native is not None, "
-        "simulator._native is not None]\n"
+        "simulator._native is not None, substep._native is not None]\n"
         "print(json.dumps([native, r.metrics.status, r.trajectory.joints.tobytes().hex(), "
         "r.trajectory.torque.tobytes().hex()]))\n"
     )
@@ -76,6 +79,6 @@ def test_a_pure_python_walk_is_the_same_walk() -> None:
         )
         runs.append(json.loads(done.stdout.strip().splitlines()[-1]))
     (compiled, status, *arrays), (twins, twin_status, *twin_arrays) = runs
-    assert compiled == [True, True, True] and twins == [False, False, False]
+    assert compiled == [True] * 4 and twins == [False] * 4
     assert status == twin_status == "ok"
     assert arrays == twin_arrays

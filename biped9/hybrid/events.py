@@ -15,10 +15,11 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from biped9.hybrid.contacts import CONTACT_POINTS, ContactSet, heights_and_rates, held_both_ways
+from biped9.hybrid.contacts import CONTACT_POINTS, ContactSet, held_both_ways
 from biped9.hybrid.impact import ImpactResult, touchdown_impact
-from biped9.hybrid.integrator import locate_event, rk4_step
+from biped9.hybrid.integrator import locate_event
 from biped9.hybrid.plant import Plant, PlantState
+from biped9.hybrid.substep import guard_terms, substep
 
 #: A point in the air touches down when it is this deep [m]: a point that just left the ground
 #: with (numerically) no acceleration does not flicker back at once.
@@ -111,16 +112,36 @@ def _guards(
 
     `advance` has them already for its dynamics: not computed again at every substep's end.
     """
-    mode = state.mode
-    a = plant.acceleration(mode, state.q, state.v, tau_tree)
-    in_air, lifting = _guarded(mode.contacts.points)
+    in_air, lifting = _guarded(state.mode.contacts.points)
     if known is not None and known.state is state:
+        a, _, _, forces = guard_terms(plant, state, tau, side_of_tau, tau_tree, ())
         heights, rates = known.heights, known.rates
     else:
-        heights, rates = heights_and_rates(plant.tree(mode), state.q, state.v, in_air)
-    forces = plant.contact_forces(state, a, tau, side_of_tau)
+        a, heights, rates, forces = guard_terms(plant, state, tau, side_of_tau, tau_tree, in_air)
     loads = {p: forces[p].item(1) for p in lifting}
     return Guards(heights, rates, loads, forces, a, state)
+
+
+def _stepped(
+    plant: Plant,
+    state: PlantState,
+    tau: np.ndarray,
+    side_of_tau: str,
+    tau_tree: np.ndarray,
+    h: float,
+    start: Guards,
+) -> tuple[PlantState, Guards]:
+    """The state a whole substep of ``h`` [s] from ``state`` reaches, and its guards.
+
+    `_guards` of the end of `substep` (which computes them with the step, in one compiled call
+    where it can).
+    """
+    in_air, lifting = _guarded(state.mode.contacts.points)
+    end, (a, heights, rates, forces) = substep(
+        plant, state, tau, side_of_tau, tau_tree, in_air, h, start.a
+    )
+    loads = {p: forces[p].item(1) for p in lifting}
+    return end, Guards(heights, rates, loads, forces, a, end)
 
 
 @functools.cache
@@ -193,15 +214,22 @@ def advance(
     """
     mode = state.mode
     tau_tree = plant.tree_torque(mode, tau, side_of_tau)
-    acceleration = plant.dynamics(mode, tau_tree)
     start_guards = start if start is not None else _guards(plant, state, tau, side_of_tau, tau_tree)
 
+    # the guards of the last state `step` made: computed with it (`substep`), read by the guard
+    last: list[Guards] = []
+
     def step(s: float) -> PlantState:
-        q, v = rk4_step(acceleration, 0.0, state.q, state.v, s, start_guards.a)
-        return plant.project(PlantState(mode, q, v, state.x_base, state.snap))
+        end, there = _stepped(plant, state, tau, side_of_tau, tau_tree, s, start_guards)
+        last[:] = [there]
+        return end
+
+    def guards_of(s: PlantState) -> Guards:
+        there = last[0]
+        return there if there.state is s else _guards(plant, s, tau, side_of_tau, tau_tree)
 
     end_state = step(h)
-    end_guards = _guards(plant, end_state, tau, side_of_tau, tau_tree)
+    end_guards = last[0]
     # a point left at the ground (its guard ~0) is watched one more depth down from where it
     # starts: a mode change's snap (`Plant.from_air`, up to `ROOT_TOL`) can leave a released
     # point a few depths below the ground, whose guard would otherwise start <= 0 and never
@@ -233,12 +261,10 @@ def advance(
     for point, upper in brackets:
 
         def guard(s: PlantState, point: str = point) -> float:
-            if point in start_guards.heights:  # a point in the air: its height alone
-                z = heights_and_rates(plant.tree(mode), s.q, s.v, (point,))[0][point]
-                return z + TOUCHDOWN_DEPTH_M + shift.get(point, 0.0)
-            return _guards(plant, s, tau, side_of_tau, tau_tree).loads[point] + shift.get(
-                point, 0.0
-            )
+            there = guards_of(s)
+            if point in there.heights:  # a point in the air: its height
+                return there.heights[point] + TOUCHDOWN_DEPTH_M + shift.get(point, 0.0)
+            return there.loads[point] + shift.get(point, 0.0)
 
         if upper < h and guard(step(upper)) > 0.0:
             continue  # the cubic dipped, the trajectory did not
@@ -248,7 +274,7 @@ def advance(
     if first is None:
         return end_state, None, h, end_guards
     after, point, at = first
-    at_guards = _guards(plant, at, tau, side_of_tau, tau_tree)
+    at_guards = guards_of(at)
     if point in mode.contacts:
         return at, Event("liftoff", (point,), after), after, at_guards
     together = tuple(p for p, z in at_guards.heights.items() if z <= SIMULTANEOUS_M)

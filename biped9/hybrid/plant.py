@@ -126,7 +126,7 @@ class Plant:
         self._world: dict[str, tuple[PlantState, np.ndarray, np.ndarray]] = {}
         # the last fixed-base mode's force slots and solver (`_force_solver`)
         self._solver: tuple[PlantMode, np.ndarray, np.ndarray] | None = None
-        # the last mode asked for its contact forces, and what they need of it (`_plan_of`)
+        # the last mode asked for its contact forces, and what they need of it (`force_plan`)
         self._plan: _ForcePlan | None = None
 
     # --- modes ---------------------------------------------------------------------------------
@@ -331,9 +331,7 @@ class Plant:
         mode = state.mode
         if not mode.contacts.points:
             return {}
-        plan = self._plan
-        if plan is None or plan.mode is not mode:
-            plan = self._plan = _ForcePlan(mode, self._air[mode.side], self.tree(mode).nv)
+        plan = self.force_plan(mode)
         _, q_air, v_air = self._air_of(state, mode.side)
         a_air, a_tail = plan.a_air, plan.a_tail
         if a_air is None or a_tail is None:  # an air mode: its own
@@ -342,12 +340,40 @@ class Plant:
             a_tail[...] = a
         generalized = pin.rnea(plan.model, plan.data, q_air, v_air, a_air)
         generalized[3:] -= tau if side_of_tau == mode.side else -tau[::-1]
+        return self.forces_of(mode, q_air, generalized)
+
+    def forces_of(
+        self, mode: PlantMode, q_air: np.ndarray, generalized: np.ndarray
+    ) -> dict[str, np.ndarray]:
+        """`contact_forces` from the ground's generalized force J_c^T lambda (11,) at ``q_air``.
+
+        Args:
+            mode: the mode; its contacts are the points.
+            q_air: (11,) the air model's configuration, rooted at the mode's side.
+            generalized: the air model's RNEA of the motion minus the joint torques.
+        """
+        points = mode.contacts.points
         slots, solver = self._force_solver(mode, q_air)
-        forces = np.zeros((len(plan.points), 2))
+        forces = np.zeros((len(points), 2))
         forces.put(slots, np.dot(solver, generalized))  # `.flat[slots] =` costs twice as much
         # forces has a row per point by construction; zip(strict=True) would index past the
         # array's end to check, an IndexError raised and caught at every call
-        return dict(zip(plan.points, forces, strict=False))
+        return dict(zip(points, forces, strict=False))
+
+    def force_plan(self, mode: PlantMode) -> _ForcePlan:
+        """What the contact forces of ``mode`` need of it (`_ForcePlan`), kept while it lasts."""
+        plan = self._plan
+        if plan is None or plan.mode is not mode:
+            plan = self._plan = _ForcePlan(mode, self._air[mode.side], self.tree(mode).nv)
+        return plan
+
+    def remember_air(self, state: PlantState, q_air: np.ndarray, v_air: np.ndarray) -> None:
+        """Take (q_air, v_air), computed elsewhere, as `to_air`'s coordinates of ``state``.
+
+        They must be those of the air model rooted at the state's side (as `_own_air` gives):
+        arrays that no one writes afterwards.
+        """
+        self._world[state.mode.side] = (state, q_air, v_air)
 
     def _force_solver(self, mode: PlantMode, q_air: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """The rows' places in the forces (`_force_slots`) and (J J^T)^-1 J: RNEA - tau to forces.

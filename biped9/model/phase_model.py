@@ -48,8 +48,8 @@ class RigidBodyDynamics:
         self._frame_ids: dict[str, int] = {}
         for i, frame in enumerate(self.model.frames):
             self._frame_ids.setdefault(frame.name, i)
-        # `_frames_at`'s ids per tuple of names: a tick asks for the same soles each time
-        self._frame_id_lists: dict[tuple[str, ...], list[int]] = {}
+        # `frame_ids` per tuple of names: a tick asks for the same soles each time
+        self._frame_id_lists: dict[tuple[str, ...], tuple[int, ...]] = {}
 
     @property
     def nq(self) -> int:
@@ -147,13 +147,22 @@ class RigidBodyDynamics:
         """(x, z) of frame ``name`` [m]."""
         return self._placement(q, name).translation[_PLANE_LINEAR].copy()
 
-    def _frames_at(self, q: np.ndarray, names: tuple[str, ...] | list[str]) -> list[int]:
-        """The frames' ids, after a kinematics pass at ``q``."""
+    def frame_ids(self, names: tuple[str, ...] | list[str]) -> tuple[int, ...]:
+        """Pinocchio's indices of frames ``names`` (`frame_id`; a tuple's are looked up once).
+
+        Raises:
+            UnknownNameError: for a name the model does not have.
+        """
         ids = self._frame_id_lists.get(names) if isinstance(names, tuple) else None
         if ids is None:
-            ids = [self.frame_id(name) for name in names]
+            ids = tuple(self.frame_id(name) for name in names)
             if isinstance(names, tuple):
                 self._frame_id_lists[names] = ids
+        return ids
+
+    def _frames_at(self, q: np.ndarray, names: tuple[str, ...] | list[str]) -> tuple[int, ...]:
+        """The frames' ids, after a kinematics pass at ``q``."""
+        ids = self.frame_ids(names)
         try:
             pin.forwardKinematics(self.model, self.data, q)
         except (ValueError, TypeError) as error:

@@ -1,0 +1,236 @@
+/* One substep of the hybrid plant in a mode without constraint rows, compiled around
+ * Pinocchio's own library: see biped9/hybrid/substep.py, whose Python twin it is.
+ *
+ * RK4 with ABA at its stages (the first given), then the guards' dynamics at the step's end:
+ * ABA again, the heights and vertical rates of the points in the air (forward kinematics and
+ * their frames), and the air model's RNEA of the motion minus the joint torques (what the
+ * ground gives, J_c^T lambda). The Python twin makes the same Pinocchio calls through its
+ * bindings, and both reach the same compiled functions of libpinocchio_default (built with
+ * PINOCCHIO_ENABLE_TEMPLATE_INSTANTIATION, whose extern templates are those instantiations,
+ * called with the bindings' argument types): so the same bits. RK4's arithmetic is
+ * _rk4_kernel.c's, in the same order; the build has -ffp-contract=off.
+ */
+#include <boost/python.hpp>
+#include <pinocchio/algorithm/aba.hpp>
+#include <pinocchio/algorithm/frames.hpp>
+#include <pinocchio/algorithm/kinematics.hpp>
+#include <pinocchio/algorithm/rnea.hpp>
+#include <pinocchio/multibody.hpp>
+
+#include "../_buffers.h"
+
+namespace bp = boost::python;
+using Model = pinocchio::Model;
+using Data = pinocchio::Data;
+using Vector = Eigen::VectorXd;
+using ConstRef = Eigen::Ref<const Vector>;
+using ConstMap = Eigen::Map<const Vector>;
+
+namespace {
+
+/* The C++ object a Pinocchio Python object holds, or nullptr with a TypeError set. */
+template <typename T>
+T *held(PyObject *object, const char *name) {
+    bp::extract<T &> extracted(object);
+    if (!extracted.check()) {
+        PyErr_Format(PyExc_TypeError, "%s is not a pinocchio %s", name,
+                     std::is_same<T, Model>::value ? "Model" : "Data");
+        return nullptr;
+    }
+    return &extracted();
+}
+
+/* Pinocchio's ABA at (q, v, tau) into out, as `pin.aba` returns it (a copy of data.ddq). */
+void aba(const Model &model, Data &data, const double *q, const double *v, const Vector &tau,
+         double *out) {
+    const Eigen::Index nv = model.nv;
+    const Vector qq = ConstMap(q, model.nq), vv = ConstMap(v, nv);
+    const Vector &a = pinocchio::aba(model, data, ConstRef(qq), ConstRef(vv), ConstRef(tau),
+                                     pinocchio::Convention::LOCAL);
+    for (Eigen::Index i = 0; i < nv; i++) out[i] = a[i];
+}
+
+/* q_out = q + c w, v_out = v + c a: _rk4_kernel.c's rk4_stage. */
+void stage(Py_ssize_t n, const double *q, const double *v, const double *w, const double *a,
+           double c, double *q_out, double *v_out) {
+    for (Py_ssize_t i = 0; i < n; i++) {
+        q_out[i] = q[i] + c * w[i];
+        v_out[i] = v[i] + c * a[i];
+    }
+}
+
+/* What both entry points take: the models, the points, the state and torques, the outputs of
+ * the guards' terms (arguments 0-15 of each, in `guard_terms`' order; see substep.py). */
+struct Call {
+    Views views = {};
+    Model *tree = nullptr, *air = nullptr;
+    Data *tree_data = nullptr, *air_data = nullptr;
+    std::vector<pinocchio::FrameIndex> frames;
+    double x_base = 0.0;
+    Py_ssize_t n = 0, n_air = 0;
+    const double *q = nullptr, *v = nullptr, *tau = nullptr, *tau_air = nullptr;
+    double *a = nullptr, *heights = nullptr, *rates = nullptr;
+    double *q_air = nullptr, *v_air = nullptr, *generalized = nullptr;
+
+    ~Call() { release(&views); }
+
+    /* Reads arguments 0-15 (the scalars and the points before any view: their conversions
+     * may run Python code). False with an exception set when one does not fit. */
+    bool parse(PyObject *const *args) {
+        tree = held<Model>(args[0], "tree_model");
+        tree_data = tree ? held<Data>(args[1], "tree_data") : nullptr;
+        if (tree_data == nullptr) return false;
+        if (args[6] != Py_None) {
+            air = held<Model>(args[6], "air_model");
+            air_data = air ? held<Data>(args[7], "air_data") : nullptr;
+            if (air_data == nullptr) return false;
+        }
+        x_base = PyFloat_AsDouble(args[8]);
+        if (x_base == -1.0 && PyErr_Occurred()) return false;
+        if (!PyTuple_Check(args[5])) {
+            PyErr_SetString(PyExc_TypeError, "points must be a tuple of frame ids");
+            return false;
+        }
+        for (Py_ssize_t k = 0; k < PyTuple_GET_SIZE(args[5]); k++) {
+            const long id = PyLong_AsLong(PyTuple_GET_ITEM(args[5], k));
+            if (id == -1 && PyErr_Occurred()) return false;
+            if (id < 0 || id >= static_cast<long>(tree->nframes)) {
+                PyErr_Format(PyExc_ValueError, "frame id %ld out of range", id);
+                return false;
+            }
+            frames.push_back(static_cast<pinocchio::FrameIndex>(id));
+        }
+        n = tree->nv;
+        if (tree->nq != n || (air && (air->nq != air->nv || air->nv < n || air->nv < 8))) {
+            PyErr_SetString(PyExc_ValueError, "the models must be planar trees (nq = nv), the "
+                                              "air model the whole robot");
+            return false;
+        }
+        const Py_ssize_t m = static_cast<Py_ssize_t>(frames.size());
+        if (!(q = vector(&views, args[2], n, 0, "q")) || !(v = vector(&views, args[3], n, 0, "v")) ||
+            !(tau = vector(&views, args[4], n, 0, "tau")) ||
+            !(a = vector(&views, args[10], n, 1, "a")) ||
+            !(heights = vector(&views, args[11], m, 1, "heights")) ||
+            !(rates = vector(&views, args[12], m, 1, "rates")))
+            return false;
+        if (air == nullptr) return true;
+        n_air = air->nv;
+        return (tau_air = vector(&views, args[9], 8, 0, "tau_air")) &&
+               (q_air = vector(&views, args[13], n_air, 1, "q_air")) &&
+               (v_air = vector(&views, args[14], n_air, 1, "v_air")) &&
+               (generalized = vector(&views, args[15], n_air, 1, "generalized"));
+    }
+
+    /* The guards' terms at (qs, vs): `substep.guard_terms_py`'s Pinocchio calls in its order. */
+    void guard_terms(const double *qs, const double *vs) {
+        const Vector torques = ConstMap(tau, n);
+        aba(*tree, *tree_data, qs, vs, torques, a);
+        if (!frames.empty()) {
+            const Vector qq = ConstMap(qs, n), vv = ConstMap(vs, n);
+            pinocchio::forwardKinematics(*tree, *tree_data, ConstRef(qq), ConstRef(vv));
+            for (size_t k = 0; k < frames.size(); k++) {
+                heights[k] =
+                    pinocchio::updateFramePlacement(*tree, *tree_data, frames[k]).translation()[2];
+                rates[k] = pinocchio::getFrameVelocity(*tree, *tree_data, frames[k],
+                                                       pinocchio::LOCAL_WORLD_ALIGNED)
+                               .linear()[2];
+            }
+        }
+        if (air == nullptr) return;
+        /* a fixed-base tree's joints are the air model's last, its root at (x_base, 0, 0)
+         * (Plant._own_air); an air mode's tree is the air model itself */
+        const Py_ssize_t head = n_air - n;
+        Vector qa = Vector::Zero(n_air), va = Vector::Zero(n_air), aa = Vector::Zero(n_air);
+        for (Py_ssize_t i = 0; i < n; i++) {
+            qa[head + i] = qs[i];
+            va[head + i] = vs[i];
+            aa[head + i] = a[i];
+        }
+        if (head > 0) qa[0] = x_base;
+        const Vector &f = pinocchio::rnea(*air, *air_data, ConstRef(qa), ConstRef(va), ConstRef(aa));
+        for (Py_ssize_t i = 0; i < n_air; i++) {
+            q_air[i] = qa[i];
+            v_air[i] = va[i];
+            generalized[i] = f[i];
+        }
+        for (Py_ssize_t i = 0; i < 8; i++) generalized[n_air - 8 + i] -= tau_air[i];
+    }
+};
+
+/* Runs body(call) on the parsed call; Python's exception on failure. */
+template <typename Body>
+PyObject *run(PyObject *const *args, Py_ssize_t nargs, Py_ssize_t expected, const char *name,
+              Body body) {
+    if (check_nargs(nargs, expected, name) < 0) return nullptr;
+    try {
+        Call call;
+        if (!call.parse(args) || !body(call)) return nullptr;
+        Py_RETURN_NONE;
+    } catch (const bp::error_already_set &) {
+        return nullptr;
+    } catch (const std::exception &error) {
+        PyErr_Format(PyExc_RuntimeError, "%s: %s", name, error.what());
+        return nullptr;
+    }
+}
+
+/* guard_terms(tree_model, tree_data, q, v, tau, points, air_model, air_data, x_base, tau_air,
+ *             a, heights, rates, q_air, v_air, generalized): see `substep.guard_terms_py`. */
+PyObject *py_guard_terms(PyObject *, PyObject *const *args, Py_ssize_t nargs) {
+    return run(args, nargs, 16, "guard_terms", [](Call &call) {
+        call.guard_terms(call.q, call.v);
+        return true;
+    });
+}
+
+/* substep(<guard_terms' 16 arguments>, a1, h, q_end, v_end): RK4 over h from (q, v) with the
+ * first stage a1, then the guards' terms at its end; see `substep.substep_py`. */
+PyObject *py_substep(PyObject *, PyObject *const *args, Py_ssize_t nargs) {
+    return run(args, nargs, 20, "substep", [args](Call &call) {
+        const double h = PyFloat_AsDouble(args[17]);
+        if (h == -1.0 && PyErr_Occurred()) return false;
+        const Py_ssize_t n = call.n;
+        const double *a1 = vector(&call.views, args[16], n, 0, "a1");
+        double *q_end = a1 ? vector(&call.views, args[18], n, 1, "q_end") : nullptr;
+        double *v_end = q_end ? vector(&call.views, args[19], n, 1, "v_end") : nullptr;
+        if (v_end == nullptr) return false;
+        const double *q = call.q, *v = call.v;
+        const Vector tau = ConstMap(call.tau, n);
+        const double half = 0.5 * h, sixth = h / 6.0;
+        std::vector<double> work(9 * n);
+        double *q2 = work.data(), *v2 = q2 + n, *q3 = v2 + n, *v3 = q3 + n, *q4 = v3 + n;
+        double *v4 = q4 + n, *a2 = v4 + n, *a3 = a2 + n, *a4 = a3 + n;
+        stage(n, q, v, v, a1, half, q2, v2);
+        aba(*call.tree, *call.tree_data, q2, v2, tau, a2);
+        stage(n, q, v, v2, a2, half, q3, v3);
+        aba(*call.tree, *call.tree_data, q3, v3, tau, a3);
+        stage(n, q, v, v3, a3, h, q4, v4);
+        aba(*call.tree, *call.tree_data, q4, v4, tau, a4);
+        for (Py_ssize_t i = 0; i < n; i++) { /* _rk4_kernel.c's rk4_combine */
+            const double q_i = q[i] + sixth * ((v[i] + 2.0 * (v2[i] + v3[i])) + v4[i]);
+            const double v_i = v[i] + sixth * ((a1[i] + 2.0 * (a2[i] + a3[i])) + a4[i]);
+            q_end[i] = q_i; /* the outputs may be the inputs' arrays */
+            v_end[i] = v_i;
+        }
+        call.guard_terms(q_end, v_end);
+        return true;
+    });
+}
+
+PyMethodDef methods[] = {
+    {"guard_terms", reinterpret_cast<PyCFunction>(reinterpret_cast<void (*)()>(py_guard_terms)),
+     METH_FASTCALL, "guard_terms(...): see biped9.hybrid.substep.guard_terms_py."},
+    {"substep", reinterpret_cast<PyCFunction>(reinterpret_cast<void (*)()>(py_substep)),
+     METH_FASTCALL, "substep(...): see biped9.hybrid.substep.substep_py."},
+    {nullptr, nullptr, 0, nullptr},
+};
+
+PyModuleDef module = {
+    PyModuleDef_HEAD_INIT, "_substep",
+    "The compiled twin of biped9.hybrid.substep's plant substep (see there).", -1, methods,
+    nullptr, nullptr, nullptr, nullptr,
+};
+
+}  // namespace
+
+PyMODINIT_FUNC PyInit__substep(void) { return PyModule_Create(&module); }

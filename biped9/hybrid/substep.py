@@ -1,0 +1,171 @@
+"""The plant's substep and its guards' dynamics, compiled around Pinocchio's library.
+
+`events.advance` integrates a substep with the torques held, and at each state it watches it
+reads the guards' dynamics (`guard_terms`): the tree's accelerations, the heights and vertical
+rates of the points in the air, and the ground's force on the points on the ground
+(`Plant.contact_forces`). In a mode without constraint rows (the support's toe held, the rest
+of the robot free: most of a walk) both are a fixed sequence of Pinocchio calls: RK4's three
+ABAs, one more ABA, forward kinematics and one RNEA, with RK4's arithmetic between them.
+
+`_substep` (C++) makes those calls without returning to Python in between; `guard_terms_py`
+and `substep_py`, its Python twins, make them through Pinocchio's bindings. Both reach the same
+compiled functions of Pinocchio's library and do the arithmetic in the same order, so they give
+the same bits (tests/hybrid/test_substep.py). Modes with rows (their drift projection solves
+least squares with LAPACK) always take the twins.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pinocchio  # noqa: F401  (loaded before the extension, which links to its libraries)
+
+from biped9 import native
+from biped9.hybrid.contacts import heights_and_rates
+from biped9.hybrid.integrator import rk4_step
+from biped9.hybrid.plant import Plant, PlantState
+
+_native = native.load("biped9.hybrid._substep")
+
+#: The guards' dynamics at a state: (the tree's accelerations, {point in the air: height [m]},
+#: {point in the air: vertical velocity [m/s]}, {point on the ground: (F_x, F_z) [N]}).
+GuardTerms = tuple[np.ndarray, dict[str, float], dict[str, float], dict[str, np.ndarray]]
+
+
+def guard_terms(
+    plant: Plant,
+    state: PlantState,
+    tau: np.ndarray,
+    side_of_tau: str,
+    tau_tree: np.ndarray,
+    in_air: tuple[str, ...],
+) -> GuardTerms:
+    """The guards' dynamics at ``state`` under the held torques.
+
+    Args:
+        plant: the plant.
+        state: the state.
+        tau: (8,) the joint torques of the ``side_of_tau`` chain [N m].
+        side_of_tau: the chain ``tau`` is ordered in.
+        tau_tree: the tree's generalized forces of ``tau`` (`Plant.tree_torque`).
+        in_air: the points whose heights and rates are read (none: not read).
+
+    Returns:
+        `GuardTerms`: those of `guard_terms_py`, to the bit.
+    """
+    if _native is None or state.mode.rows:
+        return guard_terms_py(plant, state, tau, side_of_tau, tau_tree, in_air)
+    call = _Call(plant, state, tau, side_of_tau, tau_tree, in_air)
+    _native.guard_terms(*call.arguments)
+    return call.terms(plant, state)
+
+
+def substep(
+    plant: Plant,
+    state: PlantState,
+    tau: np.ndarray,
+    side_of_tau: str,
+    tau_tree: np.ndarray,
+    in_air: tuple[str, ...],
+    h: float,
+    a_start: np.ndarray,
+) -> tuple[PlantState, GuardTerms]:
+    """RK4 over ``h`` [s] from ``state`` with the torques held, and the guards' dynamics there.
+
+    The arguments are `guard_terms`', then the step and the tree's accelerations at ``state``
+    (RK4's first stage).
+
+    Returns:
+        (the state at the end, its `GuardTerms`): those of `substep_py`, to the bit.
+    """
+    mode = state.mode
+    if _native is None or mode.rows:
+        return substep_py(plant, state, tau, side_of_tau, tau_tree, in_air, h, a_start)
+    call = _Call(plant, state, tau, side_of_tau, tau_tree, in_air)
+    q_end, v_end = np.empty(len(state.q)), np.empty(len(state.v))
+    _native.substep(*call.arguments, np.ascontiguousarray(a_start), h, q_end, v_end)
+    end = PlantState(mode, q_end, v_end, state.x_base, state.snap)
+    return end, call.terms(plant, end)
+
+
+class _Call:
+    """The arrays a kernel call reads and writes (`_substep.cpp`'s arguments 0-15).
+
+    Attributes:
+        arguments: the kernel's first 16 arguments.
+    """
+
+    def __init__(
+        self,
+        plant: Plant,
+        state: PlantState,
+        tau: np.ndarray,
+        side_of_tau: str,
+        tau_tree: np.ndarray,
+        in_air: tuple[str, ...],
+    ) -> None:
+        mode = state.mode
+        tree = plant.tree(mode)
+        self.in_air = in_air
+        self.a, self.heights, self.rates = (
+            np.empty(tree.nv),
+            np.empty(len(in_air)),
+            np.empty(len(in_air)),
+        )
+        self.air: tuple[np.ndarray, np.ndarray, np.ndarray] | None = None
+        air_model = air_data = tau_air = None
+        if mode.contacts.points:
+            plan = plant.force_plan(mode)
+            air_model, air_data, n_air = plan.model, plan.data, plan.model.nv
+            tau_air = np.ascontiguousarray(tau if side_of_tau == mode.side else -tau[::-1])
+            self.air = (np.empty(n_air), np.empty(n_air), np.empty(n_air))
+        q_air, v_air, generalized = self.air if self.air is not None else (None, None, None)
+        self.arguments = (
+            tree.model, tree.data, np.ascontiguousarray(state.q), np.ascontiguousarray(state.v),
+            np.ascontiguousarray(tau_tree), tree.frame_ids(in_air), air_model, air_data,
+            state.x_base, tau_air, self.a, self.heights, self.rates, q_air, v_air, generalized,
+        )  # fmt: skip
+
+    def terms(self, plant: Plant, state: PlantState) -> GuardTerms:
+        """The `GuardTerms` the call wrote, at ``state`` (the state they are of)."""
+        forces: dict[str, np.ndarray] = {}
+        if self.air is not None:
+            q_air, v_air, generalized = self.air
+            plant.remember_air(state, q_air, v_air)
+            forces = plant.forces_of(state.mode, q_air, generalized)
+        heights = dict(zip(self.in_air, self.heights.tolist(), strict=True))
+        rates = dict(zip(self.in_air, self.rates.tolist(), strict=True))
+        return self.a, heights, rates, forces
+
+
+def guard_terms_py(
+    plant: Plant,
+    state: PlantState,
+    tau: np.ndarray,
+    side_of_tau: str,
+    tau_tree: np.ndarray,
+    in_air: tuple[str, ...],
+) -> GuardTerms:
+    """`guard_terms` through Pinocchio's bindings: its twin, and the path of modes with rows."""
+    a = plant.acceleration(state.mode, state.q, state.v, tau_tree)
+    heights: dict[str, float] = {}
+    rates: dict[str, float] = {}
+    if in_air:
+        heights, rates = heights_and_rates(plant.tree(state.mode), state.q, state.v, in_air)
+    return a, heights, rates, plant.contact_forces(state, a, tau, side_of_tau)
+
+
+def substep_py(
+    plant: Plant,
+    state: PlantState,
+    tau: np.ndarray,
+    side_of_tau: str,
+    tau_tree: np.ndarray,
+    in_air: tuple[str, ...],
+    h: float,
+    a_start: np.ndarray,
+) -> tuple[PlantState, GuardTerms]:
+    """`substep` through Pinocchio's Python bindings: its twin, and the path of modes with rows."""
+    mode = state.mode
+    q, v = rk4_step(plant.dynamics(mode, tau_tree), 0.0, state.q, state.v, h, a_start)
+    end = plant.project(PlantState(mode, q, v, state.x_base, state.snap))
+    return end, guard_terms_py(plant, end, tau, side_of_tau, tau_tree, in_air)

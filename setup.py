@@ -1,0 +1,79 @@
+"""biped9's compiled kernels (`biped9/native.py`); everything else is in pyproject.toml.
+
+Each kernel's results are bitwise those of its Python twin only without fused multiply-adds and
+fast math. All are optional: a machine without a C or C++ compiler gets the twins (and a
+warning). The plant substep (C++) is compiled against the Pinocchio of the build environment
+(pyproject.toml's build requirements: the same pinned version biped9 runs with) and linked to
+its library, whose compiled algorithms it calls; Eigen's headers come from cmeel-eigen.
+"""
+
+from __future__ import annotations
+
+import importlib.util
+import sys
+from pathlib import Path
+
+from setuptools import Extension, setup
+
+BITWISE = ["-O2", "-ffp-contract=off", "-fno-fast-math"]
+
+
+def c_kernel(name: str, source: str, *flags: str) -> Extension:
+    """A C kernel of biped9, beside `biped9/_buffers.h`."""
+    return Extension(
+        name,
+        [source],
+        depends=["biped9/_buffers.h"],
+        extra_compile_args=[*BITWISE, *flags],
+        optional=True,
+    )
+
+
+def substep_kernel() -> list[Extension]:
+    """The plant substep, or nothing (with a note) when the build has no Pinocchio headers."""
+    spec = importlib.util.find_spec("pinocchio")
+    # cmeel.prefix/lib/python3.X/site-packages/pinocchio/__init__.py
+    prefix = Path(spec.origin).parents[4] if spec is not None and spec.origin else None
+    if prefix is None or not (prefix / "include" / "pinocchio").is_dir():
+        print("biped9: no Pinocchio headers to build the plant substep against", file=sys.stderr)
+        return []
+    return [
+        Extension(
+            "biped9.hybrid._substep",
+            ["biped9/hybrid/_substep.cpp"],
+            depends=["biped9/_buffers.h"],
+            include_dirs=[str(prefix / "include"), str(prefix / "include" / "eigen3")],
+            library_dirs=[str(prefix / "lib")],
+            libraries=[
+                "pinocchio_default",
+                f"boost_python{sys.version_info[0]}{sys.version_info[1]}",
+            ],
+            # Pinocchio's own compile definitions (its CMake config): the same Model and Data
+            # layout, and its algorithms called as the library instantiated them
+            define_macros=[
+                ("PINOCCHIO_ENABLE_TEMPLATE_INSTANTIATION", None),
+                ("BOOST_MPL_LIMIT_LIST_SIZE", "30"),
+                ("BOOST_MPL_LIMIT_VECTOR_SIZE", "30"),
+                ("BOOST_MPL_CFG_NO_PREPROCESSED_HEADERS", None),
+                ("BOOST_FUSION_INVOKE_MAX_ARITY", "12"),
+            ],
+            extra_compile_args=[*BITWISE, "-std=c++17", "-Wno-deprecated-declarations"],
+            language="c++",
+            optional=True,
+        )
+    ]
+
+
+setup(
+    ext_modules=[
+        c_kernel(
+            "biped9.control._smc_kernel",
+            "biped9/control/_smc_kernel.c",
+            "-fno-builtin-sin",
+            "-fno-builtin-cos",
+        ),
+        c_kernel("biped9.hybrid._rk4_kernel", "biped9/hybrid/_rk4_kernel.c"),
+        c_kernel("biped9.sim._watch_kernel", "biped9/sim/_watch_kernel.c"),
+        *substep_kernel(),
+    ]
+)
