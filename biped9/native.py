@@ -1,12 +1,14 @@
-"""biped9's compiled kernels: the C extensions, or their Python twins.
+"""biped9's compiled kernels: the C and C++ extensions, or their Python twins.
 
-A few hot paths of the closed loop are small C extensions, each beside a Python twin that does
+A few hot paths of the closed loop are small extensions, each beside a Python twin that does
 the same operations in the same order and so gives the same bits (their tests compare the two):
 the sliding-mode controller's arithmetic (`biped9.control.smc_kernel`), RK4's
-(`biped9.hybrid.integrator`) and the walk's divergence check per substep
-(`biped9.sim.simulator.divergence_py`). They are built when biped9 is installed
-(pyproject.toml). The twins run instead when ``BIPED9_PURE_PYTHON=1`` is in the environment at
-import, or when a build failed (no C compiler), with a warning: the same results, a slower walk.
+(`biped9.hybrid.integrator`), the walk's divergence check per substep
+(`biped9.sim.simulator.divergence_py`), all in C, and the plant's substep with its guards'
+dynamics (`biped9.hybrid.substep`), in C++ around Pinocchio's library. They are built when
+biped9 is installed (setup.py). The twins run instead when ``BIPED9_PURE_PYTHON=1`` is in the
+environment at import, or when a build failed (no compiler), with a warning: the same results,
+a slower walk.
 """
 
 from __future__ import annotations
@@ -37,7 +39,7 @@ def load(name: str) -> ModuleType | None:
     except ImportError as error:
         warnings.warn(
             f"biped9's compiled kernel {name} cannot be imported ({error}; was biped9 installed "
-            "without a C compiler?); using its Python twin: the same results, a slower walk",
+            "without a C or C++ compiler?); using its Python twin: the same results, a slower walk",
             RuntimeWarning,
             stacklevel=3,  # the module that loads it is imported by the user's import
         )

@@ -19,7 +19,7 @@ from biped9.sim import simulator
 
 @pytest.mark.skipif(native.PURE_PYTHON, reason="BIPED9_PURE_PYTHON=1 asks for the twins")
 def test_the_compiled_kernels_are_in_use() -> None:
-    """A build of biped9 with a C compiler uses them (the suite runs on one)."""
+    """A build of biped9 with C and C++ compilers uses them (the suite runs on one)."""
     from biped9.control import _smc_kernel  # type: ignore[attr-defined]
     from biped9.hybrid import _rk4_kernel, _substep  # type: ignore[attr-defined]
     from biped9.sim import _watch_kernel  # type: ignore[attr-defined]
