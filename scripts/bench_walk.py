@@ -8,8 +8,9 @@ Times, interleaved ``--repeat`` times in one run (the best of each is printed, a
   DIR first on its path: the before/after ratio of a change;
 - the MuJoCo-driven loop of ``scripts/bench_mujoco_loop.py`` (issue 11's reference point; skipped
   when MuJoCo is not installed);
-- the Pinocchio calls of biped9's closed loop alone (recorded in a walk, replayed): the floor of
-  any loop that makes the same calls from Python;
+- the Pinocchio calls of biped9's closed loop alone (recorded in a walk, replayed; those the
+  compiled substep makes from C++ as its calls): the floor of any loop that makes the same
+  calls;
 - the SMC controller tick and the CRBA + C + G floor of its nominal model;
 - ``biped9 walk`` (5 steps, nominal) from the shell, as a user runs it: with the nominal
   references in the disk cache, and with an empty cache (they are built), each beside the
@@ -57,9 +58,11 @@ print(json.dumps({{"wall": wall / sim * 1e3, "cpu": cpu / sim * 1e3, "status": s
 
 
 #: What a subprocess runs to find the floor the loop's Pinocchio calls set: every call a walk
-#: makes to pinocchio's functions is recorded (function and arguments), then replayed alone, best
-#: of 3; prints {"calls": per tick, "ms": per simulated second}. The arguments are those of the
-#: calls (arrays a caller reuses hold their last values: the same work, other numbers).
+#: makes to pinocchio's functions is recorded (function and arguments), and so is every call of
+#: the compiled substep (`biped9.hybrid.substep`: a bundle of Pinocchio calls made from C++), then
+#: all are replayed alone, best of 3; prints {"calls": Python's per tick, "compiled": the
+#: substep's per tick, "ms": per simulated second}. The arguments are those of the calls (arrays
+#: a caller reuses hold their last values: the same work, other numbers).
 _PINOCCHIO_FLOOR = """
 import json, time
 import pinocchio as pin
@@ -79,9 +82,18 @@ originals = {{n: f for n, f in vars(pin).items()
              if n[:1].islower() and type(f).__module__ == "Boost.Python"}}
 for name, f in originals.items():
     setattr(pin, name, recording(f))
+from biped9.hybrid import substep
+kernel, python_calls = substep._native, []
+class Recorded:
+    def __getattr__(self, name):
+        return recording(getattr(kernel, name))
+if kernel is not None:
+    substep._native = Recorded()
 result = walk(WalkConfig(steps={steps}, record=False))
 for name, f in originals.items():
     setattr(pin, name, f)
+substep._native = kernel
+compiled = sum(1 for f, _, _ in calls if f.__name__ in ("substep", "guard_terms"))
 best = float("inf")
 for _ in range(3):
     start = time.perf_counter()
@@ -89,12 +101,14 @@ for _ in range(3):
         f(*args, **kwargs)
     best = min(best, time.perf_counter() - start)
 sim = result.metrics.sim_time_s
-print(json.dumps({{"calls": len(calls) / (sim / 0.002), "ms": best / sim * 1e3}}))
+ticks = sim / 0.002
+print(json.dumps({{"calls": (len(calls) - compiled) / ticks, "compiled": compiled / ticks,
+                  "ms": best / sim * 1e3}}))
 """
 
 
 def pinocchio_floor(steps: int) -> dict[str, float]:
-    """The loop's Pinocchio calls alone: {"calls": per tick, "ms": per simulated second}."""
+    """The loop's Pinocchio calls alone: {"calls", "compiled": per tick, "ms": per sim. second}."""
     script = _PINOCCHIO_FLOOR.format(steps=steps)
     out = subprocess.run([sys.executable, "-c", script], check=True, capture_output=True)
     return dict(json.loads(out.stdout.decode().strip().splitlines()[-1]))
@@ -233,7 +247,8 @@ def main(argv: Sequence[str] | None = None) -> int:
     floor = pinocchio_floor(args.steps)
     print(
         f"its Pinocchio calls alone:  {floor['ms']:7.1f};  {floor['calls']:.0f} calls per tick "
-        f"(the floor of a loop that makes them from Python)"
+        f"from Python and {floor['compiled']:.1f} of the compiled substep (the floor of a loop "
+        f"that makes the same calls)"
     )
     warm, cold = time_cli_runs(args.repeat)
     imports = min(time_imports() for _ in range(args.repeat))
