@@ -4,7 +4,8 @@ Each kernel's results are bitwise those of its Python twin only without fused mu
 fast math. All are optional: a machine without a C or C++ compiler gets the twins (and a
 warning). The plant substep (C++) is compiled against the Pinocchio of the build environment
 (pyproject.toml's build requirements: the same pinned version biped9 runs with) and linked to
-its library, whose compiled algorithms it calls; Eigen's headers come from cmeel-eigen.
+its library; Eigen's headers come from cmeel-eigen (biped9/hybrid/substep.py says why its bits
+are its twins').
 """
 
 from __future__ import annotations
@@ -34,8 +35,13 @@ def substep_kernel() -> list[Extension]:
     spec = importlib.util.find_spec("pinocchio")
     # cmeel.prefix/lib/python3.X/site-packages/pinocchio/__init__.py
     prefix = Path(spec.origin).parents[4] if spec is not None and spec.origin else None
-    if prefix is None or not (prefix / "include" / "pinocchio").is_dir():
-        print("biped9: no Pinocchio headers to build the plant substep against", file=sys.stderr)
+    headers = (prefix / "include" / "pinocchio", prefix / "include" / "eigen3") if prefix else ()
+    if not headers or not all(path.is_dir() for path in headers):
+        print(
+            "biped9: no Pinocchio and Eigen headers (pin, cmeel-eigen) to build the plant "
+            "substep against: it will run its Python twin",
+            file=sys.stderr,
+        )
         return []
     return [
         Extension(
@@ -49,7 +55,7 @@ def substep_kernel() -> list[Extension]:
                 f"boost_python{sys.version_info[0]}{sys.version_info[1]}",
             ],
             # Pinocchio's own compile definitions (its CMake config): the same Model and Data
-            # layout, and its algorithms called as the library instantiated them
+            # layout, and the algorithms the library instantiates called there
             define_macros=[
                 ("PINOCCHIO_ENABLE_TEMPLATE_INSTANTIATION", None),
                 ("BOOST_MPL_LIMIT_LIST_SIZE", "30"),
@@ -58,6 +64,9 @@ def substep_kernel() -> list[Extension]:
                 ("BOOST_FUSION_INVOKE_MAX_ARITY", "12"),
             ],
             extra_compile_args=[*BITWISE, "-std=c++17", "-Wno-deprecated-declarations"],
+            # an installed biped9 finds the library beside it (site-packages/cmeel.prefix/lib);
+            # a checkout built in place finds it loaded by `import pinocchio` (substep.py)
+            extra_link_args=["-Wl,-rpath,$ORIGIN/../../cmeel.prefix/lib"],
             language="c++",
             optional=True,
         )

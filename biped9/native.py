@@ -38,8 +38,9 @@ def load(name: str) -> ModuleType | None:
         return importlib.import_module(name)
     except ImportError as error:
         warnings.warn(
-            f"biped9's compiled kernel {name} cannot be imported ({error}; was biped9 installed "
-            "without a C or C++ compiler?); using its Python twin: the same results, a slower walk",
+            f"biped9's compiled kernel {name} cannot be imported ({error}: built without a C or "
+            "C++ compiler, or a library it links to is missing); using its Python twin: the same "
+            "results, a slower walk",
             RuntimeWarning,
             stacklevel=3,  # the module that loads it is imported by the user's import
         )

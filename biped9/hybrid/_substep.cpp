@@ -1,23 +1,40 @@
 /* One substep of the hybrid plant in a mode without constraint rows, compiled around
- * Pinocchio's own library: see biped9/hybrid/substep.py, whose Python twin it is.
+ * Pinocchio's library: see biped9/hybrid/substep.py, whose Python twins it has.
  *
  * RK4 with ABA at its stages (the first given), then the guards' dynamics at the step's end:
  * ABA again, the heights and vertical rates of the points in the air (forward kinematics and
  * their frames), and the air model's RNEA of the motion minus the joint torques (what the
- * ground gives, J_c^T lambda). The Python twin makes the same Pinocchio calls through its
- * bindings, and both reach the same compiled functions of libpinocchio_default (built with
- * PINOCCHIO_ENABLE_TEMPLATE_INSTANTIATION, whose extern templates are those instantiations,
- * called with the bindings' argument types): so the same bits. RK4's arithmetic is
- * _rk4_kernel.c's, in the same order; the build has -ffp-contract=off.
+ * ground gives, J_c^T lambda). The twins make the same Pinocchio calls, with the same
+ * arguments, through its Python bindings. Forward kinematics and RNEA are then the same
+ * compiled functions of libpinocchio_default (PINOCCHIO_ENABLE_TEMPLATE_INSTANTIATION: its
+ * extern templates, called with the bindings' argument types); ABA and the frames' placement
+ * and velocity are the same source compiled twice, in the bindings and here. Their bits agree
+ * where both builds do the same operations (x86-64 without fused multiply-adds: this build has
+ * -ffp-contract=off, the wheel's baseline has no FMA); substep.py checks that at import, on a
+ * model of its own, and falls back to the twins if they do not. RK4's arithmetic is
+ * _rk4_kernel.c's, in the same order.
  */
+#include <type_traits>
+#include <vector>
+
 #include <boost/python.hpp>
 #include <pinocchio/algorithm/aba.hpp>
 #include <pinocchio/algorithm/frames.hpp>
 #include <pinocchio/algorithm/kinematics.hpp>
 #include <pinocchio/algorithm/rnea.hpp>
+#include <pinocchio/config.hpp>
 #include <pinocchio/multibody.hpp>
 
 #include "../_buffers.h"
+
+/* Model and Data are shared with the bindings' objects: the layout must be theirs. A user's
+ * -march (AVX) would align Eigen's fixed-size members to 32 bytes, not the wheel's 16. */
+#if EIGEN_MAX_STATIC_ALIGN_BYTES != 16
+#error "biped9's substep must be built with Eigen's 16-byte alignment (no -march with AVX)"
+#endif
+#if EIGEN_WORLD_VERSION != 3 || EIGEN_MAJOR_VERSION != 4
+#error "biped9's substep is built against Eigen 3.4, as Pinocchio's wheel"
+#endif
 
 namespace bp = boost::python;
 using Model = pinocchio::Model;
@@ -40,12 +57,22 @@ T *held(PyObject *object, const char *name) {
     return &extracted();
 }
 
+/* Whether data was made for model (its per-joint and per-frame arrays have their sizes), else
+ * a ValueError: another model's Data would be read past its ends. */
+bool fits(const Model &model, const Data &data, const char *name) {
+    if (static_cast<int>(data.oMi.size()) == model.njoints &&
+        static_cast<int>(data.oMf.size()) == model.nframes && data.ddq.size() == model.nv)
+        return true;
+    PyErr_Format(PyExc_ValueError, "%s was not made by its model's createData()", name);
+    return false;
+}
+
 /* Pinocchio's ABA at (q, v, tau) into out, as `pin.aba` returns it (a copy of data.ddq). */
-void aba(const Model &model, Data &data, const double *q, const double *v, const Vector &tau,
+void aba(const Model &model, Data &data, const double *q, const double *v, const double *tau,
          double *out) {
     const Eigen::Index nv = model.nv;
-    const Vector qq = ConstMap(q, model.nq), vv = ConstMap(v, nv);
-    const Vector &a = pinocchio::aba(model, data, ConstRef(qq), ConstRef(vv), ConstRef(tau),
+    const Vector &a = pinocchio::aba(model, data, ConstRef(ConstMap(q, model.nq)),
+                                     ConstRef(ConstMap(v, nv)), ConstRef(ConstMap(tau, nv)),
                                      pinocchio::Convention::LOCAL);
     for (Eigen::Index i = 0; i < nv; i++) out[i] = a[i];
 }
@@ -79,11 +106,11 @@ struct Call {
     bool parse(PyObject *const *args) {
         tree = held<Model>(args[0], "tree_model");
         tree_data = tree ? held<Data>(args[1], "tree_data") : nullptr;
-        if (tree_data == nullptr) return false;
+        if (tree_data == nullptr || !fits(*tree, *tree_data, "tree_data")) return false;
         if (args[6] != Py_None) {
             air = held<Model>(args[6], "air_model");
             air_data = air ? held<Data>(args[7], "air_data") : nullptr;
-            if (air_data == nullptr) return false;
+            if (air_data == nullptr || !fits(*air, *air_data, "air_data")) return false;
         }
         x_base = PyFloat_AsDouble(args[8]);
         if (x_base == -1.0 && PyErr_Occurred()) return false;
@@ -123,11 +150,10 @@ struct Call {
 
     /* The guards' terms at (qs, vs): `substep.guard_terms_py`'s Pinocchio calls in its order. */
     void guard_terms(const double *qs, const double *vs) {
-        const Vector torques = ConstMap(tau, n);
-        aba(*tree, *tree_data, qs, vs, torques, a);
+        aba(*tree, *tree_data, qs, vs, tau, a);
         if (!frames.empty()) {
-            const Vector qq = ConstMap(qs, n), vv = ConstMap(vs, n);
-            pinocchio::forwardKinematics(*tree, *tree_data, ConstRef(qq), ConstRef(vv));
+            pinocchio::forwardKinematics(*tree, *tree_data, ConstRef(ConstMap(qs, n)),
+                                         ConstRef(ConstMap(vs, n)));
             for (size_t k = 0; k < frames.size(); k++) {
                 heights[k] =
                     pinocchio::updateFramePlacement(*tree, *tree_data, frames[k]).translation()[2];
@@ -186,16 +212,16 @@ PyObject *py_guard_terms(PyObject *, PyObject *const *args, Py_ssize_t nargs) {
 /* substep(<guard_terms' 16 arguments>, a1, h, q_end, v_end): RK4 over h from (q, v) with the
  * first stage a1, then the guards' terms at its end; see `substep.substep_py`. */
 PyObject *py_substep(PyObject *, PyObject *const *args, Py_ssize_t nargs) {
-    return run(args, nargs, 20, "substep", [args](Call &call) {
-        const double h = PyFloat_AsDouble(args[17]);
-        if (h == -1.0 && PyErr_Occurred()) return false;
+    if (check_nargs(nargs, 20, "substep") < 0) return nullptr;
+    const double h = PyFloat_AsDouble(args[17]); /* before any view, as `Call::parse`'s */
+    if (h == -1.0 && PyErr_Occurred()) return nullptr;
+    return run(args, nargs, 20, "substep", [args, h](Call &call) {
         const Py_ssize_t n = call.n;
         const double *a1 = vector(&call.views, args[16], n, 0, "a1");
         double *q_end = a1 ? vector(&call.views, args[18], n, 1, "q_end") : nullptr;
         double *v_end = q_end ? vector(&call.views, args[19], n, 1, "v_end") : nullptr;
         if (v_end == nullptr) return false;
-        const double *q = call.q, *v = call.v;
-        const Vector tau = ConstMap(call.tau, n);
+        const double *q = call.q, *v = call.v, *tau = call.tau;
         const double half = 0.5 * h, sixth = h / 6.0;
         std::vector<double> work(9 * n);
         double *q2 = work.data(), *v2 = q2 + n, *q3 = v2 + n, *v3 = q3 + n, *q4 = v3 + n;
@@ -233,4 +259,12 @@ PyModuleDef module = {
 
 }  // namespace
 
-PyMODINIT_FUNC PyInit__substep(void) { return PyModule_Create(&module); }
+PyMODINIT_FUNC PyInit__substep(void) {
+    PyObject *m = PyModule_Create(&module);
+    /* the Pinocchio it was compiled against: substep.py compares it with the one imported */
+    if (m != nullptr && PyModule_AddStringConstant(m, "PINOCCHIO_VERSION", PINOCCHIO_VERSION) < 0) {
+        Py_DECREF(m);
+        return nullptr;
+    }
+    return m;
+}

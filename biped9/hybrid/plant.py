@@ -500,17 +500,15 @@ class _ForcePlan:
     Attributes:
         mode: the mode.
         model, data: the Pinocchio model and data of the air model rooted at the mode's side.
-        points: the mode's contact points.
         a_air: (11,) the air model's accelerations for a fixed-base tree's (zeros in front of
             ``a_tail``, which each call writes), or None for an air mode (its own).
         a_tail: the view of ``a_air`` that holds the tree's accelerations.
     """
 
-    __slots__ = ("a_air", "a_tail", "data", "mode", "model", "points")
+    __slots__ = ("a_air", "a_tail", "data", "mode", "model")
 
     def __init__(self, mode: PlantMode, air: PhaseModel, nv: int) -> None:
         self.mode, self.model, self.data = mode, air.model, air.data
-        self.points = mode.contacts.points
         self.a_air: np.ndarray | None = None
         self.a_tail: np.ndarray | None = None
         if mode.phase != "air":  # the tree's nv joints are the air model's last, as `_padded`

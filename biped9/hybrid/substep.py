@@ -8,16 +8,25 @@ of the robot free: most of a walk) both are a fixed sequence of Pinocchio calls:
 ABAs, one more ABA, forward kinematics and one RNEA, with RK4's arithmetic between them.
 
 `_substep` (C++) makes those calls without returning to Python in between; `guard_terms_py`
-and `substep_py`, its Python twins, make them through Pinocchio's bindings. Both reach the same
-compiled functions of Pinocchio's library and do the arithmetic in the same order, so they give
-the same bits (tests/hybrid/test_substep.py). Modes with rows (their drift projection solves
-least squares with LAPACK) always take the twins.
+and `substep_py`, its Python twins, make them through Pinocchio's bindings, with the same
+arguments, and do the arithmetic in the same order. Forward kinematics and RNEA are then the
+same compiled functions of Pinocchio's library; ABA and the frames' placement and velocity are
+the same source compiled twice (in the bindings and in `_substep`), which give the same bits
+where both builds do the same operations (x86-64 without fused multiply-adds: the wheel's and
+this build; tests/hybrid/test_substep.py compares them on drawn robots). Because that rests on
+how two builds came out, not on one function, the first call of each kernel in a process is
+checked against its twin, and a kernel that differs (or one compiled against another
+Pinocchio than the one imported) is set aside with a warning: the twins run, the same results.
+Modes with rows (their drift projection solves least squares with LAPACK) always take the
+twins.
 """
 
 from __future__ import annotations
 
+import warnings
+
 import numpy as np
-import pinocchio  # noqa: F401  (loaded before the extension, which links to its libraries)
+import pinocchio  # loaded before the extension, which links to its libraries
 
 from biped9 import native
 from biped9.hybrid.contacts import heights_and_rates
@@ -25,6 +34,17 @@ from biped9.hybrid.integrator import rk4_step
 from biped9.hybrid.plant import Plant, PlantState
 
 _native = native.load("biped9.hybrid._substep")
+if _native is not None and pinocchio.__version__ != _native.PINOCCHIO_VERSION:
+    warnings.warn(
+        f"biped9's plant substep was compiled against Pinocchio {_native.PINOCCHIO_VERSION}, "
+        f"and Pinocchio {pinocchio.__version__} is imported; using its Python twin (rebuild: "
+        "pip install -e .)",
+        RuntimeWarning,
+        stacklevel=2,
+    )
+    _native = None
+#: The kernels compared with their twins in this process (`_checked`).
+_CHECKED: set[str] = set()
 
 #: The guards' dynamics at a state: (the tree's accelerations, {point in the air: height [m]},
 #: {point in the air: vertical velocity [m/s]}, {point on the ground: (F_x, F_z) [N]}).
@@ -56,7 +76,11 @@ def guard_terms(
         return guard_terms_py(plant, state, tau, side_of_tau, tau_tree, in_air)
     call = _Call(plant, state, tau, side_of_tau, tau_tree, in_air)
     _native.guard_terms(*call.arguments)
-    return call.terms(plant, state)
+    terms = call.terms(plant, state)
+    if "guard_terms" not in _CHECKED:
+        twin = guard_terms_py(plant, state, tau, side_of_tau, tau_tree, in_air)
+        return terms if _checked("guard_terms", (state, terms), (state, twin)) else twin
+    return terms
 
 
 def substep(
@@ -82,9 +106,44 @@ def substep(
         return substep_py(plant, state, tau, side_of_tau, tau_tree, in_air, h, a_start)
     call = _Call(plant, state, tau, side_of_tau, tau_tree, in_air)
     q_end, v_end = np.empty(len(state.q)), np.empty(len(state.v))
-    _native.substep(*call.arguments, np.ascontiguousarray(a_start), h, q_end, v_end)
+    _native.substep(*call.arguments, np.ascontiguousarray(a_start, dtype=float), h, q_end, v_end)
     end = PlantState(mode, q_end, v_end, state.x_base, state.snap)
-    return end, call.terms(plant, end)
+    stepped = end, call.terms(plant, end)
+    if "substep" not in _CHECKED:
+        twin = substep_py(plant, state, tau, side_of_tau, tau_tree, in_air, h, a_start)
+        return stepped if _checked("substep", stepped, twin) else twin
+    return stepped
+
+
+def _checked(
+    name: str,
+    kernel: tuple[PlantState, GuardTerms],
+    twin: tuple[PlantState, GuardTerms],
+) -> bool:
+    """Whether kernel ``name`` gave its twin's bits (else it is set aside, with a warning)."""
+    global _native
+    (state, (a, heights, rates, forces)), (state_py, (a_py, heights_py, rates_py, forces_py)) = (
+        kernel,
+        twin,
+    )
+    arrays = [(state.q, state_py.q), (state.v, state_py.v), (a, a_py)]
+    arrays += [(np.array(list(x.values())), np.array(list(y.values()))) for x, y in
+               ((heights, heights_py), (rates, rates_py))]  # fmt: skip
+    arrays += [(forces[p], forces_py[p]) for p in forces_py if p in forces]
+    same = list(forces) == list(forces_py) and all(
+        x.shape == y.shape and np.array_equal(x.view(np.int64), y.view(np.int64)) for x, y in arrays
+    )
+    if same:
+        _CHECKED.add(name)
+        return True
+    warnings.warn(
+        f"biped9's compiled {name} does not give its Python twin's bits here (another "
+        "Pinocchio build or CPU); using the twins: the same results, a slower walk",
+        RuntimeWarning,
+        stacklevel=3,
+    )
+    _native = None
+    return False
 
 
 class _Call:
@@ -116,12 +175,15 @@ class _Call:
         if mode.contacts.points:
             plan = plant.force_plan(mode)
             air_model, air_data, n_air = plan.model, plan.data, plan.model.nv
-            tau_air = np.ascontiguousarray(tau if side_of_tau == mode.side else -tau[::-1])
+            tau_air = np.ascontiguousarray(
+                tau if side_of_tau == mode.side else -tau[::-1], dtype=float
+            )
             self.air = (np.empty(n_air), np.empty(n_air), np.empty(n_air))
         q_air, v_air, generalized = self.air if self.air is not None else (None, None, None)
         self.arguments = (
-            tree.model, tree.data, np.ascontiguousarray(state.q), np.ascontiguousarray(state.v),
-            np.ascontiguousarray(tau_tree), tree.frame_ids(in_air), air_model, air_data,
+            tree.model, tree.data, np.ascontiguousarray(state.q, dtype=float),
+            np.ascontiguousarray(state.v, dtype=float), np.ascontiguousarray(tau_tree, dtype=float),
+            tree.frame_ids(in_air), air_model, air_data,
             state.x_base, tau_air, self.a, self.heights, self.rates, q_air, v_air, generalized,
         )  # fmt: skip
 

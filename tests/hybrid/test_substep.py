@@ -18,7 +18,13 @@ from hypothesis import strategies as st
 from biped9.hybrid import substep as substep_module
 from biped9.hybrid.contacts import CONTACT_POINTS, ContactSet
 from biped9.hybrid.plant import Plant, PlantState
-from biped9.hybrid.substep import guard_terms, guard_terms_py, substep, substep_py
+from biped9.hybrid.substep import (
+    GuardTerms,
+    guard_terms,
+    guard_terms_py,
+    substep,
+    substep_py,
+)
 
 pytest.importorskip("biped9.hybrid._substep", reason="not built (no C++ compiler or Pinocchio)")
 seeds = st.integers(0, 2**32 - 1)
@@ -45,7 +51,12 @@ def drawn_state(plant: Plant, kind: str, side: str, seed: int) -> PlantState:
     return plant.from_air(mode, q_air, v_air, side)
 
 
-def both(plant: Plant, state: PlantState, tau: np.ndarray, side_of_tau: str, h: float):  # type: ignore[no-untyped-def]
+Stepped = tuple[PlantState, GuardTerms]
+
+
+def both(
+    plant: Plant, state: PlantState, tau: np.ndarray, side_of_tau: str, h: float
+) -> tuple[tuple[Stepped, Stepped], tuple[GuardTerms, GuardTerms]]:
     """(compiled, twin) of `substep`, then (compiled, twin) of `guard_terms` at the start."""
     tau_tree = plant.tree_torque(state.mode, tau, side_of_tau)
     in_air = tuple(p for p in CONTACT_POINTS if p not in state.mode.contacts)
@@ -57,7 +68,7 @@ def both(plant: Plant, state: PlantState, tau: np.ndarray, side_of_tau: str, h: 
     )
 
 
-def assert_same_terms(terms, twin) -> None:  # type: ignore[no-untyped-def]
+def assert_same_terms(terms: GuardTerms, twin: GuardTerms) -> None:
     (a, heights, rates, forces), (a_py, heights_py, rates_py, forces_py) = terms, twin
     assert same_bits(a, a_py)
     assert list(heights) == list(heights_py) and list(rates) == list(rates_py)
@@ -89,9 +100,10 @@ def test_the_compiled_substep_is_its_twin_to_the_bit(
         assert_same_terms(at_start, at_start_py)
 
 
-def test_the_air_coordinates_it_leaves_are_to_air_s() -> None:
+def test_the_air_coordinates_it_leaves_are_to_air_s(monkeypatch: pytest.MonkeyPatch) -> None:
     """The end state's air coordinates the compiled substep hands the plant (its `to_air` memo)
     are those `to_air` computes afresh."""
+    monkeypatch.setattr(substep_module, "_CHECKED", {"substep", "guard_terms"})  # no twin after
     plant = Plant(drawn_robot(3, False))
     state = drawn_state(plant, "flat", "left", 3)
     ((end, _), _), _ = both(plant, state, np.full(8, 5.0), "left", 1e-3)
@@ -122,14 +134,75 @@ def test_modes_with_rows_take_the_twin(monkeypatch: pytest.MonkeyPatch) -> None:
     assert same_bits(guard_terms(*args)[0], a_start)
 
 
-def test_it_refuses_what_is_not_a_pinocchio_model() -> None:
+def kernel_arguments(plant: Plant, state: PlantState) -> list:  # type: ignore[type-arg]
+    """`_substep.guard_terms`' 16 arguments for ``state`` (a flat sole: with the air model)."""
+    tree, air = plant.tree(state.mode), plant.force_plan(state.mode)
+    return [
+        tree.model, tree.data, state.q, state.v, np.zeros(tree.nv), tree.frame_ids(("right_A",)),
+        air.model, air.data, state.x_base, np.zeros(8), np.empty(tree.nv), np.empty(1),
+        np.empty(1), np.empty(11), np.empty(11), np.empty(11),
+    ]  # fmt: skip
+
+
+@pytest.mark.parametrize(
+    ("index", "value", "error", "message"),
+    [
+        (0, object(), TypeError, "tree_model is not a pinocchio Model"),
+        (1, "air", ValueError, "tree_data was not made by its model's createData"),
+        (5, (10_000,), ValueError, "frame id 10000 out of range"),
+        (2, np.zeros(8), ValueError, "q: expected 7 values, got 8"),
+        (3, np.zeros(7, dtype=np.int64), ValueError, "v: expected an array of float64"),
+        (9, None, TypeError, "NoneType"),
+        (15, np.empty(3), ValueError, "generalized: expected 11 values, got 3"),
+    ],
+)
+def test_the_kernel_refuses_what_does_not_fit(
+    index: int, value: object, error: type[Exception], message: str
+) -> None:
+    """Each argument that does not fit raises, naming it (no read past an array's end)."""
     from biped9.hybrid import _substep  # type: ignore[attr-defined]
 
-    empty = np.empty(7)
-    with pytest.raises(TypeError, match="tree_model is not a pinocchio Model"):
-        _substep.guard_terms(
-            object(), None, empty, empty, empty, (), None, None, 0.0, None,
-            empty, np.empty(0), np.empty(0), None, None, None,
-        )  # fmt: skip
+    plant = Plant(drawn_robot(1, True))
+    state = drawn_state(plant, "flat", "left", 1)
+    args = kernel_arguments(plant, state)
+    args[index] = plant.force_plan(state.mode).data if isinstance(value, str) else value
+    with pytest.raises(error, match=message):
+        _substep.guard_terms(*args)
     with pytest.raises(TypeError, match="takes 20 arguments"):
-        _substep.substep(object())
+        _substep.substep(*args)
+
+
+def test_a_kernel_that_differs_from_its_twin_is_set_aside(monkeypatch: pytest.MonkeyPatch) -> None:
+    """The first call of each kernel in a process is checked against its twin: one that gives
+    other bits (another Pinocchio build or CPU) warns, returns the twin's values and is not
+    called again."""
+    from biped9.hybrid import _substep  # type: ignore[attr-defined]
+
+    class Off:
+        PINOCCHIO_VERSION = _substep.PINOCCHIO_VERSION
+        guard_terms = staticmethod(_substep.guard_terms)
+
+        @staticmethod
+        def substep(*args: object) -> None:
+            _substep.substep(*args)
+            q_end = args[18]
+            assert isinstance(q_end, np.ndarray)
+            q_end[0] = np.nextafter(q_end[0], np.inf)  # one bit off
+
+    monkeypatch.setattr(substep_module, "_native", Off())
+    monkeypatch.setattr(substep_module, "_CHECKED", set())
+    plant = Plant(drawn_robot(2, False))
+    state = drawn_state(plant, "kick", "left", 2)
+    with pytest.warns(RuntimeWarning, match="does not give its Python twin's bits"):
+        ((end, terms), (end_py, terms_py)), _ = both(plant, state, np.full(8, 3.0), "left", 1e-3)
+    assert same_bits(end.q, end_py.q) and same_bits(end.v, end_py.v)
+    assert_same_terms(terms, terms_py)
+    assert substep_module._native is None
+
+
+def test_a_kernel_that_agrees_is_checked_once(monkeypatch: pytest.MonkeyPatch) -> None:
+    monkeypatch.setattr(substep_module, "_CHECKED", set())
+    plant = Plant(drawn_robot(4, True))
+    state = drawn_state(plant, "air", "right", 4)
+    both(plant, state, np.full(8, -2.0), "right", 1e-3)
+    assert {"substep", "guard_terms"} == substep_module._CHECKED
