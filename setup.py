@@ -10,7 +10,6 @@ are its twins').
 
 from __future__ import annotations
 
-import importlib.util
 import sys
 from pathlib import Path
 
@@ -30,26 +29,39 @@ def c_kernel(name: str, source: str, *flags: str) -> Extension:
     )
 
 
+def cmeel_prefix(headers: str) -> Path | None:
+    """The first cmeel prefix on the path with ``include/<headers>``, or None.
+
+    pin and cmeel-eigen install into a ``cmeel.prefix`` beside their site-packages. An isolated
+    build's (pyproject.toml's build requirements) is found through its site-packages; the
+    target environment's, when pin is there already, through the path its cmeel.pth added when
+    the interpreter started (that comes first: the Pinocchio biped9 will import).
+    """
+    for entry in map(Path, sys.path):
+        for prefix in (entry / "cmeel.prefix", *entry.parents[2:3]):
+            if prefix.name == "cmeel.prefix" and (prefix / "include" / headers).is_dir():
+                return prefix
+    return None
+
+
 def substep_kernel() -> list[Extension]:
     """The plant substep, or nothing (with a note) when the build has no Pinocchio headers."""
-    spec = importlib.util.find_spec("pinocchio")
-    # cmeel.prefix/lib/python3.X/site-packages/pinocchio/__init__.py
-    prefix = Path(spec.origin).parents[4] if spec is not None and spec.origin else None
-    headers = (prefix / "include" / "pinocchio", prefix / "include" / "eigen3") if prefix else ()
-    if not headers or not all(path.is_dir() for path in headers):
+    pinocchio, eigen = cmeel_prefix("pinocchio"), cmeel_prefix("eigen3")
+    if pinocchio is None or eigen is None:
         print(
             "biped9: no Pinocchio and Eigen headers (pin, cmeel-eigen) to build the plant "
             "substep against: it will run its Python twin",
             file=sys.stderr,
         )
         return []
+    print(f"biped9: the plant substep against {pinocchio} (Eigen: {eigen})", file=sys.stderr)
     return [
         Extension(
             "biped9.hybrid._substep",
             ["biped9/hybrid/_substep.cpp"],
             depends=["biped9/_buffers.h"],
-            include_dirs=[str(prefix / "include"), str(prefix / "include" / "eigen3")],
-            library_dirs=[str(prefix / "lib")],
+            include_dirs=[str(pinocchio / "include"), str(eigen / "include" / "eigen3")],
+            library_dirs=[str(pinocchio / "lib")],
             libraries=[
                 "pinocchio_default",
                 f"boost_python{sys.version_info[0]}{sys.version_info[1]}",
