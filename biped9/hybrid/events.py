@@ -15,11 +15,11 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from biped9.hybrid.contacts import CONTACT_POINTS, ContactSet, held_both_ways
+from biped9.hybrid.contacts import CONTACT_POINTS, ContactSet, heights_and_rates, held_both_ways
 from biped9.hybrid.impact import ImpactResult, touchdown_impact
 from biped9.hybrid.integrator import locate_event
 from biped9.hybrid.plant import Plant, PlantState
-from biped9.hybrid.substep import guard_terms, substep
+from biped9.hybrid.substep import guard_terms, step_py, substep
 
 #: A point in the air touches down when it is this deep [m]: a point that just left the ground
 #: with (numerically) no acceleration does not flicker back at once.
@@ -216,20 +216,21 @@ def advance(
     tau_tree = plant.tree_torque(mode, tau, side_of_tau)
     start_guards = start if start is not None else _guards(plant, state, tau, side_of_tau, tau_tree)
 
-    # the guards of the last state `step` made: computed with it (`substep`), read by the guard
-    last: list[Guards] = []
+    end_state, end_guards = _stepped(plant, state, tau, side_of_tau, tau_tree, h, start_guards)
+    # the guards of the last state `step` made, where they came with it (`substep`, compiled);
+    # a mode with rows steps in Python, and its guard computes only what it reads
+    last = [end_guards]
 
     def step(s: float) -> PlantState:
+        if mode.rows:
+            return step_py(plant, state, tau_tree, s, start_guards.a)
         end, there = _stepped(plant, state, tau, side_of_tau, tau_tree, s, start_guards)
-        last[:] = [there]
+        last[0] = there
         return end
 
-    def guards_of(s: PlantState) -> Guards:
-        there = last[0]
-        return there if there.state is s else _guards(plant, s, tau, side_of_tau, tau_tree)
+    def known(s: PlantState) -> Guards | None:
+        return last[0] if last[0].state is s else None
 
-    end_state = step(h)
-    end_guards = last[0]
     # a point left at the ground (its guard ~0) is watched one more depth down from where it
     # starts: a mode change's snap (`Plant.from_air`, up to `ROOT_TOL`) can leave a released
     # point a few depths below the ground, whose guard would otherwise start <= 0 and never
@@ -261,9 +262,15 @@ def advance(
     for point, upper in brackets:
 
         def guard(s: PlantState, point: str = point) -> float:
-            there = guards_of(s)
-            if point in there.heights:  # a point in the air: its height
-                return there.heights[point] + TOUCHDOWN_DEPTH_M + shift.get(point, 0.0)
+            there = known(s)
+            if point in start_guards.heights:  # a point in the air: its height alone
+                z = (
+                    there.heights[point]
+                    if there is not None
+                    else heights_and_rates(plant.tree(mode), s.q, s.v, (point,))[0][point]
+                )
+                return z + TOUCHDOWN_DEPTH_M + shift.get(point, 0.0)
+            there = there if there is not None else _guards(plant, s, tau, side_of_tau, tau_tree)
             return there.loads[point] + shift.get(point, 0.0)
 
         if upper < h and guard(step(upper)) > 0.0:
@@ -274,7 +281,7 @@ def advance(
     if first is None:
         return end_state, None, h, end_guards
     after, point, at = first
-    at_guards = guards_of(at)
+    at_guards = known(at) or _guards(plant, at, tau, side_of_tau, tau_tree)
     if point in mode.contacts:
         return at, Event("liftoff", (point,), after), after, at_guards
     together = tuple(p for p, z in at_guards.heights.items() if z <= SIMULTANEOUS_M)

@@ -227,7 +227,13 @@ def substep_py(
     a_start: np.ndarray,
 ) -> tuple[PlantState, GuardTerms]:
     """`substep` through Pinocchio's Python bindings: its twin, and the path of modes with rows."""
-    mode = state.mode
-    q, v = rk4_step(plant.dynamics(mode, tau_tree), 0.0, state.q, state.v, h, a_start)
-    end = plant.project(PlantState(mode, q, v, state.x_base, state.snap))
+    end = step_py(plant, state, tau_tree, h, a_start)
     return end, guard_terms_py(plant, end, tau, side_of_tau, tau_tree, in_air)
+
+
+def step_py(
+    plant: Plant, state: PlantState, tau_tree: np.ndarray, h: float, a_start: np.ndarray
+) -> PlantState:
+    """`substep_py`'s state alone: RK4 over ``h`` [s], then the rows' drift projected."""
+    q, v = rk4_step(plant.dynamics(state.mode, tau_tree), 0.0, state.q, state.v, h, a_start)
+    return plant.project(PlantState(state.mode, q, v, state.x_base, state.snap))
