@@ -12,6 +12,8 @@ Times, interleaved ``--repeat`` times in one run (the best of each is printed, a
   compiled substep makes from C++ as its calls): the floor of any loop that makes the same
   calls;
 - the SMC controller tick and the CRBA + C + G floor of its nominal model;
+- the plant's substep (`biped9.hybrid.substep`, compiled where it is built) and its guards
+  alone, beside one ABA called from Python;
 - ``biped9 walk`` (5 steps, nominal) from the shell, as a user runs it: with the nominal
   references in the disk cache, and with an empty cache (they are built), each beside the
   ``wall`` the walk prints (its models, references and loop) and the interpreter's start with
@@ -173,6 +175,31 @@ def controller_tick() -> tuple[float, float]:
     return tick, dyn
 
 
+def plant_substep() -> tuple[float, float, float]:
+    """(a substep, its guards alone, `pin.aba` from Python) [s], best of 5, on the nominal robot
+    with its left sole flat (`biped9.hybrid.substep`: compiled where it is built)."""
+    from biped9.hybrid.contacts import CONTACT_POINTS, ContactSet
+    from biped9.hybrid.plant import Plant
+    from biped9.hybrid.substep import guard_terms, substep
+    from biped9.model.robot import Robot
+
+    plant = Plant(Robot())
+    q_air = np.concatenate((np.zeros(4), np.full(7, 0.1)))
+    mode = plant.mode_for(ContactSet.flat("left"), ("left",), q_air, "left")
+    state = plant.from_air(mode, q_air, np.zeros(11), "left")
+    tau = np.full(8, 5.0)
+    tau_tree = plant.tree_torque(mode, tau, "left")
+    in_air = tuple(p for p in CONTACT_POINTS if p not in mode.contacts)
+    args = (plant, state, tau, "left", tau_tree, in_air)
+    tree = plant.tree(mode)
+    a = pin.aba(tree.model, tree.data, state.q, state.v, tau_tree)
+    return (
+        best(lambda: substep(*args, 1e-3, a)),
+        best(lambda: guard_terms(*args)),
+        best(lambda: pin.aba(tree.model, tree.data, state.q, state.v, tau_tree)),
+    )
+
+
 def time_cli(cache_dir: str) -> tuple[float, float]:
     """(wall of ``biped9 walk`` from the shell, the ``wall`` it prints) [s], cached in cache_dir."""
     env = dict(os.environ, BIPED9_CACHE_DIR=cache_dir)
@@ -261,6 +288,11 @@ def main(argv: Sequence[str] | None = None) -> int:
     print(
         f"SMC controller tick: {tick * 1e6:.1f} us (target <= 20 us), "
         f"CRBA + C + G of its model {dyn * 1e6:.1f} us"
+    )
+    step, guards, aba = plant_substep()
+    print(
+        f"plant substep (RK4 and its guards, sole flat): {step * 1e6:.1f} us, its guards alone "
+        f"{guards * 1e6:.1f} us; pin.aba called from Python {aba * 1e6:.1f} us"
     )
     return 0
 
