@@ -2,10 +2,11 @@
 
 Each kernel's results are bitwise those of its Python twin only without fused multiply-adds and
 fast math. All are optional: a machine without a C or C++ compiler gets the twins (and a
-warning). The plant substep (C++) is compiled against the Pinocchio of the build environment
-(pyproject.toml's build requirements: the same pinned version biped9 runs with) and linked to
-its library; Eigen's headers come from cmeel-eigen (biped9/hybrid/substep.py says why its bits
-are its twins').
+warning). The plant substep (C++) is compiled against Pinocchio's headers and linked to its
+library: those of the environment biped9 is installed into when pin is there already, else
+those of pip's build environment (pyproject.toml's build requirements, the version biped9
+pins); Eigen's headers come from cmeel-eigen (biped9/hybrid/substep.py says why its bits are
+its twins').
 """
 
 from __future__ import annotations
@@ -32,10 +33,12 @@ def c_kernel(name: str, source: str, *flags: str) -> Extension:
 def cmeel_prefix(headers: str) -> Path | None:
     """The first cmeel prefix on the path with ``include/<headers>``, or None.
 
-    pin and cmeel-eigen install into a ``cmeel.prefix`` beside their site-packages. An isolated
-    build's (pyproject.toml's build requirements) is found through its site-packages; the
-    target environment's, when pin is there already, through the path its cmeel.pth added when
-    the interpreter started (that comes first: the Pinocchio biped9 will import).
+    pin and cmeel-eigen install into a ``cmeel.prefix`` inside their site-packages, whose own
+    site-packages their cmeel.pth puts on the path. In an isolated build, pip takes the target
+    environment's site-packages off the path but not what its cmeel.pth added (read when the
+    interpreter started), and that comes first: the target's Pinocchio, when pin is installed
+    there, is found before the build environment's (whose prefix is found inside its
+    site-packages). ``pip install --no-build-isolation`` needs cmeel-eigen in the target.
     """
     for entry in map(Path, sys.path):
         for prefix in (entry / "cmeel.prefix", *entry.parents[2:3]):

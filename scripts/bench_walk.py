@@ -63,8 +63,9 @@ print(json.dumps({{"wall": wall / sim * 1e3, "cpu": cpu / sim * 1e3, "status": s
 #: makes to pinocchio's functions is recorded (function and arguments), and so is every call of
 #: the compiled substep (`biped9.hybrid.substep`: a bundle of Pinocchio calls made from C++), then
 #: all are replayed alone, best of 3; prints {"calls": Python's per tick, "compiled": the
-#: substep's per tick, "ms": per simulated second}. The arguments are those of the calls (arrays
-#: a caller reuses hold their last values: the same work, other numbers).
+#: substep's per tick, "native": whether it ran compiled, "ms": per simulated second}. The
+#: arguments are those of the calls (arrays a caller reuses hold their last values: the same
+#: work, other numbers).
 _PINOCCHIO_FLOOR = """
 import json, time
 import pinocchio as pin
@@ -85,17 +86,21 @@ originals = {{n: f for n, f in vars(pin).items()
 for name, f in originals.items():
     setattr(pin, name, recording(f))
 from biped9.hybrid import substep
-kernel, python_calls = substep._native, []
+kernel = substep._compiled.module
+kernel_calls = set()
 class Recorded:
     def __getattr__(self, name):
-        return recording(getattr(kernel, name))
+        f = getattr(kernel, name)
+        kernel_calls.add(f)
+        return recording(f)
 if kernel is not None:
-    substep._native = Recorded()
+    substep._compiled.module = Recorded()
 result = walk(WalkConfig(steps={steps}, record=False))
 for name, f in originals.items():
     setattr(pin, name, f)
-substep._native = kernel
-compiled = sum(1 for f, _, _ in calls if f.__name__ in ("substep", "guard_terms"))
+native = substep._compiled.module is not None  # (not set aside by its twin check)
+substep._compiled.module = kernel
+compiled = sum(1 for f, _, _ in calls if f in kernel_calls)
 best = float("inf")
 for _ in range(3):
     start = time.perf_counter()
@@ -105,12 +110,12 @@ for _ in range(3):
 sim = result.metrics.sim_time_s
 ticks = sim / 0.002
 print(json.dumps({{"calls": (len(calls) - compiled) / ticks, "compiled": compiled / ticks,
-                  "ms": best / sim * 1e3}}))
+                  "native": native, "ms": best / sim * 1e3}}))
 """
 
 
 def pinocchio_floor(steps: int) -> dict[str, float]:
-    """The loop's Pinocchio calls alone: {"calls", "compiled": per tick, "ms": per sim. second}."""
+    """The loop's Pinocchio calls alone: `_PINOCCHIO_FLOOR`'s dict."""
     script = _PINOCCHIO_FLOOR.format(steps=steps)
     out = subprocess.run([sys.executable, "-c", script], check=True, capture_output=True)
     return dict(json.loads(out.stdout.decode().strip().splitlines()[-1]))

@@ -28,7 +28,7 @@ def test_the_compiled_kernels_are_in_use() -> None:
     assert smc_kernel.torque_error is _smc_kernel.torque_error
     assert integrator._stage is _rk4_kernel.rk4_stage
     assert simulator._divergence is _watch_kernel.divergence
-    assert substep._native is _substep
+    assert substep._compiled.module is _substep
 
 
 @pytest.mark.parametrize(
@@ -67,7 +67,7 @@ def test_a_pure_python_walk_is_the_same_walk() -> None:
         "r = walk(WalkConfig(steps=1, true_params=params))\n"
         "from biped9.sim import simulator\n"
         "native = [smc_kernel.NATIVE, integrator._native is not None, "
-        "simulator._native is not None, substep._native is not None]\n"
+        "simulator._native is not None, substep._compiled.module is not None]\n"
         "print(json.dumps([native, r.metrics.status, r.trajectory.joints.tobytes().hex(), "
         "r.trajectory.torque.tobytes().hex()]))\n"
     )

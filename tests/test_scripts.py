@@ -82,13 +82,9 @@ def test_the_pinocchio_floor_replays_a_walks_calls() -> None:
     """bench_walk's floor records the loop's Pinocchio calls and replays them: ABA (RK4's
     stages), RNEA (the contact forces, the SMC), kinematics (the guards) every tick; with the
     compiled substep, its calls (two substeps and the guards under the new torque, a tick)."""
-    from biped9.hybrid import substep
-
     floor = load("bench_walk.py")["pinocchio_floor"](1)
-    if substep._native is None:
-        assert floor["compiled"] == 0.0
-        assert 30 < floor["calls"] < 120  # 57 per tick on the nominal walk (2026-12-22)
-    else:
-        assert 2.5 < floor["compiled"] < 4.0  # 3.0 per tick on the nominal walk (2026-12-22)
-        assert 15 < floor["calls"] < 60  # 31 per tick
+    if floor["native"]:  # 1 step of the nominal walk, 2026-12-22: 23.9 and 3.03 a tick
+        assert 21 < floor["calls"] < 27 and 2.9 < floor["compiled"] < 3.2
+    else:  # 52.5 a tick, all from Python
+        assert 47 < floor["calls"] < 58 and floor["compiled"] == 0.0
     assert 0 < floor["ms"] < 1000

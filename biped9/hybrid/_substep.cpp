@@ -10,9 +10,9 @@
  * extern templates, called with the bindings' argument types); ABA and the frames' placement
  * and velocity are the same source compiled twice, in the bindings and here. Their bits agree
  * where both builds do the same operations (x86-64 without fused multiply-adds: this build has
- * -ffp-contract=off, the wheel's baseline has no FMA); substep.py checks that at import, on a
- * model of its own, and falls back to the twins if they do not. RK4's arithmetic is
- * _rk4_kernel.c's, in the same order.
+ * -ffp-contract=off, the wheel's baseline has no FMA); substep.py compares each kernel's calls
+ * with its twin until one has read every term, and falls back to the twins if they differ.
+ * RK4's arithmetic is _rk4_kernel.c's, in the same order.
  */
 #include <type_traits>
 #include <vector>

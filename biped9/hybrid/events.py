@@ -19,7 +19,7 @@ from biped9.hybrid.contacts import CONTACT_POINTS, ContactSet, heights_and_rates
 from biped9.hybrid.impact import ImpactResult, touchdown_impact
 from biped9.hybrid.integrator import locate_event
 from biped9.hybrid.plant import Plant, PlantState
-from biped9.hybrid.substep import guard_terms, step_py, substep
+from biped9.hybrid.substep import compiled, guard_terms, rk4_substep, substep
 
 #: A point in the air touches down when it is this deep [m]: a point that just left the ground
 #: with (numerically) no acceleration does not flicker back at once.
@@ -110,7 +110,7 @@ def _guards(
 ) -> Guards:
     """`guards`, given the tree's generalized forces (`Plant.tree_torque`) of ``tau``.
 
-    `advance` has them already for its dynamics: not computed again at every substep's end.
+    `advance` has them already for its dynamics: not computed again at each state it watches.
     """
     in_air, lifting = _guarded(state.mode.contacts.points)
     if known is not None and known.state is state:
@@ -217,13 +217,14 @@ def advance(
     start_guards = start if start is not None else _guards(plant, state, tau, side_of_tau, tau_tree)
 
     end_state, end_guards = _stepped(plant, state, tau, side_of_tau, tau_tree, h, start_guards)
-    # the guards of the last state `step` made, where they came with it (`substep`, compiled);
-    # a mode with rows steps in Python, and its guard computes only what it reads
+    # the guards of the last state `step` made, where the compiled substep made them with it;
+    # where it is not compiled (a mode with rows, or no build) a step is RK4's state alone, and
+    # the guard computes only what it reads
     last = [end_guards]
 
     def step(s: float) -> PlantState:
-        if mode.rows:
-            return step_py(plant, state, tau_tree, s, start_guards.a)
+        if not compiled(state):
+            return rk4_substep(plant, state, tau_tree, s, start_guards.a)
         end, there = _stepped(plant, state, tau, side_of_tau, tau_tree, s, start_guards)
         last[0] = there
         return end

@@ -9,16 +9,17 @@ ABAs, one more ABA, forward kinematics and one RNEA, with RK4's arithmetic betwe
 
 `_substep` (C++) makes those calls without returning to Python in between; `guard_terms_py`
 and `substep_py`, its Python twins, make them through Pinocchio's bindings, with the same
-arguments, and do the arithmetic in the same order. Forward kinematics and RNEA are then the
-same compiled functions of Pinocchio's library; ABA and the frames' placement and velocity are
-the same source compiled twice (in the bindings and in `_substep`), which give the same bits
-where both builds do the same operations (x86-64 without fused multiply-adds: the wheel's and
-this build; tests/hybrid/test_substep.py compares them on drawn robots). Because that rests on
-how two builds came out, not on one function, the first call of each kernel in a process is
-checked against its twin, and a kernel that differs (or one compiled against another
-Pinocchio than the one imported) is set aside with a warning: the twins run, the same results.
-Modes with rows (their drift projection solves least squares with LAPACK) always take the
-twins.
+arguments, and do the arithmetic in the same order (the forces' solve from the RNEA stays
+numpy's, `Plant.forces_of`, on both paths). Forward kinematics and RNEA are then the same
+compiled functions of Pinocchio's library; ABA and the frames' placement and velocity are the
+same source compiled twice (in the bindings and in `_substep`), which give the same bits where
+both builds do the same operations (x86-64 without fused multiply-adds: the wheel's and this
+build; tests/hybrid/test_substep.py compares them on drawn robots). Because that rests on how
+two builds came out, not on one function, each kernel's calls in a process are checked
+against its twin until one has read the heights and the forces (`_Compiled`); if it differs,
+or was compiled against another Pinocchio than the one imported, the compiled substep is set
+aside with a warning and the twins run: the same results. Modes with rows (their drift
+projection solves least squares with LAPACK) always take the twins.
 """
 
 from __future__ import annotations
@@ -33,18 +34,61 @@ from biped9.hybrid.contacts import heights_and_rates
 from biped9.hybrid.integrator import rk4_step
 from biped9.hybrid.plant import Plant, PlantState
 
-_native = native.load("biped9.hybrid._substep")
-if _native is not None and pinocchio.__version__ != _native.PINOCCHIO_VERSION:
-    warnings.warn(
-        f"biped9's plant substep was compiled against Pinocchio {_native.PINOCCHIO_VERSION}, "
-        f"and Pinocchio {pinocchio.__version__} is imported; using its Python twin (rebuild: "
-        "pip install -e .)",
-        RuntimeWarning,
-        stacklevel=2,
-    )
-    _native = None
-#: The kernels compared with their twins in this process (`_checked`).
-_CHECKED: set[str] = set()
+
+class _Compiled:
+    """The compiled substep of this process: the extension, until it is set aside.
+
+    Attributes:
+        module: `_substep`, or None (not built, or set aside: the twins run).
+        unchecked: its kernels not yet compared with their twins on a call that read heights
+            and forces.
+    """
+
+    def __init__(self) -> None:
+        self.module = native.load("biped9.hybrid._substep")
+        self.unchecked = {"substep", "guard_terms"}
+        built_for = getattr(self.module, "PINOCCHIO_VERSION", pinocchio.__version__)
+        if built_for != pinocchio.__version__:
+            self.set_aside(
+                f"was compiled against Pinocchio {built_for}, and Pinocchio "
+                f"{pinocchio.__version__} is imported (rebuild: pip install -e .)"
+            )
+
+    def set_aside(self, why: str) -> None:
+        """Run the twins from now on, with a warning that says ``why``."""
+        warnings.warn(
+            f"biped9's compiled plant substep {why}; using its Python twins: the same results, "
+            "a slower walk",
+            RuntimeWarning,
+            stacklevel=4,
+        )
+        self.module = None
+
+    def agrees(
+        self,
+        name: str,
+        kernel: tuple[PlantState, GuardTerms],
+        twin: tuple[PlantState, GuardTerms],
+    ) -> bool:
+        """Whether kernel ``name`` gave its twin's bits (if not, the substep is set aside)."""
+        (state, (a, heights, rates, forces)), (state_py, terms_py) = kernel, twin
+        a_py, heights_py, rates_py, forces_py = terms_py
+        arrays = [(state.q, state_py.q), (state.v, state_py.v), (a, a_py)]
+        arrays += [(np.array(list(x.values())), np.array(list(y.values()))) for x, y in
+                   ((heights, heights_py), (rates, rates_py))]  # fmt: skip
+        arrays += [(forces[p], forces_py[p]) for p in forces_py if p in forces]
+        same = list(forces) == list(forces_py) and all(
+            x.shape == y.shape and np.array_equal(x.view(np.int64), y.view(np.int64))
+            for x, y in arrays
+        )
+        if not same:
+            self.set_aside(f"{name} does not give its twin's bits here (another build or CPU)")
+        elif heights and forces:  # a call that read every kind of term
+            self.unchecked.discard(name)
+        return same
+
+
+_compiled = _Compiled()
 
 #: The guards' dynamics at a state: (the tree's accelerations, {point in the air: height [m]},
 #: {point in the air: vertical velocity [m/s]}, {point on the ground: (F_x, F_z) [N]}).
@@ -72,14 +116,15 @@ def guard_terms(
     Returns:
         `GuardTerms`: those of `guard_terms_py`, to the bit.
     """
-    if _native is None or state.mode.rows:
+    kernel = _compiled.module
+    if kernel is None or state.mode.rows:
         return guard_terms_py(plant, state, tau, side_of_tau, tau_tree, in_air)
     call = _Call(plant, state, tau, side_of_tau, tau_tree, in_air)
-    _native.guard_terms(*call.arguments)
+    kernel.guard_terms(*call.arguments)
     terms = call.terms(plant, state)
-    if "guard_terms" not in _CHECKED:
+    if "guard_terms" in _compiled.unchecked:
         twin = guard_terms_py(plant, state, tau, side_of_tau, tau_tree, in_air)
-        return terms if _checked("guard_terms", (state, terms), (state, twin)) else twin
+        return terms if _compiled.agrees("guard_terms", (state, terms), (state, twin)) else twin
     return terms
 
 
@@ -101,49 +146,23 @@ def substep(
     Returns:
         (the state at the end, its `GuardTerms`): those of `substep_py`, to the bit.
     """
-    mode = state.mode
-    if _native is None or mode.rows:
+    mode, kernel = state.mode, _compiled.module
+    if kernel is None or mode.rows:
         return substep_py(plant, state, tau, side_of_tau, tau_tree, in_air, h, a_start)
     call = _Call(plant, state, tau, side_of_tau, tau_tree, in_air)
     q_end, v_end = np.empty(len(state.q)), np.empty(len(state.v))
-    _native.substep(*call.arguments, np.ascontiguousarray(a_start, dtype=float), h, q_end, v_end)
+    kernel.substep(*call.arguments, np.ascontiguousarray(a_start, dtype=float), h, q_end, v_end)
     end = PlantState(mode, q_end, v_end, state.x_base, state.snap)
     stepped = end, call.terms(plant, end)
-    if "substep" not in _CHECKED:
+    if "substep" in _compiled.unchecked:
         twin = substep_py(plant, state, tau, side_of_tau, tau_tree, in_air, h, a_start)
-        return stepped if _checked("substep", stepped, twin) else twin
+        return stepped if _compiled.agrees("substep", stepped, twin) else twin
     return stepped
 
 
-def _checked(
-    name: str,
-    kernel: tuple[PlantState, GuardTerms],
-    twin: tuple[PlantState, GuardTerms],
-) -> bool:
-    """Whether kernel ``name`` gave its twin's bits (else it is set aside, with a warning)."""
-    global _native
-    (state, (a, heights, rates, forces)), (state_py, (a_py, heights_py, rates_py, forces_py)) = (
-        kernel,
-        twin,
-    )
-    arrays = [(state.q, state_py.q), (state.v, state_py.v), (a, a_py)]
-    arrays += [(np.array(list(x.values())), np.array(list(y.values()))) for x, y in
-               ((heights, heights_py), (rates, rates_py))]  # fmt: skip
-    arrays += [(forces[p], forces_py[p]) for p in forces_py if p in forces]
-    same = list(forces) == list(forces_py) and all(
-        x.shape == y.shape and np.array_equal(x.view(np.int64), y.view(np.int64)) for x, y in arrays
-    )
-    if same:
-        _CHECKED.add(name)
-        return True
-    warnings.warn(
-        f"biped9's compiled {name} does not give its Python twin's bits here (another "
-        "Pinocchio build or CPU); using the twins: the same results, a slower walk",
-        RuntimeWarning,
-        stacklevel=3,
-    )
-    _native = None
-    return False
+def compiled(state: PlantState) -> bool:
+    """Whether `substep` and `guard_terms` run compiled at ``state`` (its mode has no rows)."""
+    return _compiled.module is not None and not state.mode.rows
 
 
 class _Call:
@@ -227,13 +246,17 @@ def substep_py(
     a_start: np.ndarray,
 ) -> tuple[PlantState, GuardTerms]:
     """`substep` through Pinocchio's Python bindings: its twin, and the path of modes with rows."""
-    end = step_py(plant, state, tau_tree, h, a_start)
+    end = rk4_substep(plant, state, tau_tree, h, a_start)
     return end, guard_terms_py(plant, end, tau, side_of_tau, tau_tree, in_air)
 
 
-def step_py(
+def rk4_substep(
     plant: Plant, state: PlantState, tau_tree: np.ndarray, h: float, a_start: np.ndarray
 ) -> PlantState:
-    """`substep_py`'s state alone: RK4 over ``h`` [s], then the rows' drift projected."""
+    """`substep_py`'s state alone, in Python: RK4 over ``h`` [s], then the rows' drift projected.
+
+    The event locator's step where `substep` would not be compiled (`compiled`): a guard then
+    computes only what it reads.
+    """
     q, v = rk4_step(plant.dynamics(state.mode, tau_tree), 0.0, state.q, state.v, h, a_start)
     return plant.project(PlantState(state.mode, q, v, state.x_base, state.snap))

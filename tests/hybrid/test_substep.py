@@ -103,7 +103,7 @@ def test_the_compiled_substep_is_its_twin_to_the_bit(
 def test_the_air_coordinates_it_leaves_are_to_air_s(monkeypatch: pytest.MonkeyPatch) -> None:
     """The end state's air coordinates the compiled substep hands the plant (its `to_air` memo)
     are those `to_air` computes afresh."""
-    monkeypatch.setattr(substep_module, "_CHECKED", {"substep", "guard_terms"})  # no twin after
+    monkeypatch.setattr(substep_module._compiled, "unchecked", set())  # no twin after it
     plant = Plant(drawn_robot(3, False))
     state = drawn_state(plant, "flat", "left", 3)
     ((end, _), _), _ = both(plant, state, np.full(8, 5.0), "left", 1e-3)
@@ -125,7 +125,7 @@ def test_modes_with_rows_take_the_twin(monkeypatch: pytest.MonkeyPatch) -> None:
         def substep(self, *args: object) -> None:
             raise AssertionError("the kernel was called for a mode with rows")
 
-    monkeypatch.setattr(substep_module, "_native", Refusing())
+    monkeypatch.setattr(substep_module._compiled, "module", Refusing())
     tau_tree = plant.tree_torque(mode, np.zeros(8), "left")
     a_start = plant.acceleration(mode, state.q, state.v, tau_tree)
     args = (plant, state, np.zeros(8), "left", tau_tree, ())
@@ -173,9 +173,9 @@ def test_the_kernel_refuses_what_does_not_fit(
 
 
 def test_a_kernel_that_differs_from_its_twin_is_set_aside(monkeypatch: pytest.MonkeyPatch) -> None:
-    """The first call of each kernel in a process is checked against its twin: one that gives
-    other bits (another Pinocchio build or CPU) warns, returns the twin's values and is not
-    called again."""
+    """A kernel's calls are checked against its twin until one reads every term: one that gives
+    other bits (another Pinocchio build or CPU) warns, returns the twin's values, and the
+    compiled substep is not called again."""
     from biped9.hybrid import _substep  # type: ignore[attr-defined]
 
     class Off:
@@ -189,20 +189,28 @@ def test_a_kernel_that_differs_from_its_twin_is_set_aside(monkeypatch: pytest.Mo
             assert isinstance(q_end, np.ndarray)
             q_end[0] = np.nextafter(q_end[0], np.inf)  # one bit off
 
-    monkeypatch.setattr(substep_module, "_native", Off())
-    monkeypatch.setattr(substep_module, "_CHECKED", set())
+    monkeypatch.setattr(substep_module._compiled, "module", Off())
+    monkeypatch.setattr(substep_module._compiled, "unchecked", {"substep", "guard_terms"})
     plant = Plant(drawn_robot(2, False))
     state = drawn_state(plant, "kick", "left", 2)
-    with pytest.warns(RuntimeWarning, match="does not give its Python twin's bits"):
+    with pytest.warns(RuntimeWarning, match="does not give its twin's bits here"):
         ((end, terms), (end_py, terms_py)), _ = both(plant, state, np.full(8, 3.0), "left", 1e-3)
     assert same_bits(end.q, end_py.q) and same_bits(end.v, end_py.v)
     assert_same_terms(terms, terms_py)
-    assert substep_module._native is None
+    assert substep_module._compiled.module is None
 
 
-def test_a_kernel_that_agrees_is_checked_once(monkeypatch: pytest.MonkeyPatch) -> None:
-    monkeypatch.setattr(substep_module, "_CHECKED", set())
+def test_a_kernel_is_checked_until_a_call_reads_every_term(
+    monkeypatch: pytest.MonkeyPatch,
+) -> None:
+    """A call without points in the air or on the ground leaves its kernel unchecked; one that
+    reads heights and forces checks it, and the twins are not run after."""
+    monkeypatch.setattr(substep_module._compiled, "unchecked", {"substep", "guard_terms"})
     plant = Plant(drawn_robot(4, True))
-    state = drawn_state(plant, "air", "right", 4)
-    both(plant, state, np.full(8, -2.0), "right", 1e-3)
-    assert {"substep", "guard_terms"} == substep_module._CHECKED
+    air = drawn_state(plant, "air", "right", 4)  # no contacts: no forces to compare
+    both(plant, air, np.full(8, -2.0), "right", 1e-3)
+    assert substep_module._compiled.unchecked == {"substep", "guard_terms"}
+    flat = drawn_state(plant, "flat", "right", 4)
+    both(plant, flat, np.full(8, -2.0), "right", 1e-3)
+    assert substep_module._compiled.unchecked == set()
+    assert substep_module._compiled.module is not None
