@@ -2,7 +2,8 @@
 
 Times, interleaved ``--repeat`` times in one run (the best of each is printed, and the ratios):
 - biped9's closed loop: the 5-step nominal walk under SMC (`biped9.sim.simulator.walk`, no
-  recording; the references are built once before), wall and CPU time per simulated second;
+  recording; the references are built once before), wall and CPU time per simulated second,
+  and how much of it the controller's tick takes (the rest: the plant and the loop around it);
 - with ``--against DIR`` (repeatable): the same walk of the biped9 checkout in DIR (another
   version of the code, e.g. the code before a change), in a subprocess of this interpreter with
   DIR first on its path: the before/after ratio of a change;
@@ -41,8 +42,11 @@ from collections.abc import Callable, Sequence
 import numpy as np
 import pinocchio as pin
 
-#: What a subprocess runs to time a checkout's closed loop: prints {"wall": .., "cpu": ..} in
-#: ms per simulated second.
+#: What a subprocess runs to time a checkout's closed loop: prints {"wall": .., "cpu": ..,
+#: "controller": ..} in ms per simulated second, the last the wall time inside the controller's
+#: tick (`ControlTick.torques`; in code before it, 6fcdff8's, the controller's own `torque`,
+#: which then left the reference's evaluation to the loop). Timing it costs two clock reads a
+#: tick.
 _TIME_WALK = """
 import json, time
 from biped9.gait.pattern import GaitPattern
@@ -50,12 +54,27 @@ from biped9.gait.walking_reference import cached_walking_reference
 from biped9.model.parameters import nominal_parameters
 from biped9.sim.config import WalkConfig
 from biped9.sim.simulator import walk
+try:
+    from biped9.sim.control_tick import ControlTick as Tick
+    name = "torques"
+except ImportError:
+    from biped9.control.sliding_mode import SlidingModeController as Tick
+    name = "torque"
+inner, spent = getattr(Tick, name), [0.0]
+def timed(self, *args, **kwargs):
+    start = time.perf_counter()
+    try:
+        return inner(self, *args, **kwargs)
+    finally:
+        spent[0] += time.perf_counter() - start
+setattr(Tick, name, timed)
 cached_walking_reference(nominal_parameters(), GaitPattern())
 wall, cpu = time.perf_counter(), time.process_time()
 result = walk(WalkConfig(steps={steps}, record=False))
 wall, cpu = time.perf_counter() - wall, time.process_time() - cpu
 sim, status = result.metrics.sim_time_s, result.metrics.status
-print(json.dumps({{"wall": wall / sim * 1e3, "cpu": cpu / sim * 1e3, "status": status}}))
+print(json.dumps({{"wall": wall / sim * 1e3, "cpu": cpu / sim * 1e3,
+                  "controller": spent[0] / sim * 1e3, "status": status}}))
 """
 
 
@@ -127,7 +146,7 @@ def best(stmt: Callable[[], object], number: int = 2000, repeat: int = 5) -> flo
 
 
 def time_walk(checkout: str | None, steps: int) -> dict[str, float]:
-    """{"wall", "cpu"} [ms per simulated second] of a checkout's walk (None: this one's)."""
+    """`_TIME_WALK`'s timings [ms per simulated second] of a checkout's walk (None: this one's)."""
     env = dict(os.environ)
     if checkout is not None:
         env["PYTHONPATH"] = os.pathsep.join([checkout, env.get("PYTHONPATH", "")])
@@ -143,6 +162,13 @@ def time_walk(checkout: str | None, steps: int) -> dict[str, float]:
     if timing["status"] != "ok":
         raise SystemExit(f"the walk of {checkout or 'this checkout'} ended {timing['status']}")
     return timing
+
+
+def controller(timings: list[dict[str, float]]) -> str:
+    """ "; its controller's tick N, the rest M" of a checkout's fastest walk [ms per sim. s]."""
+    fastest = min(timings, key=lambda timing: timing["wall"])
+    tick = fastest["controller"]
+    return f";  its controller's tick {tick:.0f}, the rest {fastest['wall'] - tick:.0f}"
 
 
 def mujoco_loop(steps: int) -> Callable[[], float] | None:
@@ -260,13 +286,13 @@ def main(argv: Sequence[str] | None = None) -> int:
         f"load average {os.getloadavg()[0]:.1f}; best of {args.repeat}, {args.steps} steps, "
         f"ms of wall (cpu) per simulated second"
     )
-    print(f"biped9 closed loop:        {ours:7.0f} ({ours_cpu:.0f})")
+    print(f"biped9 closed loop:        {ours:7.0f} ({ours_cpu:.0f}){controller(runs[None])}")
     for checkout in args.against:
         other = min(r["wall"] for r in runs[checkout])
         other_cpu = min(r["cpu"] for r in runs[checkout])
         print(
             f"{checkout} closed loop: {other:7.0f} ({other_cpu:.0f});  this / that = "
-            f"{ours / other:.2f} wall, {ours_cpu / other_cpu:.2f} cpu"
+            f"{ours / other:.2f} wall, {ours_cpu / other_cpu:.2f} cpu{controller(runs[checkout])}"
         )
     if mujoco_runs:
         theirs = min(mujoco_runs)
