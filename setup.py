@@ -19,12 +19,16 @@ from setuptools import Extension, setup
 BITWISE = ["-O2", "-ffp-contract=off", "-fno-fast-math"]
 
 
+#: The headers the kernels include: a change to one rebuilds them all.
+HEADERS = ["biped9/_buffers.h", "biped9/hybrid/_rk4.h"]
+
+
 def c_kernel(name: str, source: str, *flags: str) -> Extension:
-    """A C kernel of biped9, beside `biped9/_buffers.h`."""
+    """A C kernel of biped9, beside `HEADERS`."""
     return Extension(
         name,
         [source],
-        depends=["biped9/_buffers.h"],
+        depends=HEADERS,
         extra_compile_args=[*BITWISE, *flags],
         optional=True,
     )
@@ -62,7 +66,7 @@ def substep_kernel() -> list[Extension]:
         Extension(
             "biped9.hybrid._substep",
             ["biped9/hybrid/_substep.cpp"],
-            depends=["biped9/_buffers.h"],
+            depends=HEADERS,
             include_dirs=[str(pinocchio / "include"), str(eigen / "include" / "eigen3")],
             library_dirs=[str(pinocchio / "lib")],
             libraries=[

@@ -44,7 +44,7 @@ def test_the_built_kernels_are_not_older_than_their_sources(name: str, source: s
     """A C or C++ edit without a rebuild (``pip install -e .``) would run, and test, the old
     kernel."""
     built = pathlib.Path(importlib.import_module(name).__file__ or "")
-    sources = [built.parent / source, built.parents[1] / "_buffers.h"]
+    sources = [built.parent / source, built.parents[1] / "_buffers.h", *built.parent.glob("_*.h")]
     if not (built.parents[2] / ".git").exists():
         pytest.skip("an installed biped9, not a checkout built in place")
     newest = max(path.stat().st_mtime for path in sources)

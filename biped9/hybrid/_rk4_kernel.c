@@ -7,6 +7,7 @@
  * numpy, no floating-point warning is raised (an overflow gives inf, as numpy's does).
  */
 #include "../_buffers.h"
+#include "_rk4.h"
 
 /* rk4_stage(q, v, w, a, c, q_out, v_out): q_out = q + c w, v_out = v + c a. */
 static PyObject *py_rk4_stage(PyObject *self, PyObject *const *args, Py_ssize_t nargs) {
@@ -26,11 +27,7 @@ static PyObject *py_rk4_stage(PyObject *self, PyObject *const *args, Py_ssize_t 
     double *q_out = vector(&views, args[5], n, 1, "q_out");
     double *v_out = q_out ? vector(&views, args[6], n, 1, "v_out") : NULL;
     if (v_out == NULL) goto fail;
-    for (Py_ssize_t i = 0; i < n; i++) {
-        double q_i = q[i] + c * w[i], v_i = v[i] + c * a[i]; /* outputs may alias inputs */
-        q_out[i] = q_i;
-        v_out[i] = v_i;
-    }
+    rk4_stage_into(n, q, v, w, a, c, q_out, v_out);
     release(&views);
     Py_RETURN_NONE;
 fail:
@@ -56,14 +53,8 @@ static PyObject *py_rk4_combine(PyObject *self, PyObject *const *args, Py_ssize_
     double *q_out = vector(&views, args[10], n, 1, "q_out");
     double *v_out = q_out ? vector(&views, args[11], n, 1, "v_out") : NULL;
     if (v_out == NULL) goto fail;
-    const double *q = in[0], *v = in[1], *v2 = in[2], *v3 = in[3], *v4 = in[4];
-    const double *a1 = in[5], *a2 = in[6], *a3 = in[7], *a4 = in[8];
-    for (Py_ssize_t i = 0; i < n; i++) {
-        double q_i = q[i] + sixth * ((v[i] + 2.0 * (v2[i] + v3[i])) + v4[i]);
-        double v_i = v[i] + sixth * ((a1[i] + 2.0 * (a2[i] + a3[i])) + a4[i]);
-        q_out[i] = q_i;
-        v_out[i] = v_i;
-    }
+    rk4_combine_into(n, in[0], in[1], in[2], in[3], in[4], in[5], in[6], in[7], in[8], sixth,
+                     q_out, v_out);
     release(&views);
     Py_RETURN_NONE;
 fail:

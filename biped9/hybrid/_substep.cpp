@@ -12,7 +12,7 @@
  * where both builds do the same operations (x86-64 without fused multiply-adds: this build has
  * -ffp-contract=off, the wheel's baseline has no FMA); substep.py compares each kernel's calls
  * with its twin until one has read every term, and falls back to the twins if they differ.
- * RK4's arithmetic is _rk4_kernel.c's, in the same order.
+ * RK4's arithmetic is _rk4.h's, which _rk4_kernel.c computes with too.
  */
 #include <type_traits>
 #include <vector>
@@ -26,6 +26,7 @@
 #include <pinocchio/multibody.hpp>
 
 #include "../_buffers.h"
+#include "_rk4.h"
 
 /* Model and Data are shared with the bindings' objects: the layout must be theirs. A user's
  * -march (AVX) would align Eigen's fixed-size members to 32 bytes, not the wheel's 16. */
@@ -75,15 +76,6 @@ void aba(const Model &model, Data &data, const double *q, const double *v, const
                                      ConstRef(ConstMap(v, nv)), ConstRef(ConstMap(tau, nv)),
                                      pinocchio::Convention::LOCAL);
     for (Eigen::Index i = 0; i < nv; i++) out[i] = a[i];
-}
-
-/* q_out = q + c w, v_out = v + c a: _rk4_kernel.c's rk4_stage. */
-void stage(Py_ssize_t n, const double *q, const double *v, const double *w, const double *a,
-           double c, double *q_out, double *v_out) {
-    for (Py_ssize_t i = 0; i < n; i++) {
-        q_out[i] = q[i] + c * w[i];
-        v_out[i] = v[i] + c * a[i];
-    }
 }
 
 /* What both entry points take: the models, the points, the state and torques, the outputs of
@@ -226,18 +218,13 @@ PyObject *py_substep(PyObject *, PyObject *const *args, Py_ssize_t nargs) {
         std::vector<double> work(9 * n);
         double *q2 = work.data(), *v2 = q2 + n, *q3 = v2 + n, *v3 = q3 + n, *q4 = v3 + n;
         double *v4 = q4 + n, *a2 = v4 + n, *a3 = a2 + n, *a4 = a3 + n;
-        stage(n, q, v, v, a1, half, q2, v2);
+        rk4_stage_into(n, q, v, v, a1, half, q2, v2);
         aba(*call.tree, *call.tree_data, q2, v2, tau, a2);
-        stage(n, q, v, v2, a2, half, q3, v3);
+        rk4_stage_into(n, q, v, v2, a2, half, q3, v3);
         aba(*call.tree, *call.tree_data, q3, v3, tau, a3);
-        stage(n, q, v, v3, a3, h, q4, v4);
+        rk4_stage_into(n, q, v, v3, a3, h, q4, v4);
         aba(*call.tree, *call.tree_data, q4, v4, tau, a4);
-        for (Py_ssize_t i = 0; i < n; i++) { /* _rk4_kernel.c's rk4_combine */
-            const double q_i = q[i] + sixth * ((v[i] + 2.0 * (v2[i] + v3[i])) + v4[i]);
-            const double v_i = v[i] + sixth * ((a1[i] + 2.0 * (a2[i] + a3[i])) + a4[i]);
-            q_end[i] = q_i; /* the outputs may be the inputs' arrays */
-            v_end[i] = v_i;
-        }
+        rk4_combine_into(n, q, v, v2, v3, v4, a1, a2, a3, a4, sixth, q_end, v_end);
         call.guard_terms(q_end, v_end);
         return true;
     });
