@@ -75,6 +75,9 @@ FRICTION = 0.6
 MIN_NORMAL_FORCE_N = 60.0
 #: The least load [N] the filter keeps on the heel A and on the toe tip B of a flat foot.
 MIN_POINT_FORCE_N = 20.0
+#: How far [N, N m] every condition must hold for `ContactFilter._clears` to pass the torques
+#: unchanged without the exact slack (far above the rounding between the two sums).
+SCREEN_MARGIN = 1e-6
 #: The phases the filter acts in (the support foot on the ground).
 _PHASES = ("foot_flat", "kick")
 
@@ -133,6 +136,7 @@ class ContactFilter:
         self._bounds = {
             (side, phase): self._wrench_bounds(side, phase) for side in SIDES for phase in _PHASES
         }
+        self._screens = {key: (G.tolist(), h.tolist()) for key, (G, h) in self._bounds.items()}
         self._eye = np.eye(8)
         self._no_acceleration = np.zeros(8)
         self.reset()
@@ -264,20 +268,70 @@ class ContactFilter:
                 segments, not the body). None: the metatarsal is not the filter's.
         """
         S, c, D_inv = self._affine(support, phase, j, jd, cut)
+        bias = None
+        if sole is not None and self._predicted is not None:
+            # the measured wrench minus the predicted one, on Python floats: four numbers
+            measured = self._measured(support, sole)
+            bias = [m - p for m, p in zip(measured, self._predicted, strict=True)]
+        if phase != "foot_flat":
+            tau_1c = None  # in the kick the metatarsal is a driven joint, in tau_c
+        tau = tau_c.copy()
+        predicted = (S @ tau + c).tolist()  # what the model alone predicts for tau_c
+        if self._clears(support, phase, predicted, bias, tau_1c):  # most ticks
+            self._tau_1 = None if tau_1c is None else float(tau_1c)
+            self._predicted = predicted
+            return FilterResult(tau, False, 0.0, self._tau_1)
+        return self._moved(support, phase, S, c, D_inv, bias, tau_c, tau_1c)
+
+    def _clears(
+        self,
+        support: str,
+        phase: str,
+        predicted: list[float],
+        bias: list[float] | None,
+        tau_1c: float | None,
+    ) -> bool:
+        """Whether every condition holds for tau_c with `SCREEN_MARGIN` to spare.
+
+        The conditions evaluated at the wrench the model predicts for tau_c (plus the bias), on
+        Python floats: most ticks the sole gives what the feedback asks, and this is a fifth of
+        `_moved`'s cost. It adds in another order than `_moved`'s slack (b - A x), so it
+        decides only where it is clear by far more than that rounding; `_moved` decides the rest.
+        """
+        seen = predicted if bias is None else [p + b for p, b in zip(predicted, bias, strict=True)]
+        F_x, F_z, M_y, lock = seen
+        G, h = self._screens[support, phase]
+        slack = [
+            h_i - (g_x * F_x + g_z * F_z + g_m * M_y)
+            for (g_x, g_z, g_m), h_i in zip(G, h, strict=True)
+        ]
+        if tau_1c is not None:  # the heel's and the toe tip's loads (`_point_loads`)
+            x_A, x_B = self._feet[support]
+            f_A = (lock - tau_1c) / -x_A
+            f_B = (lock - tau_1c - M_y) / x_B
+            slack += [f_A - MIN_POINT_FORCE_N, f_B - MIN_POINT_FORCE_N]
+        return all(s > SCREEN_MARGIN for s in slack)
+
+    def _moved(
+        self,
+        support: str,
+        phase: str,
+        S: np.ndarray,
+        c: np.ndarray,
+        D_inv: np.ndarray,
+        bias: list[float] | None,
+        tau_c: np.ndarray,
+        tau_1c: float | None,
+    ) -> FilterResult:
+        """`filter` where `_clears` does not decide: the exact slack, and the QP if one is < 0."""
         G, h = self._bounds[support, phase]
         c_seen = c
-        if sole is not None and self._predicted is not None:
-            # c + the bias (measured - predicted), on Python floats: four numbers
-            measured, predicted = self._measured(support, sole), self._predicted
-            c_seen = np.array(
-                [c_i + (m - p) for c_i, m, p in zip(c.tolist(), measured, predicted, strict=True)]
-            )
+        if bias is not None:
+            c_seen = np.array([c_i + b for c_i, b in zip(c.tolist(), bias, strict=True)])
         n = len(tau_c)
         # the conditions A x <= b on x = tau (n), and tau_1 in foot flat
         A, b = G @ S[:3], h - G @ c_seen[:3]
         x_c = tau_c
-        if phase != "foot_flat":
-            tau_1c = None  # in the kick the metatarsal is a driven joint, in tau_c
         flat = tau_1c is not None
         if tau_1c is not None:
             L, l = self._point_loads(support, S, c_seen)
@@ -287,8 +341,7 @@ class ContactFilter:
             b = np.array([*b.tolist(), l[0] - MIN_POINT_FORCE_N, l[1] - MIN_POINT_FORCE_N])
             x_c = np.array([*tau_c.tolist(), tau_1c])
         slack = b - A @ x_c
-        # the sole can give what the feedback asks (most ticks): every slack is >= 0 (not NaN),
-        # tested on Python floats (half the cost of np.minimum.reduce on 5 to 7 numbers)
+        # the sole can give what the feedback asks: every slack is >= 0 (not NaN)
         if all(s >= 0.0 for s in slack.tolist()):
             x, change = (x_c if flat else x_c.copy()), 0.0  # in foot flat, x_c is this call's
         else:

@@ -197,3 +197,56 @@ def test_a_sharing_that_would_lift_the_heel_is_moved(robot: Robot) -> None:
     assert not kept.active and kept.tau_1 == loaded
     in_the_kick = contact.filter("left", "kick", *random_state(5, "kick"), np.zeros(8), None, 0.0)
     assert in_the_kick.tau_1 is None
+
+
+@settings(max_examples=40, deadline=None)
+@given(
+    seed=seeds, phase=phases, symmetric=st.booleans(), spread=st.floats(0.0, 400.0),
+    lean=st.floats(0.0, 1.0), measured=st.booleans(),
+)  # fmt: skip
+def test_the_screen_changes_nothing(
+    seed: int, phase: str, symmetric: bool, spread: float, lean: float, measured: bool
+) -> None:
+    """`filter` (which passes most ticks' torques after `_clears`' screen) gives the exact
+    path's torques, metatarsal torque and next prediction to the bit, feasible or not, for
+    robots drawn across the box (``lean`` scales the state: near upright, most pass)."""
+    robot = drawn_robot(seed, symmetric)
+    j, jd, cut = random_state(seed, phase)
+    j, jd = lean * j, lean * jd
+    model = robot.model("left", phase)
+    rng = np.random.default_rng(seed + 3)
+    tau_c = model.nonlinear_effects(j[cut], jd[cut]) + rng.uniform(-spread, spread, model.nv)
+    sole = rng.uniform(0.0, 300.0, (3, 2)) if measured else None
+    screened, exact = ContactFilter(robot), ContactFilter(robot)
+    tau_1c = None
+    if phase == "foot_flat":  # around the lock torque, where the heel's load changes sign
+        S, c, _ = exact._affine("left", phase, j, jd, cut)
+        tau_1c = float((S @ tau_c + c)[3] + rng.uniform(-40.0, 10.0))
+    for contact in (screened, exact):  # the same last prediction: the bias is measured - it
+        contact.filter("left", phase, j, jd, cut, tau_c * 0.9, None, tau_1c)
+    result = screened.filter("left", phase, j, jd, cut, tau_c, sole, tau_1c)
+    S, c, D_inv = exact._affine("left", phase, j, jd, cut)
+    bias = None
+    if sole is not None:
+        bias = [m - p for m, p in zip(exact._measured("left", sole), exact._predicted, strict=True)]
+    expected = exact._moved("left", phase, S, c, D_inv, bias, tau_c, tau_1c)
+    assert result.tau.tobytes() == expected.tau.tobytes()
+    assert (result.active, result.change, result.tau_1) == (
+        expected.active, expected.change, expected.tau_1,
+    )  # fmt: skip
+    assert screened._predicted == exact._predicted
+
+
+def test_the_screen_passes_a_feasible_flat_stance(robot: Robot) -> None:
+    """The upright nominal robot's static torques, the heel and toe each loaded, clear the
+    screen: the common tick takes the short path, unchanged."""
+    j, jd, cut = np.zeros(8), np.zeros(8), phase_slice("foot_flat")
+    tau_c = robot.model("left", "foot_flat").nonlinear_effects(j[cut], jd[cut])
+    contact = ContactFilter(robot)
+    S, c, _ = contact._affine("left", "foot_flat", j, jd, cut)
+    F_x, F_z, M_y, lock = (S @ tau_c + c).tolist()
+    assert M_y > 0.0  # the c.o.g. behind M
+    share = lock - 2.0 * M_y  # heel A: 2 M_y / -x_A, toe tip B: M_y / x_B (`_point_loads`)
+    assert contact._clears("left", "foot_flat", [F_x, F_z, M_y, lock], None, share)
+    result = contact.filter("left", "foot_flat", j, jd, cut, tau_c, None, share)
+    assert not result.active and result.tau.tobytes() == tau_c.tobytes()
