@@ -215,6 +215,40 @@ fail:
     return NULL;
 }
 
+/* reference_torque(rnea, C, v, qd_r, out): out = rnea - C (v - qd_r), eq. (17) (see
+ * sliding_mode.reference_torque); each row's sum in the columns' order, from 0. */
+static PyObject *py_reference_torque(PyObject *self, PyObject *const *args, Py_ssize_t nargs) {
+    Views views = {.count = 0};
+    Matrix C;
+    if (check_nargs(nargs, 5, "reference_torque") < 0) goto fail;
+    Py_buffer *first = view_of(&views, args[0], PyBUF_C_CONTIGUOUS, "d", "rnea");
+    if (first == NULL) goto fail;
+    const Py_ssize_t n = first->len / 8;
+    if (n > MAX_NV) {
+        PyErr_Format(PyExc_ValueError, "reference_torque: at most %d joints", MAX_NV);
+        goto fail;
+    }
+    const double *rnea = (const double *)first->buf;
+    if (matrix(&views, args[1], n, "C", &C) < 0) goto fail;
+    const double *v = vector(&views, args[2], n, 0, "v");
+    const double *qd_r = v ? vector(&views, args[3], n, 0, "qd_r") : NULL;
+    double *out = qd_r ? vector(&views, args[4], n, 1, "out") : NULL;
+    if (out == NULL) goto fail;
+    double w[MAX_NV], row[MAX_NV]; /* every input read before out is written */
+    for (Py_ssize_t k = 0; k < n; k++) w[k] = v[k] - qd_r[k];
+    for (Py_ssize_t i = 0; i < n; i++) {
+        double acc = 0.0;
+        for (Py_ssize_t k = 0; k < n; k++) acc += AT(C, i, k) * w[k];
+        row[i] = rnea[i] - acc;
+    }
+    memcpy(out, row, n * sizeof(double));
+    release(&views);
+    Py_RETURN_NONE;
+fail:
+    release(&views);
+    return NULL;
+}
+
 /* numpy's maximum and minimum: a NaN first argument wins, the second wins ties (+0 and -0). */
 static double maximum(double x, double y) { return (x > y || isnan(x)) ? x : y; }
 static double minimum(double x, double y) { return (x < y || isnan(x)) ? x : y; }
@@ -261,6 +295,8 @@ static PyMethodDef methods[] = {
     {"reference_motion", (PyCFunction)(void (*)(void))py_reference_motion, METH_FASTCALL,
      "reference_motion(q, v, q_d, qd_d, qdd_d, lambda, qd_r, qdd_r, s): see "
      "smc_kernel.reference_motion_py."},
+    {"reference_torque", (PyCFunction)(void (*)(void))py_reference_torque, METH_FASTCALL,
+     "reference_torque(rnea, C, v, qd_r, out): see smc_kernel.reference_torque_py."},
     {"balanced_law", (PyCFunction)(void (*)(void))py_balanced_law, METH_FASTCALL,
      "balanced_law(tau_hat, K, s, Minv, lambda, light_lambda, light_inertia, tau): see "
      "smc_kernel.balanced_law_py."},

@@ -265,11 +265,12 @@ def reference_torque(
 ) -> np.ndarray:
     """D q_r'' + C(q, q') q_r' + G (eq. 17 with ``model``'s D, C, G), by the RNEA.
 
-    D q_r'' + C q_r' + G = (D q_r'' + C q' + G) - C (q' - q_r'): one RNEA and one Coriolis matrix.
-    The product is numpy's (OpenBLAS's), not a kernel's (`smc_kernel`): a plain loop's order of
-    operations moved box robots' walks by up to 5e-9 rad.
+    D q_r'' + C q_r' + G = (D q_r'' + C q' + G) - C (q' - q_r'): one RNEA and one Coriolis matrix,
+    the product a fixed-order loop (`smc_kernel.reference_torque`: the same bits on every CPU).
     """
-    return model.inverse_dynamics(q, v, qdd_r) - np.dot(model.coriolis_matrix(q, v), v - qd_r)
+    tau = model.inverse_dynamics(q, v, qdd_r)
+    smc_kernel.reference_torque(tau, model.coriolis_matrix(q, v), v, qd_r, tau)
+    return tau
 
 
 def model_error(

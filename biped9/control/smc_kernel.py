@@ -7,11 +7,13 @@ each equation's arithmetic is one call:
 
 - `reference_motion`: q_r', q_r'' and s from the state and the reference (eqs. 10-13);
 - `bound_terms`, `torque_error`: the bound of eq. (18) and K (`ModelErrorBound`);
+- `reference_torque`: tau^ = RNEA(q, q', q_r'') - C (q' - q_r'), eq. (17), from the two
+  Pinocchio terms;
 - `balanced_law`: tau = tau^ - clip(lambda m s, -K, K), eq. (21) with the balanced layer.
 
-The nominal part tau^ (eq. 17) stays numpy's: its product C (q' - q_r') is OpenBLAS's, whose
-order of operations no plain loop repeats, and a loop's moved box robots' walks by up to 5e-9
-rad (`biped9.control.sliding_mode.reference_torque`).
+The product C (q' - q_r') was numpy's (OpenBLAS's) before 2026-12-22: OpenBLAS picks its
+kernels by CPU (AVX2, AVX-512), so its bits held on one kind of CPU only, and moving to the loop
+moved box robots' walks once, by up to 5e-9 rad (docs/sweeps.md).
 
 Each kernel exists twice, with the same signature: in C (``_smc_kernel.c``, built when biped9
 is installed) and below in Python, operation for operation in the same order, so that the two
@@ -221,6 +223,28 @@ def reference_motion_py(
         s[i] = v_err + lam_i * q_err
 
 
+def reference_torque_py(
+    rnea: np.ndarray, C: np.ndarray, v: np.ndarray, qd_r: np.ndarray, out: np.ndarray
+) -> None:
+    """Write rnea - C (v - q_r') into out (eq. 17's tau^ from the RNEA at q_r'', all (n,)).
+
+    Each row's sum in the columns' order, from 0 (`sliding_mode.reference_torque`).
+    """
+    n = len(rnea)
+    if C.shape != (n, n) or not len(v) == len(qd_r) == len(out) == n:
+        raise ValueError("reference_torque: the arrays differ in size")
+    if n > MAX_NV:
+        raise ValueError(f"reference_torque: at most {MAX_NV} joints")
+    w = [v_k - r_k for v_k, r_k in zip(v.tolist(), qd_r.tolist(), strict=True)]
+    row = []
+    for rnea_i, C_i in zip(rnea.tolist(), C.tolist(), strict=True):
+        acc = 0.0
+        for c, w_k in zip(C_i, w, strict=True):
+            acc += c * w_k
+        row.append(rnea_i - acc)
+    out[:] = row
+
+
 def _maximum(x: float, y: float) -> float:
     """The maximum as numpy's: a NaN x wins, y wins ties (+0 and -0)."""
     return x if (x > y or math.isnan(x)) else y
@@ -269,4 +293,5 @@ NATIVE = _native is not None
 bound_terms = _native.bound_terms if _native else bound_terms_py
 torque_error = _native.torque_error if _native else torque_error_py
 reference_motion = _native.reference_motion if _native else reference_motion_py
+reference_torque = _native.reference_torque if _native else reference_torque_py
 balanced_law = _native.balanced_law if _native else balanced_law_py

@@ -63,6 +63,11 @@ def test_the_twins_give_the_same_bits(tick: tuple) -> None:
     native.reference_motion(q, v, w, a, s, eta, *motion)
     smc_kernel.reference_motion_py(q, v, w, a, s, eta, *motion_py)
     assert all(map(np.array_equal, motion, motion_py))
+    rnea, C = model.inverse_dynamics(q, v, a), model.coriolis_matrix(q, v)
+    hat, hat_py = np.empty(n), np.empty(n)
+    native.reference_torque(rnea, C, v, w, hat)
+    smc_kernel.reference_torque_py(rnea, C, v, w, hat_py)
+    assert same_bits(hat, hat_py)
     Minv = inverse_mass_matrix(model, q)
     tau, tau_py = np.empty(n), np.empty(n)
     native.balanced_law(w, K, s, Minv, eta, 3 * eta, 1e-2, tau)
@@ -129,6 +134,24 @@ def test_the_law_is_numpys_to_the_bit(tick: tuple) -> None:
     assert same_bits(tau, want) and np.isnan(tau[1])
 
 
+@settings(max_examples=25, deadline=None)
+@given(ticks())
+def test_the_nominal_torque_is_the_dynamics_at_the_reference(tick: tuple) -> None:
+    """reference_torque is D q_r'' + C q_r' + G (eq. 17) from the CRBA and the Coriolis matrix,
+    to rounding (its product sums in a fixed order, numpy's BLAS in another)."""
+    model, _, (q, v, w, a, _, _) = tick
+    n = model.nv
+    tau = np.empty(n)
+    smc_kernel.reference_torque(
+        model.inverse_dynamics(q, v, a), model.coriolis_matrix(q, v), v, w, tau
+    )
+    want = model.mass_matrix(q) @ a + model.coriolis_matrix(q, v) @ w + model.gravity(q)
+    scale = np.abs(model.mass_matrix(q)) @ np.abs(a) + np.abs(model.coriolis_matrix(q, v)) @ np.abs(
+        w
+    )
+    np.testing.assert_allclose(tau, want, rtol=0, atol=1e-13 * (scale.max() + np.abs(want).max()))
+
+
 def test_bad_input_is_refused_not_read(robot_bound: tuple) -> None:
     """Wrong sizes, a broken table or a wrong dtype raise; nothing reads outside a buffer."""
     bound, n = robot_bound
@@ -150,6 +173,11 @@ def test_bad_input_is_refused_not_read(robot_bound: tuple) -> None:
         native.reference_motion(*[np.zeros(2 * n)[::2]] * 6, out, out.copy(), out.copy())
     with pytest.raises(TypeError, match="takes 5 arguments"):
         native.bound_terms(floats, ints, q, re)
+    for kernel in (native.reference_torque, smc_kernel.reference_torque_py):
+        with pytest.raises(ValueError):
+            kernel(q, np.zeros((n, n + 1)), q, q, out)
+        with pytest.raises(ValueError):
+            kernel(q, np.zeros((n, n)), q, np.zeros(n - 1), out)
 
 
 @pytest.fixture(scope="module")
@@ -186,7 +214,8 @@ def test_signed_zeros_and_nans_are_numpys() -> None:
 
 
 def test_outputs_may_be_inputs() -> None:
-    """reference_motion reads an element before it writes one: in-place calls agree."""
+    """reference_motion and reference_torque read every input before they write: in-place
+    calls agree."""
     rng = np.random.default_rng(2)
     for kernel in (native.reference_motion, smc_kernel.reference_motion_py):
         arrays = [rng.standard_normal(8) for _ in range(6)]
@@ -195,3 +224,16 @@ def test_outputs_may_be_inputs() -> None:
         kernel(*arrays, arrays[5], arrays[4], arrays[0])  # qd_r into lambda, s into q
         assert same_bits(arrays[5], want[0]) and same_bits(arrays[4], want[1])
         assert same_bits(arrays[0], want[2])
+    for kernel in (native.reference_torque, smc_kernel.reference_torque_py):
+        rnea, C, v, w = (
+            rng.standard_normal(8),
+            rng.standard_normal((8, 8)),
+            *rng.standard_normal((2, 8)),
+        )
+        want = np.empty(8)
+        kernel(rnea, C, v, w, want)
+        for inout in (rnea, v, w):
+            before = inout.copy()
+            kernel(rnea, C, v, w, inout)
+            assert same_bits(inout, want)
+            inout[:] = before
