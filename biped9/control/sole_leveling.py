@@ -76,7 +76,7 @@ class SoleLeveling:
 
     def __init__(self, nominal: Robot, gain: float = LEVELING_GAIN) -> None:
         self.nominal, self.gain = nominal, gain
-        self._rate_gain: dict[tuple[str, float], np.ndarray] = {}
+        self._rate_gain: dict[tuple[str, float], list[list[float]]] = {}
         # what `sole_pitches` looks up, once per support: the kick model and the swing sole
         self._soles = {
             side: (nominal.model(side, "kick"), _SOLE_POINTS[other_side(side)]) for side in SIDES
@@ -100,11 +100,11 @@ class SoleLeveling:
             ) / 2e-6
         return np.linalg.inv(np.round(G))
 
-    def _rate_per_error(self, support: str, j: np.ndarray) -> np.ndarray:
-        """-k_i G^-1 (2, 2), made once per support and gain (the same product at every tick)."""
+    def _rate_per_error(self, support: str, j: np.ndarray) -> list[list[float]]:
+        """-k_i G^-1 (2, 2) as rows of Python floats, made once per support and gain."""
         key = (support, self.gain)
         if key not in self._rate_gain:
-            self._rate_gain[key] = -self.gain * self._inverse_sensitivity(support, j)
+            self._rate_gain[key] = (-self.gain * self._inverse_sensitivity(support, j)).tolist()
         return self._rate_gain[key]
 
     def offset(
@@ -133,9 +133,11 @@ class SoleLeveling:
                 _pitches(kick, swing_points, j),
                 _pitches(kick, swing_points, ref_j),
             )
-            error = np.array([heel - heel_ref, toe - toe_ref])
-            heel_rate, toe_rate = (self._rate_per_error(support, j) @ error).tolist()
-            self._rate = (heel_rate, toe_rate)
+            e_heel, e_toe = heel - heel_ref, toe - toe_ref
+            # -k_i G^-1 (error) on Python floats: for four products, a fixed order (numpy's
+            # matmul hands a (2, 2) product to OpenBLAS, whose kernels are picked per CPU)
+            (g_hh, g_ht), (g_th, g_tt) = self._rate_per_error(support, j)
+            self._rate = (g_hh * e_heel + g_ht * e_toe, g_th * e_heel + g_tt * e_toe)
         angles, rates = np.zeros(8), np.zeros(8)
         ankle, mtp = SWING_FOOT_JOINTS
         angles[ankle], angles[mtp] = self._offset
