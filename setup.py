@@ -100,6 +100,7 @@ setup(
             "-fno-builtin-sin",
             "-fno-builtin-cos",
         ),
+        c_kernel("biped9.control._filter_kernel", "biped9/control/_filter_kernel.c"),
         c_kernel("biped9.hybrid._rk4_kernel", "biped9/hybrid/_rk4_kernel.c"),
         c_kernel("biped9.sim._watch_kernel", "biped9/sim/_watch_kernel.c"),
         *substep_kernel(),

@@ -63,6 +63,8 @@ from typing import NamedTuple
 import numpy as np
 import quadprog
 
+from biped9.control import filter_kernel
+from biped9.control.gains import inverse_mass_matrix
 from biped9.hybrid.ground_reaction import GroundReactionModel
 from biped9.model.parameters import SIDES
 from biped9.model.robot import Robot
@@ -127,9 +129,8 @@ class ContactFilter:
         self._feet = {
             side: (float(nominal.foot(side).A[0]), float(nominal.foot(side).B[0])) for side in SIDES
         }
-        # what does not change from tick to tick, looked up once: the phase models, the
-        # conditions on the wrench (the settings above are fixed from here on), and the
-        # identity whose columns pick the driven joints' accelerations
+        # what does not change from tick to tick, looked up once: the phase models and the
+        # conditions on the wrench (the settings above are fixed from here on)
         self._models = {
             (side, phase): nominal.model(side, phase) for side in SIDES for phase in _PHASES
         }
@@ -137,7 +138,6 @@ class ContactFilter:
             (side, phase): self._wrench_bounds(side, phase) for side in SIDES for phase in _PHASES
         }
         self._screens = {key: (G.tolist(), h.tolist()) for key, (G, h) in self._bounds.items()}
-        self._eye = np.eye(8)
         self._no_acceleration = np.zeros(8)
         self.reset()
 
@@ -181,25 +181,29 @@ class ContactFilter:
             (S, c, G, h): w(tau) = S tau + c for tau (n,) on the driven joints (S (3, n),
             c (3,)), and the conditions G w <= h (G (5, 3), h (5,)).
         """
-        S, c, _ = self._affine(support, phase, j, jd, cut)
+        S, c, _, _ = self._affine(support, phase, j, jd, cut, np.zeros(cut.stop - cut.start))
         G, h = self._bounds[support, phase]
         return S[:3], c[:3], G, h
 
     def _affine(
-        self, support: str, phase: str, j: np.ndarray, jd: np.ndarray, cut: slice
-    ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """(S, c) of (w, tau_lock)(tau) = S tau + c, and the D^-1 (n, n) they come from.
+        self, support: str, phase: str, j: np.ndarray, jd: np.ndarray, cut: slice, tau: np.ndarray
+    ) -> tuple[np.ndarray, np.ndarray, np.ndarray, list[float]]:
+        """(S, c) of (w, tau_lock)(tau) = S tau + c, the D^-1 (n, n) they come from, and S tau + c.
 
-        Four rows: the wrench, then the support metatarsal's lock torque.
+        Four rows: the wrench, then the support metatarsal's lock torque. D^-1 is Pinocchio's
+        computeMinverse, valid in its upper triangle and diagonal (`inverse_mass_matrix`); the
+        products are `filter_kernel.wrench_map`'s fixed-order sums, not BLAS's. S tau + c for
+        ``tau`` (n,) as Python floats.
         """
         model = self._models[support, phase]
         q, v = j[cut], jd[cut]
-        D_inv = np.linalg.inv(model.mass_matrix(q))
+        D_inv = inverse_mass_matrix(model, q)
         ground = self._ground[support]
         w0 = ground.wrench(j, jd, self._no_acceleration, rows=4)
-        W = ground.wrench_per_acceleration(j, self._eye[:, cut], rows=4)  # (4, n): one CRBA
-        S = W @ D_inv
-        return S, w0 - S @ model.nonlinear_effects(q, v), D_inv
+        W = ground.wrench_rows(j, rows=4)[:, cut]  # (4, n): one CRBA
+        S, c, predicted = np.empty(W.shape), np.empty(4), np.empty(4)
+        filter_kernel.wrench_map(W, D_inv, w0, model.nonlinear_effects(q, v), tau, S, c, predicted)
+        return S, c, D_inv, predicted.tolist()
 
     def _point_loads(
         self, support: str, S: np.ndarray, c: np.ndarray
@@ -267,7 +271,8 @@ class ContactFilter:
                 tip B each keep `MIN_POINT_FORCE_N` (it moves the loads between the foot's
                 segments, not the body). None: the metatarsal is not the filter's.
         """
-        S, c, D_inv = self._affine(support, phase, j, jd, cut)
+        # with what the model alone predicts for tau_c
+        S, c, D_inv, predicted = self._affine(support, phase, j, jd, cut, tau_c)
         bias = None
         if sole is not None and self._predicted is not None:
             # the measured wrench minus the predicted one, on Python floats: four numbers
@@ -276,7 +281,6 @@ class ContactFilter:
         if phase != "foot_flat":
             tau_1c = None  # in the kick the metatarsal is a driven joint, in tau_c
         tau = tau_c.copy()
-        predicted = (S @ tau + c).tolist()  # what the model alone predicts for tau_c
         if self._clears(support, phase, predicted, bias, tau_1c):  # most ticks
             self._tau_1 = None if tau_1c is None else float(tau_1c)
             self._predicted = predicted
@@ -328,19 +332,20 @@ class ContactFilter:
         c_seen = c
         if bias is not None:
             c_seen = np.array([c_i + b for c_i, b in zip(c.tolist(), bias, strict=True)])
-        n = len(tau_c)
-        # the conditions A x <= b on x = tau (n), and tau_1 in foot flat
-        A, b = G @ S[:3], h - G @ c_seen[:3]
-        x_c = tau_c
+        n, m = len(tau_c), len(G)
         flat = tau_1c is not None
+        # the conditions A x <= b on x = tau (n), and tau_1 in foot flat (2 more), by their
+        # slack b - A x_c; tau_1 is not in the wrench's conditions
+        A = np.zeros((m + 2, n + 1) if flat else (m, n))
+        slack = np.empty(len(A))
+        filter_kernel.conditions(G, h, S[:3], c_seen[:3], tau_c, A[:m, :n], slack[:m])
+        x_c = tau_c
         if tau_1c is not None:
-            L, l = self._point_loads(support, S, c_seen)
-            A_flat = np.zeros((len(A) + 2, n + 1))  # tau_1 is not in the wrench's conditions
-            A_flat[: len(A), :n], A_flat[len(A) :] = A, [[-x for x in row] for row in L]
-            A = A_flat
-            b = np.array([*b.tolist(), l[0] - MIN_POINT_FORCE_N, l[1] - MIN_POINT_FORCE_N])
+            # the heel's and the toe tip's loads L x + l >= MIN_POINT_FORCE_N
+            L, l = map(np.array, self._point_loads(support, S, c_seen))
             x_c = np.array([*tau_c.tolist(), tau_1c])
-        slack = b - A @ x_c
+            A[m:] = -L
+            filter_kernel.affine(L, x_c, l - MIN_POINT_FORCE_N, slack[m:])
         # the sole can give what the feedback asks: every slack is >= 0 (not NaN)
         if all(s >= 0.0 for s in slack.tolist()):
             x, change = (x_c if flat else x_c.copy()), 0.0  # in foot flat, x_c is this call's
@@ -350,16 +355,20 @@ class ContactFilter:
         tau = x[:n]
         self._tau_1 = float(x[n]) if flat else None
         # what the model alone predicts for the applied torques
-        self._predicted = (S @ tau + c).tolist()
+        predicted = np.empty(len(S))
+        filter_kernel.affine(S, tau, c, predicted)
+        self._predicted = predicted.tolist()
         return FilterResult(tau, change > 0.0, change, self._tau_1)
 
     @staticmethod
     def _metric(D_inv: np.ndarray, flat: bool) -> np.ndarray:
-        """H of the QP's cost (module doc): D^-1 made exactly symmetric.
+        """H of the QP's cost (module doc): D^-1's upper triangle, mirrored (`_affine`).
 
         In foot flat (``flat``) with a last row and column for tau_1.
         """
-        H = 0.5 * (D_inv + D_inv.T)
+        upper = np.triu_indices(len(D_inv), 1)
+        H = D_inv.copy()
+        H[upper[::-1]] = D_inv[upper]
         if not flat:
             return H
         n = len(H)

@@ -94,17 +94,24 @@ class GroundReactionModel:
         self._q[3:], self._v[3:], self._a[3:] = j, jd, jdd
         return pin.rnea(self._model, self._data, self._q, self._v, self._a)[:rows].copy()
 
-    def wrench_per_acceleration(
-        self, j: np.ndarray, direction: np.ndarray, rows: int = 3
-    ) -> np.ndarray:
-        """d(F_x, F_z, M_y)/d(a) along joint-acceleration ``direction`` (8,) or (8, k), at j.
+    def wrench_rows(self, j: np.ndarray, rows: int = 3) -> np.ndarray:
+        """d(F_x, F_z, M_y)/d(a): (rows, 8) at joint angles j (8,), a view of the CRBA's rows.
 
         The wrench is affine in the accelerations: its root rows of the air model's mass matrix
         (``rows=4``: and the metatarsal's lock torque, as `wrench`; pinocchio's CRBA fills the
         upper triangle, which these rows are in).
         """
         self._q[3:] = j
-        return pin.crba(self._model, self._data, self._q)[:rows, 3:] @ direction
+        return pin.crba(self._model, self._data, self._q)[:rows, 3:]
+
+    def wrench_per_acceleration(
+        self, j: np.ndarray, direction: np.ndarray, rows: int = 3
+    ) -> np.ndarray:
+        """d(F_x, F_z, M_y)/d(a) along joint-acceleration ``direction`` (8,) or (8, k), at j.
+
+        `wrench_rows` times ``direction``.
+        """
+        return self.wrench_rows(j, rows) @ direction
 
     def center_of_mass(self, j: np.ndarray, jd: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """(x, z) of the c.o.g. from the support M and its velocity, at angles and rates (8,)."""

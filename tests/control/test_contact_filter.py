@@ -144,7 +144,7 @@ def test_the_point_loads_balance_the_feet_segments(
     tau = model.nonlinear_effects(j[cut], jd[cut])
     tau += np.random.default_rng(seed + 3).uniform(-30.0, 30.0, model.nv)
     contact = ContactFilter(robot)
-    S, c, _ = contact._affine("left", "foot_flat", j, jd, cut)
+    S, c, _, _ = contact._affine("left", "foot_flat", j, jd, cut, tau)
     L, l = map(np.array, contact._point_loads("left", S, c))
     f_A, f_B = L @ np.append(tau, tau_1) + l
     F_x, F_z, _ = (S @ tau + c)[:3]
@@ -180,7 +180,7 @@ def test_a_sharing_that_would_lift_the_heel_is_moved(robot: Robot) -> None:
         S, c, G, h = contact.conditions("left", "foot_flat", j, jd, cut)
         if np.all(G @ (S @ tau_c + c) <= h):
             break
-    S, c, _ = contact._affine("left", "foot_flat", j, jd, cut)
+    S, c, _, _ = contact._affine("left", "foot_flat", j, jd, cut, tau_c)
     L, l = map(np.array, contact._point_loads("left", S, c))
     lock = (S @ tau_c + c)[3]  # tau_1 = lock unloads the heel exactly
     # tau_1 trades the loads of A and B against M's: raising it unloads both
@@ -220,12 +220,12 @@ def test_the_screen_changes_nothing(
     screened, exact = ContactFilter(robot), ContactFilter(robot)
     tau_1c = None
     if phase == "foot_flat":  # around the lock torque, where the heel's load changes sign
-        S, c, _ = exact._affine("left", phase, j, jd, cut)
-        tau_1c = float((S @ tau_c + c)[3] + rng.uniform(-40.0, 10.0))
+        lock = exact._affine("left", phase, j, jd, cut, tau_c)[3][3]
+        tau_1c = lock + float(rng.uniform(-40.0, 10.0))
     for contact in (screened, exact):  # the same last prediction: the bias is measured - it
         contact.filter("left", phase, j, jd, cut, tau_c * 0.9, None, tau_1c)
     result = screened.filter("left", phase, j, jd, cut, tau_c, sole, tau_1c)
-    S, c, D_inv = exact._affine("left", phase, j, jd, cut)
+    S, c, D_inv, _ = exact._affine("left", phase, j, jd, cut, tau_c)
     bias = None
     if sole is not None:
         bias = [m - p for m, p in zip(exact._measured("left", sole), exact._predicted, strict=True)]
@@ -243,8 +243,7 @@ def test_the_screen_passes_a_feasible_flat_stance(robot: Robot) -> None:
     j, jd, cut = np.zeros(8), np.zeros(8), phase_slice("foot_flat")
     tau_c = robot.model("left", "foot_flat").nonlinear_effects(j[cut], jd[cut])
     contact = ContactFilter(robot)
-    S, c, _ = contact._affine("left", "foot_flat", j, jd, cut)
-    F_x, F_z, M_y, lock = (S @ tau_c + c).tolist()
+    F_x, F_z, M_y, lock = contact._affine("left", "foot_flat", j, jd, cut, tau_c)[3]
     assert M_y > 0.0  # the c.o.g. behind M
     share = lock - 2.0 * M_y  # heel A: 2 M_y / -x_A, toe tip B: M_y / x_B (`_point_loads`)
     assert contact._clears("left", "foot_flat", [F_x, F_z, M_y, lock], None, share)
