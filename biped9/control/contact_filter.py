@@ -18,7 +18,9 @@ root held,
 
     w(tau) = w_0(q, q') + W(q) D^^-1 (tau - h^),
 
-(W = the root rows of the air model's mass matrix, w_0 its bias at zero joint acceleration).
+(W = the root rows of the air model's mass matrix, w_0 its bias at zero joint acceleration;
+h^ is the same RNEA's joint rows: the root, and in foot flat the metatarsal, are at rest, the
+metatarsal at 0 where the sole is flat).
 The nominal model's w_0 is off on a robot that is not the nominal one (by up to 45 % of the
 weight in F_z). The sole's load sensors (the paper's Section 4) correct it: the wrench measured
 under the last tick's torques minus the one the model predicted for them is a bias b, added to
@@ -65,6 +67,7 @@ import quadprog
 
 from biped9.control import filter_kernel
 from biped9.control.gains import inverse_mass_matrix
+from biped9.errors import Biped9Error
 from biped9.hybrid.ground_reaction import GroundReactionModel
 from biped9.model.parameters import SIDES
 from biped9.model.robot import Robot
@@ -82,6 +85,10 @@ MIN_POINT_FORCE_N = 20.0
 SCREEN_MARGIN = 1e-6
 #: The phases the filter acts in (the support foot on the ground).
 _PHASES = ("foot_flat", "kick")
+
+
+class UnheldFootError(Biped9Error, ValueError):
+    """A foot-flat state whose support metatarsal is not at rest at 0: the sole is not flat."""
 
 
 class FilterResult(NamedTuple):
@@ -138,7 +145,6 @@ class ContactFilter:
             (side, phase): self._wrench_bounds(side, phase) for side in SIDES for phase in _PHASES
         }
         self._screens = {key: (G.tolist(), h.tolist()) for key, (G, h) in self._bounds.items()}
-        self._no_acceleration = np.zeros(8)
         self.reset()
 
     def reset(self) -> None:
@@ -191,18 +197,26 @@ class ContactFilter:
         """(S, c) of (w, tau_lock)(tau) = S tau + c, the D^-1 (n, n) they come from, and S tau + c.
 
         Four rows: the wrench, then the support metatarsal's lock torque. D^-1 is Pinocchio's
-        computeMinverse, valid in its upper triangle and diagonal (`inverse_mass_matrix`); the
-        products are `filter_kernel.wrench_map`'s fixed-order sums, not BLAS's. S tau + c for
-        ``tau`` (n,) as Python floats.
+        computeMinverse, valid in its upper triangle and diagonal (`inverse_mass_matrix`); w_0,
+        h^ and W are one RNEA and one CRBA of the air model; the products are
+        `filter_kernel.wrench_map`'s fixed-order sums, not BLAS's. S tau + c for ``tau`` (n,)
+        as Python floats.
+
+        Raises:
+            UnheldFootError: in foot flat, for a metatarsal not at rest at 0 (the air model's
+                joint rows are then not the phase model's h^).
         """
-        model = self._models[support, phase]
-        q, v = j[cut], jd[cut]
-        D_inv = inverse_mass_matrix(model, q)
+        if phase == "foot_flat" and (j[0] != 0.0 or jd[0] != 0.0):
+            raise UnheldFootError(
+                f"foot flat with the support metatarsal at {j[0]!r} rad, {jd[0]!r} rad/s: "
+                "the flat sole's model holds it at rest at 0"
+            )
+        D_inv = inverse_mass_matrix(self._models[support, phase], j[cut])
         ground = self._ground[support]
-        w0 = ground.wrench(j, jd, self._no_acceleration, rows=4)
-        W = ground.wrench_rows(j, rows=4)[:, cut]  # (4, n): one CRBA
+        bias = ground.bias(j, jd)  # (11,): the wrench's rows, then the joints'
+        W = ground.wrench_rows(j, rows=4)[:, cut]  # (4, n)
         S, c, predicted = np.empty(W.shape), np.empty(4), np.empty(4)
-        filter_kernel.wrench_map(W, D_inv, w0, model.nonlinear_effects(q, v), tau, S, c, predicted)
+        filter_kernel.wrench_map(W, D_inv, bias[:4], bias[3:][cut], tau, S, c, predicted)
         return S, c, D_inv, predicted.tolist()
 
     def _point_loads(
@@ -270,6 +284,9 @@ class ContactFilter:
                 (`FlatFootSharing`); the filter may move it too, so that the heel A and the toe
                 tip B each keep `MIN_POINT_FORCE_N` (it moves the loads between the foot's
                 segments, not the body). None: the metatarsal is not the filter's.
+
+        Raises:
+            UnheldFootError: in foot flat, for a support metatarsal not at rest at 0.
         """
         # with what the model alone predicts for tau_c
         S, c, D_inv, predicted = self._affine(support, phase, j, jd, cut, tau_c)

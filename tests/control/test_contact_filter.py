@@ -10,7 +10,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 from scipy.optimize import nnls
 
-from biped9.control.contact_filter import ContactFilter
+from biped9.control.contact_filter import ContactFilter, UnheldFootError
 from biped9.hybrid.ground_reaction import GroundReactionModel
 from biped9.model import Robot
 from biped9.sim.control_tick import phase_slice
@@ -24,7 +24,7 @@ def random_state(seed: int, phase: str) -> tuple[np.ndarray, np.ndarray, slice]:
     j, jd = rng.uniform(-0.3, 0.3, 8), rng.uniform(-1.0, 1.0, 8)
     cut = phase_slice(phase)
     if phase == "foot_flat":
-        jd[0] = 0.0  # the locked metatarsal does not move
+        j[0] = jd[0] = 0.0  # the sole straight, the locked metatarsal at rest
     return j, jd, cut
 
 
@@ -44,6 +44,35 @@ def test_the_wrench_map_is_the_air_models_inverse_dynamics(
     a[cut] = model.forward_dynamics(j[cut], jd[cut], tau)
     expected = GroundReactionModel(robot, "left").wrench(j, jd, a)
     np.testing.assert_allclose(S @ tau + c, expected, atol=1e-8 * np.abs(expected).max())
+
+
+@settings(max_examples=12, deadline=None)
+@given(seed=seeds, phase=phases, symmetric=st.booleans())
+def test_the_air_models_joint_rows_are_the_phase_models_bias(
+    seed: int, phase: str, symmetric: bool
+) -> None:
+    """h^ from the air model's RNEA (the wrench's one): with the root, and in foot flat the
+    metatarsal, at rest (at 0), its driven joints' rows are the phase model's C v + G."""
+    robot = drawn_robot(seed, symmetric)
+    j, jd, cut = random_state(seed, phase)
+    ground = GroundReactionModel(robot, "left")
+    bias = ground.bias(j, jd)
+    h = robot.model("left", phase).nonlinear_effects(j[cut], jd[cut])
+    np.testing.assert_allclose(bias[3:][cut], h, rtol=0, atol=1e-12 * np.abs(h).max())
+    assert bias[:4].tobytes() == ground.wrench(j, jd, np.zeros(8), rows=4).tobytes()
+
+
+def test_a_flat_foot_whose_metatarsal_moves_is_refused(robot: Robot) -> None:
+    """In foot flat the air model's joint rows are h^ only with the metatarsal at rest at 0."""
+    contact = ContactFilter(robot)
+    j, jd, cut = random_state(1, "foot_flat")
+    tau_c = np.zeros(7)
+    for index, array in ((0, j), (0, jd)):
+        array[index] = 1e-3
+        with pytest.raises(UnheldFootError, match="metatarsal at"):
+            contact.filter("left", "foot_flat", j, jd, cut, tau_c, None)
+        array[index] = 0.0
+    contact.filter("left", "foot_flat", j, jd, cut, tau_c, None)
 
 
 @settings(max_examples=12, deadline=None)
@@ -97,7 +126,7 @@ def test_the_measured_sole_corrects_the_models_wrench(robot: Robot) -> None:
     """A sole measured to push 200 N less and 30 N m more than the model predicted for the last
     torques shifts the conditions by that bias: the same torques now need filtering, and the
     result satisfies the shifted conditions. A reset forgets the prediction."""
-    j, jd, cut = random_state(11, "foot_flat")
+    j, jd, cut = random_state(3, "foot_flat")  # its torques pass, the biased ones do not
     model = robot.model("left", "foot_flat")
     tau_c = model.nonlinear_effects(j[cut], jd[cut])
     contact = ContactFilter(robot)
@@ -120,13 +149,6 @@ def test_the_measured_sole_corrects_the_models_wrench(robot: Robot) -> None:
     np.testing.assert_allclose(again.tau, first.tau)  # no prediction: no bias
 
 
-def flat_sole_state(seed: int) -> tuple[np.ndarray, np.ndarray, slice]:
-    """A foot-flat state: the support metatarsal at 0 (the sole straight) and not moving."""
-    j, jd, cut = random_state(seed, "foot_flat")
-    j[0] = 0.0
-    return j, jd, cut
-
-
 @settings(max_examples=12, deadline=None)
 @given(seed=seeds, symmetric=st.booleans(), tau_1=st.floats(-40.0, 40.0))
 def test_the_point_loads_balance_the_feet_segments(
@@ -139,7 +161,7 @@ def test_the_point_loads_balance_the_feet_segments(
     import pinocchio as pin
 
     robot = drawn_robot(seed, symmetric)
-    j, jd, cut = flat_sole_state(seed)
+    j, jd, cut = random_state(seed, "foot_flat")
     model = robot.model("left", "foot_flat")
     tau = model.nonlinear_effects(j[cut], jd[cut])
     tau += np.random.default_rng(seed + 3).uniform(-30.0, 30.0, model.nv)
@@ -175,7 +197,7 @@ def test_a_sharing_that_would_lift_the_heel_is_moved(robot: Robot) -> None:
     model = robot.model("left", "foot_flat")
     contact = ContactFilter(robot)
     for seed in range(100):  # a state whose wrench the sole can give (most lean too far)
-        j, jd, cut = flat_sole_state(seed)
+        j, jd, cut = random_state(seed, "foot_flat")
         tau_c = model.nonlinear_effects(j[cut], jd[cut])
         S, c, G, h = contact.conditions("left", "foot_flat", j, jd, cut)
         if np.all(G @ (S @ tau_c + c) <= h):
