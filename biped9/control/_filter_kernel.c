@@ -67,25 +67,23 @@ static void store(const Matrix *m, const double *values) {
         for (Py_ssize_t j = 0; j < m->columns; j++) AT(*m, i, j) = values[i * m->columns + j];
 }
 
-/* wrench_map(W, Dinv, w0, h, tau, S, c, predicted): S = W D^-1 (D^-1's upper triangle
- * mirrored), c = w0 - S h, predicted = S tau + c. */
+/* wrench_map(W, Dinv, w0, h, S, c): S = W D^-1 (D^-1's upper triangle mirrored),
+ * c = w0 - S h. */
 static PyObject *py_wrench_map(PyObject *self, PyObject *const *args, Py_ssize_t nargs) {
     Views views = {.count = 0};
     Matrix W, Dinv, S;
-    if (check_nargs(nargs, 8, "wrench_map") < 0 || matrix(&views, args[0], 0, "W", &W) < 0 ||
+    if (check_nargs(nargs, 6, "wrench_map") < 0 || matrix(&views, args[0], 0, "W", &W) < 0 ||
         matrix(&views, args[1], 0, "Dinv", &Dinv) < 0 ||
         check_shape(&Dinv, W.columns, W.columns, "Dinv") < 0)
         goto fail;
     const Py_ssize_t m = W.rows, n = W.columns;
     const double *w0 = vector(&views, args[2], m, 0, "w0");
     const double *h = w0 ? vector(&views, args[3], n, 0, "h") : NULL;
-    const double *tau = h ? vector(&views, args[4], n, 0, "tau") : NULL;
-    if (tau == NULL || matrix(&views, args[5], 1, "S", &S) < 0 || check_shape(&S, m, n, "S") < 0)
+    if (h == NULL || matrix(&views, args[4], 1, "S", &S) < 0 || check_shape(&S, m, n, "S") < 0)
         goto fail;
-    double *c = vector(&views, args[6], m, 1, "c");
-    double *predicted = c ? vector(&views, args[7], m, 1, "predicted") : NULL;
-    if (predicted == NULL) goto fail;
-    double S_[MAX_N * MAX_N], c_[MAX_N], predicted_[MAX_N];
+    double *c = vector(&views, args[5], m, 1, "c");
+    if (c == NULL) goto fail;
+    double S_[MAX_N * MAX_N], c_[MAX_N];
     for (Py_ssize_t i = 0; i < m; i++) {
         double *S_i = S_ + i * n;
         for (Py_ssize_t k = 0; k < n; k++) {
@@ -95,11 +93,9 @@ static PyObject *py_wrench_map(PyObject *self, PyObject *const *args, Py_ssize_t
             S_i[k] = acc;
         }
         c_[i] = w0[i] - dot(S_i, h, n);
-        predicted_[i] = dot(S_i, tau, n) + c_[i];
     }
     store(&S, S_);
     memcpy(c, c_, (size_t)m * sizeof(double));
-    memcpy(predicted, predicted_, (size_t)m * sizeof(double));
     release(&views);
     Py_RETURN_NONE;
 fail:
@@ -166,7 +162,7 @@ fail:
 
 static PyMethodDef methods[] = {
     {"wrench_map", (PyCFunction)(void (*)(void))py_wrench_map, METH_FASTCALL,
-     "wrench_map(W, Dinv, w0, h, tau, S, c, predicted): see filter_kernel.wrench_map_py."},
+     "wrench_map(W, Dinv, w0, h, S, c): see filter_kernel.wrench_map_py."},
     {"affine", (PyCFunction)(void (*)(void))py_affine, METH_FASTCALL,
      "affine(M, x, c, out): see filter_kernel.affine_py."},
     {"conditions", (PyCFunction)(void (*)(void))py_conditions, METH_FASTCALL,

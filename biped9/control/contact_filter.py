@@ -187,37 +187,58 @@ class ContactFilter:
             (S, c, G, h): w(tau) = S tau + c for tau (n,) on the driven joints (S (3, n),
             c (3,)), and the conditions G w <= h (G (5, 3), h (5,)).
         """
-        S, c, _, _ = self._affine(support, phase, j, jd, cut, np.zeros(cut.stop - cut.start))
+        S, c, _ = self._affine(support, phase, j, jd, cut)
         G, h = self._bounds[support, phase]
         return S[:3], c[:3], G, h
 
-    def _affine(
-        self, support: str, phase: str, j: np.ndarray, jd: np.ndarray, cut: slice, tau: np.ndarray
-    ) -> tuple[np.ndarray, np.ndarray, np.ndarray, list[float]]:
-        """(S, c) of (w, tau_lock)(tau) = S tau + c, the D^-1 (n, n) they come from, and S tau + c.
-
-        Four rows: the wrench, then the support metatarsal's lock torque. D^-1 is Pinocchio's
-        computeMinverse, valid in its upper triangle and diagonal (`inverse_mass_matrix`); w_0,
-        h^ and W are one RNEA and one CRBA of the air model; the products are
-        `filter_kernel.wrench_map`'s fixed-order sums, not BLAS's. S tau + c for ``tau`` (n,)
-        as Python floats.
-
-        Raises:
-            UnheldFootError: in foot flat, for a metatarsal not at rest at 0 (the air model's
-                joint rows are then not the phase model's h^).
-        """
+    @staticmethod
+    def _check_held(phase: str, j: np.ndarray, jd: np.ndarray) -> None:
+        """Raise `UnheldFootError` for a foot-flat state whose metatarsal is not at rest at 0."""
         if phase == "foot_flat" and (j[0] != 0.0 or jd[0] != 0.0):
             raise UnheldFootError(
                 f"foot flat with the support metatarsal at {j[0]!r} rad, {jd[0]!r} rad/s: "
                 "the flat sole's model holds it at rest at 0"
             )
+
+    def _affine(
+        self, support: str, phase: str, j: np.ndarray, jd: np.ndarray, cut: slice
+    ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """(S, c) of (w, tau_lock)(tau) = S tau + c, and the D^-1 (n, n) they come from.
+
+        Four rows: the wrench, then the support metatarsal's lock torque. D^-1 is Pinocchio's
+        computeMinverse, valid in its upper triangle and diagonal (`inverse_mass_matrix`); w_0,
+        h^ and W are one RNEA and one CRBA of the air model; the products are
+        `filter_kernel.wrench_map`'s fixed-order sums, not BLAS's.
+
+        Raises:
+            UnheldFootError: in foot flat, for a metatarsal not at rest at 0 (the air model's
+                joint rows are then not the phase model's h^).
+        """
+        self._check_held(phase, j, jd)
         D_inv = inverse_mass_matrix(self._models[support, phase], j[cut])
         ground = self._ground[support]
         bias = ground.bias(j, jd)  # (11,): the wrench's rows, then the joints'
         W = ground.wrench_rows(j, rows=4)[:, cut]  # (4, n)
-        S, c, predicted = np.empty(W.shape), np.empty(4), np.empty(4)
-        filter_kernel.wrench_map(W, D_inv, bias[:4], bias[3:][cut], tau, S, c, predicted)
-        return S, c, D_inv, predicted.tolist()
+        S, c = np.empty(W.shape), np.empty(4)
+        filter_kernel.wrench_map(W, D_inv, bias[:4], bias[3:][cut], S, c)
+        return S, c, D_inv
+
+    def _prediction(
+        self, support: str, phase: str, j: np.ndarray, jd: np.ndarray, cut: slice, tau: np.ndarray
+    ) -> list[float]:
+        """(w, tau_lock) the model predicts for the torques tau (n,), as Python floats.
+
+        The air model's RNEA at the phase model's accelerations under tau (its ABA): S tau + c
+        of `_affine` to rounding, without S (two Pinocchio calls where S takes three and the
+        kernel), so that a tick the screen passes needs no S.
+
+        Raises:
+            UnheldFootError: as `_affine`.
+        """
+        self._check_held(phase, j, jd)
+        a = np.zeros(8)
+        a[cut] = self._models[support, phase].forward_dynamics(j[cut], jd[cut], tau)
+        return self._ground[support].wrench(j, jd, a, rows=4).tolist()
 
     def _point_loads(
         self, support: str, S: np.ndarray, c: np.ndarray
@@ -288,8 +309,7 @@ class ContactFilter:
         Raises:
             UnheldFootError: in foot flat, for a support metatarsal not at rest at 0.
         """
-        # with what the model alone predicts for tau_c
-        S, c, D_inv, predicted = self._affine(support, phase, j, jd, cut, tau_c)
+        predicted = self._prediction(support, phase, j, jd, cut, tau_c)  # the model's alone
         bias = None
         if sole is not None and self._predicted is not None:
             # the measured wrench minus the predicted one, on Python floats: four numbers
@@ -302,7 +322,7 @@ class ContactFilter:
             self._tau_1 = None if tau_1c is None else float(tau_1c)
             self._predicted = predicted
             return FilterResult(tau, False, 0.0, self._tau_1)
-        return self._moved(support, phase, S, c, D_inv, bias, tau_c, tau_1c)
+        return self._moved(support, phase, j, jd, cut, bias, tau_c, tau_1c)
 
     def _clears(
         self,
@@ -315,9 +335,10 @@ class ContactFilter:
         """Whether every condition holds for tau_c with `SCREEN_MARGIN` to spare.
 
         The conditions evaluated at the wrench the model predicts for tau_c (plus the bias), on
-        Python floats: most ticks the sole gives what the feedback asks, and this is a fifth of
-        `_moved`'s cost. It adds in another order than `_moved`'s slack (b - A x), so it
-        decides only where it is clear by far more than that rounding; `_moved` decides the rest.
+        Python floats: most ticks the sole gives what the feedback asks, and this costs a small
+        part of `_moved`'s (which needs S). Its wrench (`_prediction`'s) and its sums round
+        otherwise than `_moved`'s slack (b - A x), so it decides only where it is clear by far
+        more than that rounding; `_moved` decides the rest.
         """
         seen = predicted if bias is None else [p + b for p, b in zip(predicted, bias, strict=True)]
         F_x, F_z, M_y, lock = seen
@@ -337,14 +358,15 @@ class ContactFilter:
         self,
         support: str,
         phase: str,
-        S: np.ndarray,
-        c: np.ndarray,
-        D_inv: np.ndarray,
+        j: np.ndarray,
+        jd: np.ndarray,
+        cut: slice,
         bias: list[float] | None,
         tau_c: np.ndarray,
         tau_1c: float | None,
     ) -> FilterResult:
         """`filter` where `_clears` does not decide: the exact slack, and the QP if one is < 0."""
+        S, c, D_inv = self._affine(support, phase, j, jd, cut)
         G, h = self._bounds[support, phase]
         c_seen = c
         if bias is not None:
@@ -371,10 +393,7 @@ class ContactFilter:
             change = float(np.abs(x - x_c).max())
         tau = x[:n]
         self._tau_1 = float(x[n]) if flat else None
-        # what the model alone predicts for the applied torques
-        predicted = np.empty(len(S))
-        filter_kernel.affine(S, tau, c, predicted)
-        self._predicted = predicted.tolist()
+        self._predicted = self._prediction(support, phase, j, jd, cut, tau)
         return FilterResult(tau, change > 0.0, change, self._tau_1)
 
     @staticmethod

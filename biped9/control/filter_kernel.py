@@ -1,16 +1,15 @@
 """The contact filter's products per tick (`biped9.control.contact_filter`), compiled or not.
 
-The filter's wrench map (w, tau_lock)(tau) = S tau + c, S = W D^^-1, c = w_0 - S h^, and, on
-the ticks its screen does not pass, the conditions on it, were numpy's products on 4 x 8
-matrices: OpenBLAS's, whose order of operations depends on the CPU it picks its kernels for,
+The filter's wrench map (w, tau_lock)(tau) = S tau + c, S = W D^^-1, c = w_0 - S h^, and the
+conditions on it, on the ticks the filter's screen does not pass, were numpy's products on
+4 x 8 matrices: OpenBLAS's, whose order of operations depends on the CPU it picks its kernels for,
 so no compiled code could repeat their bits. Here they are plain sums in a fixed order,
 ``acc = 0; acc += a_k b_k`` for k ascending:
 
-- `wrench_map`: S, c and the prediction S tau + c for the feedback's torques (every tick);
+- `wrench_map`: S and c;
 - `conditions`: the QP's A = G S and the slack b - A x, b = h - G c (the ticks the screen
   does not pass);
-- `affine`: M x + c (the heel's and toe tip's loads, the prediction for the torques the QP
-  moved).
+- `affine`: M x + c (the heel's and toe tip's loads).
 
 Each kernel exists twice, with the same signature: in C (``_filter_kernel.c``, built when
 biped9 is installed) and below in Python, operation for operation in the same order, so that
@@ -53,12 +52,10 @@ def wrench_map_py(
     Dinv: np.ndarray,
     w0: np.ndarray,
     h: np.ndarray,
-    tau: np.ndarray,
     S: np.ndarray,
     c: np.ndarray,
-    predicted: np.ndarray,
 ) -> None:
-    """Write S = W D^-1, c = w0 - S h and predicted = S tau + c.
+    """Write S = W D^-1 and c = w0 - S h.
 
     Args:
         W: (m, n) the wrench's rows of the air model's mass matrix on the driven joints.
@@ -66,29 +63,24 @@ def wrench_map_py(
             are read (Pinocchio's computeMinverse computes only those).
         w0: (m,) the wrench at zero joint acceleration (the air model's RNEA).
         h: (n,) the phase model's bias C v + G.
-        tau: (n,) the torques whose wrench is predicted.
         S: (m, n) out.
         c: (m,) out.
-        predicted: (m,) out.
     """
     m, n = W.shape
     _shape("Dinv", Dinv, n, n)
-    for name, vector, size in (("w0", w0, m), ("h", h, n), ("tau", tau, n)):
-        _length(name, vector, size)
+    _length("w0", w0, m)
+    _length("h", h, n)
     _shape("S", S, m, n)
     _length("c", c, m)
-    _length("predicted", predicted, m)
     D = Dinv.tolist()
     mirrored = [[D[j][k] if j <= k else D[k][j] for j in range(n)] for k in range(n)]  # columns
-    h_, tau_ = h.tolist(), tau.tolist()
-    S_, c_, predicted_ = [], [], []
+    h_ = h.tolist()
+    S_, c_ = [], []
     for W_i, w0_i in zip(W.tolist(), w0.tolist(), strict=True):
         S_i = [_dot(W_i, column) for column in mirrored]
-        c_i = w0_i - _dot(S_i, h_)
         S_.append(S_i)
-        c_.append(c_i)
-        predicted_.append(_dot(S_i, tau_) + c_i)
-    S[:], c[:], predicted[:] = S_, c_, predicted_
+        c_.append(w0_i - _dot(S_i, h_))
+    S[:], c[:] = S_, c_
 
 
 def affine_py(M: np.ndarray, x: np.ndarray, c: np.ndarray, out: np.ndarray) -> None:

@@ -34,7 +34,8 @@ def test_the_wrench_map_is_the_air_models_inverse_dynamics(
     seed: int, phase: str, symmetric: bool
 ) -> None:
     """S tau + c is the root wrench of the air model at the phase model's accelerations under
-    tau, for robots drawn across the box (the filter's model may be any robot)."""
+    tau, for robots drawn across the box (the filter's model may be any robot); the filter's
+    prediction for tau is that wrench (its own arithmetic)."""
     robot = drawn_robot(seed, symmetric)
     j, jd, cut = random_state(seed, phase)
     model = robot.model("left", phase)
@@ -44,6 +45,8 @@ def test_the_wrench_map_is_the_air_models_inverse_dynamics(
     a[cut] = model.forward_dynamics(j[cut], jd[cut], tau)
     expected = GroundReactionModel(robot, "left").wrench(j, jd, a)
     np.testing.assert_allclose(S @ tau + c, expected, atol=1e-8 * np.abs(expected).max())
+    predicted = ContactFilter(robot)._prediction("left", phase, j, jd, cut, tau)
+    assert np.array(predicted[:3]).tobytes() == expected.tobytes()
 
 
 @settings(max_examples=12, deadline=None)
@@ -166,7 +169,7 @@ def test_the_point_loads_balance_the_feet_segments(
     tau = model.nonlinear_effects(j[cut], jd[cut])
     tau += np.random.default_rng(seed + 3).uniform(-30.0, 30.0, model.nv)
     contact = ContactFilter(robot)
-    S, c, _, _ = contact._affine("left", "foot_flat", j, jd, cut, tau)
+    S, c, _ = contact._affine("left", "foot_flat", j, jd, cut)
     L, l = map(np.array, contact._point_loads("left", S, c))
     f_A, f_B = L @ np.append(tau, tau_1) + l
     F_x, F_z, _ = (S @ tau + c)[:3]
@@ -202,7 +205,7 @@ def test_a_sharing_that_would_lift_the_heel_is_moved(robot: Robot) -> None:
         S, c, G, h = contact.conditions("left", "foot_flat", j, jd, cut)
         if np.all(G @ (S @ tau_c + c) <= h):
             break
-    S, c, _, _ = contact._affine("left", "foot_flat", j, jd, cut, tau_c)
+    S, c, _ = contact._affine("left", "foot_flat", j, jd, cut)
     L, l = map(np.array, contact._point_loads("left", S, c))
     lock = (S @ tau_c + c)[3]  # tau_1 = lock unloads the heel exactly
     # tau_1 trades the loads of A and B against M's: raising it unloads both
@@ -242,16 +245,15 @@ def test_the_screen_changes_nothing(
     screened, exact = ContactFilter(robot), ContactFilter(robot)
     tau_1c = None
     if phase == "foot_flat":  # around the lock torque, where the heel's load changes sign
-        lock = exact._affine("left", phase, j, jd, cut, tau_c)[3][3]
+        lock = exact._prediction("left", phase, j, jd, cut, tau_c)[3]
         tau_1c = lock + float(rng.uniform(-40.0, 10.0))
     for contact in (screened, exact):  # the same last prediction: the bias is measured - it
         contact.filter("left", phase, j, jd, cut, tau_c * 0.9, None, tau_1c)
     result = screened.filter("left", phase, j, jd, cut, tau_c, sole, tau_1c)
-    S, c, D_inv, _ = exact._affine("left", phase, j, jd, cut, tau_c)
     bias = None
     if sole is not None:
         bias = [m - p for m, p in zip(exact._measured("left", sole), exact._predicted, strict=True)]
-    expected = exact._moved("left", phase, S, c, D_inv, bias, tau_c, tau_1c)
+    expected = exact._moved("left", phase, j, jd, cut, bias, tau_c, tau_1c)
     assert result.tau.tobytes() == expected.tau.tobytes()
     assert (result.active, result.change, result.tau_1) == (
         expected.active, expected.change, expected.tau_1,
@@ -265,7 +267,7 @@ def test_the_screen_passes_a_feasible_flat_stance(robot: Robot) -> None:
     j, jd, cut = np.zeros(8), np.zeros(8), phase_slice("foot_flat")
     tau_c = robot.model("left", "foot_flat").nonlinear_effects(j[cut], jd[cut])
     contact = ContactFilter(robot)
-    F_x, F_z, M_y, lock = contact._affine("left", "foot_flat", j, jd, cut, tau_c)[3]
+    F_x, F_z, M_y, lock = contact._prediction("left", "foot_flat", j, jd, cut, tau_c)
     assert M_y > 0.0  # the c.o.g. behind M
     share = lock - 2.0 * M_y  # heel A: 2 M_y / -x_A, toe tip B: M_y / x_B (`_point_loads`)
     assert contact._clears("left", "foot_flat", [F_x, F_z, M_y, lock], None, share)

@@ -40,18 +40,18 @@ def ticks(draw: st.DrawFn) -> dict[str, np.ndarray]:
         "Dinv": inverse_mass_matrix(model, j[cut]),
         "w0": ground.wrench(j, jd, rng.uniform(-50.0, 50.0, 8), rows=4),
         "h": model.nonlinear_effects(j[cut], jd[cut]),
-        "tau": rng.uniform(-200.0, 200.0, model.nv),
+        "tau": rng.uniform(-200.0, 200.0, model.nv),  # x of the conditions
         "G": G,
         "g": h,
         "bias": rng.uniform(-100.0, 100.0, 3),
     }
 
 
-def _wrench_map(kernel, t: dict[str, np.ndarray]) -> tuple[np.ndarray, ...]:
+def _wrench_map(kernel, t: dict[str, np.ndarray]) -> tuple[np.ndarray, np.ndarray]:
     m, n = t["W"].shape
-    S, c, predicted = np.empty((m, n)), np.empty(m), np.empty(m)
-    kernel(t["W"], t["Dinv"], t["w0"], t["h"], t["tau"], S, c, predicted)
-    return S, c, predicted
+    S, c = np.empty((m, n)), np.empty(m)
+    kernel(t["W"], t["Dinv"], t["w0"], t["h"], S, c)
+    return S, c
 
 
 def _conditions(kernel, t: dict[str, np.ndarray], S: np.ndarray, c: np.ndarray) -> tuple:
@@ -65,9 +65,9 @@ def _conditions(kernel, t: dict[str, np.ndarray], S: np.ndarray, c: np.ndarray) 
 @settings(max_examples=40, deadline=None)
 @given(ticks())
 def test_the_twins_give_the_same_bits(t: dict[str, np.ndarray]) -> None:
-    S, c, predicted = _wrench_map(native.wrench_map, t)
-    S_py, c_py, predicted_py = _wrench_map(filter_kernel.wrench_map_py, t)
-    assert same_bits(S, S_py) and same_bits(c, c_py) and same_bits(predicted, predicted_py)
+    S, c = _wrench_map(native.wrench_map, t)
+    S_py, c_py = _wrench_map(filter_kernel.wrench_map_py, t)
+    assert same_bits(S, S_py) and same_bits(c, c_py)
     A, slack = _conditions(native.conditions, t, S, c)
     A_py, slack_py = _conditions(filter_kernel.conditions_py, t, S, c)
     assert same_bits(A, A_py) and same_bits(slack, slack_py)
@@ -81,20 +81,18 @@ def test_the_twins_give_the_same_bits(t: dict[str, np.ndarray]) -> None:
 @settings(max_examples=25, deadline=None)
 @given(ticks())
 def test_the_kernels_are_the_products_they_replaced(t: dict[str, np.ndarray]) -> None:
-    """S = W D^-1 (D^-1 mirrored from its upper triangle), c = w0 - S h, S tau + c, A = G S,
-    b - A tau with b = h - G c: numpy's products to rounding, and S tau + c the same bits as
-    `affine`'s."""
-    S, c, predicted = _wrench_map(filter_kernel.wrench_map, t)
+    """S = W D^-1 (D^-1 mirrored from its upper triangle), c = w0 - S h, A = G S, b - A tau
+    with b = h - G c, M x + c: numpy's products to rounding."""
+    S, c = _wrench_map(filter_kernel.wrench_map, t)
     D_inv = np.triu(t["Dinv"]) + np.triu(t["Dinv"], 1).T
     np.testing.assert_allclose(D_inv, t["Dinv"], rtol=1e-10, atol=1e-12)  # near symmetric
     want = t["W"] @ D_inv
     scale = np.abs(t["W"]) @ np.abs(D_inv)
     np.testing.assert_allclose(S, want, rtol=0, atol=1e-13 * scale.max())
     np.testing.assert_allclose(c, t["w0"] - S @ t["h"], rtol=1e-12, atol=1e-9)
+    predicted = np.empty(4)
+    filter_kernel.affine(S, t["tau"], c, predicted)
     np.testing.assert_allclose(predicted, S @ t["tau"] + c, rtol=1e-12, atol=1e-9)
-    again = np.empty(4)
-    filter_kernel.affine(S, t["tau"], c, again)
-    assert same_bits(again, predicted)
     A, slack = _conditions(filter_kernel.conditions, t, S, c)
     n = S.shape[1]
     c_seen = c[:3] + t["bias"]
@@ -106,14 +104,14 @@ def test_the_kernels_are_the_products_they_replaced(t: dict[str, np.ndarray]) ->
 def test_bad_input_is_refused_not_read() -> None:
     """Wrong sizes, a wrong dtype, a strided vector or a read-only output raise, in both."""
     W, D, v4, v7 = np.ones((4, 7)), np.eye(7), np.zeros(4), np.zeros(7)
-    S, c, p = np.empty((4, 7)), np.empty(4), np.empty(4)
+    S, c = np.empty((4, 7)), np.empty(4)
     for kernel in (native.wrench_map, filter_kernel.wrench_map_py):
         with pytest.raises(ValueError, match="Dinv"):
-            kernel(W, np.eye(6), v4, v7, v7, S, c, p)
-        with pytest.raises(ValueError, match="tau"):
-            kernel(W, D, v4, v7, np.zeros(8), S, c, p)
+            kernel(W, np.eye(6), v4, v7, S, c)
+        with pytest.raises(ValueError, match="h"):
+            kernel(W, D, v4, np.zeros(8), S, c)
         with pytest.raises(ValueError, match="S"):
-            kernel(W, D, v4, v7, v7, np.empty((3, 7)), c, p)
+            kernel(W, D, v4, v7, np.empty((3, 7)), c)
     for kernel in (native.affine, filter_kernel.affine_py):
         with pytest.raises(ValueError, match="x"):
             kernel(W, v4, v4, c)
@@ -146,8 +144,8 @@ def test_outputs_may_be_inputs() -> None:
         affine(M, x, c, want)
         affine(M, x, c, x)
         assert same_bits(x, want)
-        W, D, w0, h, tau = (rng.standard_normal(s) for s in ((4, 4), (4, 4), 4, 4, 4))
-        S, c_out, predicted = np.empty((4, 4)), np.empty(4), np.empty(4)
-        wrench_map(W, D, w0, h, tau, S, c_out, predicted)
-        wrench_map(W, D, w0, h, tau, W, w0, tau)
-        assert same_bits(W, S) and same_bits(w0, c_out) and same_bits(tau, predicted)
+        W, D, w0, h = (rng.standard_normal(s) for s in ((4, 4), (4, 4), 4, 4))
+        S, c_out = np.empty((4, 4)), np.empty(4)
+        wrench_map(W, D, w0, h, S, c_out)
+        wrench_map(W, D, w0, h, W, h)
+        assert same_bits(W, S) and same_bits(h, c_out)
