@@ -1,14 +1,13 @@
-"""The contact filter's products per tick (`biped9.control.contact_filter`), compiled or not.
+"""The contact filter's matrix products (`biped9.control.contact_filter`), compiled or not.
 
-The filter's wrench map (w, tau_lock)(tau) = S tau + c, S = W D^^-1, c = w_0 - S h^, and the
-conditions on it, on the ticks the filter's screen does not pass, were numpy's products on
-4 x 8 matrices: OpenBLAS's, whose order of operations depends on the CPU it picks its kernels for,
-so no compiled code could repeat their bits. Here they are plain sums in a fixed order,
+Where the filter's screen does not decide, its wrench map (w, tau_lock)(tau) = S tau + c,
+S = W D^^-1, c = w_0 - S h^, and the conditions on it were numpy's products on 4 x 8 matrices:
+OpenBLAS's, whose order of operations depends on the CPU it picks its kernels for, so no
+compiled code could repeat their bits. Here they are plain sums in a fixed order,
 ``acc = 0; acc += a_k b_k`` for k ascending:
 
 - `wrench_map`: S and c;
-- `conditions`: the QP's A = G S and the slack b - A x, b = h - G c (the ticks the screen
-  does not pass);
+- `conditions`: the QP's A = G S and the slack b - A x, b = h - G c;
 - `affine`: M x + c (the heel's and toe tip's loads).
 
 Each kernel exists twice, with the same signature: in C (``_filter_kernel.c``, built when
