@@ -18,7 +18,9 @@ root held,
 
     w(tau) = w_0(q, q') + W(q) D^^-1 (tau - h^),
 
-(W = the root rows of the air model's mass matrix, w_0 its bias at zero joint acceleration).
+(W = the root rows of the air model's mass matrix, w_0 its bias at zero joint acceleration;
+h^ is the same RNEA's joint rows: the root, and in foot flat the metatarsal, are at rest, the
+metatarsal at 0 where the sole is flat).
 The nominal model's w_0 is off on a robot that is not the nominal one (by up to 45 % of the
 weight in F_z). The sole's load sensors (the paper's Section 4) correct it: the wrench measured
 under the last tick's torques minus the one the model predicted for them is a bias b, added to
@@ -63,6 +65,9 @@ from typing import NamedTuple
 import numpy as np
 import quadprog
 
+from biped9.control import filter_kernel
+from biped9.control.gains import inverse_mass_matrix
+from biped9.errors import Biped9Error
 from biped9.hybrid.ground_reaction import GroundReactionModel
 from biped9.model.parameters import SIDES
 from biped9.model.robot import Robot
@@ -80,6 +85,10 @@ MIN_POINT_FORCE_N = 20.0
 SCREEN_MARGIN = 1e-6
 #: The phases the filter acts in (the support foot on the ground).
 _PHASES = ("foot_flat", "kick")
+
+
+class UnheldFootError(Biped9Error, ValueError):
+    """A foot-flat state whose support metatarsal is not at rest at 0: the sole is not flat."""
 
 
 class FilterResult(NamedTuple):
@@ -127,9 +136,8 @@ class ContactFilter:
         self._feet = {
             side: (float(nominal.foot(side).A[0]), float(nominal.foot(side).B[0])) for side in SIDES
         }
-        # what does not change from tick to tick, looked up once: the phase models, the
-        # conditions on the wrench (the settings above are fixed from here on), and the
-        # identity whose columns pick the driven joints' accelerations
+        # what does not change from tick to tick, looked up once: the phase models and the
+        # conditions on the wrench (the settings above are fixed from here on)
         self._models = {
             (side, phase): nominal.model(side, phase) for side in SIDES for phase in _PHASES
         }
@@ -137,8 +145,6 @@ class ContactFilter:
             (side, phase): self._wrench_bounds(side, phase) for side in SIDES for phase in _PHASES
         }
         self._screens = {key: (G.tolist(), h.tolist()) for key, (G, h) in self._bounds.items()}
-        self._eye = np.eye(8)
-        self._no_acceleration = np.zeros(8)
         self.reset()
 
     def reset(self) -> None:
@@ -185,21 +191,54 @@ class ContactFilter:
         G, h = self._bounds[support, phase]
         return S[:3], c[:3], G, h
 
+    @staticmethod
+    def _check_held(phase: str, j: np.ndarray, jd: np.ndarray) -> None:
+        """Raise `UnheldFootError` for a foot-flat state whose metatarsal is not at rest at 0."""
+        if phase == "foot_flat" and (j[0] != 0.0 or jd[0] != 0.0):
+            raise UnheldFootError(
+                f"foot flat with the support metatarsal at {j[0]!r} rad, {jd[0]!r} rad/s: "
+                "the flat sole's model holds it at rest at 0"
+            )
+
     def _affine(
         self, support: str, phase: str, j: np.ndarray, jd: np.ndarray, cut: slice
     ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """(S, c) of (w, tau_lock)(tau) = S tau + c, and the D^-1 (n, n) they come from.
 
-        Four rows: the wrench, then the support metatarsal's lock torque.
+        Four rows: the wrench, then the support metatarsal's lock torque. D^-1 is Pinocchio's
+        computeMinverse, valid in its upper triangle and diagonal (`inverse_mass_matrix`); w_0,
+        h^ and W are one RNEA and one CRBA of the air model; the products are
+        `filter_kernel.wrench_map`'s fixed-order sums, not BLAS's.
+
+        Raises:
+            UnheldFootError: in foot flat, for a metatarsal not at rest at 0 (the air model's
+                joint rows are then not the phase model's h^).
         """
-        model = self._models[support, phase]
-        q, v = j[cut], jd[cut]
-        D_inv = np.linalg.inv(model.mass_matrix(q))
+        self._check_held(phase, j, jd)
+        D_inv = inverse_mass_matrix(self._models[support, phase], j[cut])
         ground = self._ground[support]
-        w0 = ground.wrench(j, jd, self._no_acceleration, rows=4)
-        W = ground.wrench_per_acceleration(j, self._eye[:, cut], rows=4)  # (4, n): one CRBA
-        S = W @ D_inv
-        return S, w0 - S @ model.nonlinear_effects(q, v), D_inv
+        bias = ground.bias(j, jd)  # (11,): the wrench's rows, then the joints'
+        W = ground.wrench_rows(j, rows=4)[:, cut]  # (4, n)
+        S, c = np.empty(W.shape), np.empty(4)
+        filter_kernel.wrench_map(W, D_inv, bias[:4], bias[3:][cut], S, c)
+        return S, c, D_inv
+
+    def _prediction(
+        self, support: str, phase: str, j: np.ndarray, jd: np.ndarray, cut: slice, tau: np.ndarray
+    ) -> list[float]:
+        """(w, tau_lock) the model predicts for the torques tau (n,), as Python floats.
+
+        The air model's RNEA at the phase model's accelerations under tau (its ABA): S tau + c
+        of `_affine` to rounding, without S (two Pinocchio calls where S takes three and the
+        kernel), so that a tick the screen passes needs no S.
+
+        Raises:
+            UnheldFootError: as `_affine`.
+        """
+        self._check_held(phase, j, jd)
+        a = np.zeros(8)
+        a[cut] = self._models[support, phase].forward_dynamics(j[cut], jd[cut], tau)
+        return self._ground[support].wrench(j, jd, a, rows=4).tolist()
 
     def _point_loads(
         self, support: str, S: np.ndarray, c: np.ndarray
@@ -266,8 +305,11 @@ class ContactFilter:
                 (`FlatFootSharing`); the filter may move it too, so that the heel A and the toe
                 tip B each keep `MIN_POINT_FORCE_N` (it moves the loads between the foot's
                 segments, not the body). None: the metatarsal is not the filter's.
+
+        Raises:
+            UnheldFootError: in foot flat, for a support metatarsal not at rest at 0.
         """
-        S, c, D_inv = self._affine(support, phase, j, jd, cut)
+        predicted = self._prediction(support, phase, j, jd, cut, tau_c)  # the model's alone
         bias = None
         if sole is not None and self._predicted is not None:
             # the measured wrench minus the predicted one, on Python floats: four numbers
@@ -276,12 +318,11 @@ class ContactFilter:
         if phase != "foot_flat":
             tau_1c = None  # in the kick the metatarsal is a driven joint, in tau_c
         tau = tau_c.copy()
-        predicted = (S @ tau + c).tolist()  # what the model alone predicts for tau_c
         if self._clears(support, phase, predicted, bias, tau_1c):  # most ticks
             self._tau_1 = None if tau_1c is None else float(tau_1c)
             self._predicted = predicted
             return FilterResult(tau, False, 0.0, self._tau_1)
-        return self._moved(support, phase, S, c, D_inv, bias, tau_c, tau_1c)
+        return self._moved(support, phase, j, jd, cut, bias, tau_c, tau_1c)
 
     def _clears(
         self,
@@ -294,9 +335,10 @@ class ContactFilter:
         """Whether every condition holds for tau_c with `SCREEN_MARGIN` to spare.
 
         The conditions evaluated at the wrench the model predicts for tau_c (plus the bias), on
-        Python floats: most ticks the sole gives what the feedback asks, and this is a fifth of
-        `_moved`'s cost. It adds in another order than `_moved`'s slack (b - A x), so it
-        decides only where it is clear by far more than that rounding; `_moved` decides the rest.
+        Python floats: most ticks the sole gives what the feedback asks, and this costs a small
+        part of `_moved`'s (which needs S). Its wrench (`_prediction`'s) and its sums round
+        otherwise than `_moved`'s slack (b - A x), so it decides only where it is clear by far
+        more than that rounding; `_moved` decides the rest.
         """
         seen = predicted if bias is None else [p + b for p, b in zip(predicted, bias, strict=True)]
         F_x, F_z, M_y, lock = seen
@@ -316,31 +358,33 @@ class ContactFilter:
         self,
         support: str,
         phase: str,
-        S: np.ndarray,
-        c: np.ndarray,
-        D_inv: np.ndarray,
+        j: np.ndarray,
+        jd: np.ndarray,
+        cut: slice,
         bias: list[float] | None,
         tau_c: np.ndarray,
         tau_1c: float | None,
     ) -> FilterResult:
         """`filter` where `_clears` does not decide: the exact slack, and the QP if one is < 0."""
+        S, c, D_inv = self._affine(support, phase, j, jd, cut)
         G, h = self._bounds[support, phase]
         c_seen = c
         if bias is not None:
             c_seen = np.array([c_i + b for c_i, b in zip(c.tolist(), bias, strict=True)])
-        n = len(tau_c)
-        # the conditions A x <= b on x = tau (n), and tau_1 in foot flat
-        A, b = G @ S[:3], h - G @ c_seen[:3]
-        x_c = tau_c
+        n, m = len(tau_c), len(G)
         flat = tau_1c is not None
+        # the conditions A x <= b on x = tau (n), and tau_1 in foot flat (2 more), by their
+        # slack b - A x_c; tau_1 is not in the wrench's conditions
+        A = np.zeros((m + 2, n + 1) if flat else (m, n))
+        slack = np.empty(len(A))
+        filter_kernel.conditions(G, h, S[:3], c_seen[:3], tau_c, A[:m, :n], slack[:m])
+        x_c = tau_c
         if tau_1c is not None:
-            L, l = self._point_loads(support, S, c_seen)
-            A_flat = np.zeros((len(A) + 2, n + 1))  # tau_1 is not in the wrench's conditions
-            A_flat[: len(A), :n], A_flat[len(A) :] = A, [[-x for x in row] for row in L]
-            A = A_flat
-            b = np.array([*b.tolist(), l[0] - MIN_POINT_FORCE_N, l[1] - MIN_POINT_FORCE_N])
+            # the heel's and the toe tip's loads L x + l >= MIN_POINT_FORCE_N
+            L, l = map(np.array, self._point_loads(support, S, c_seen))
             x_c = np.array([*tau_c.tolist(), tau_1c])
-        slack = b - A @ x_c
+            A[m:] = -L
+            filter_kernel.affine(L, x_c, l - MIN_POINT_FORCE_N, slack[m:])
         # the sole can give what the feedback asks: every slack is >= 0 (not NaN)
         if all(s >= 0.0 for s in slack.tolist()):
             x, change = (x_c if flat else x_c.copy()), 0.0  # in foot flat, x_c is this call's
@@ -349,17 +393,18 @@ class ContactFilter:
             change = float(np.abs(x - x_c).max())
         tau = x[:n]
         self._tau_1 = float(x[n]) if flat else None
-        # what the model alone predicts for the applied torques
-        self._predicted = (S @ tau + c).tolist()
+        self._predicted = self._prediction(support, phase, j, jd, cut, tau)
         return FilterResult(tau, change > 0.0, change, self._tau_1)
 
     @staticmethod
     def _metric(D_inv: np.ndarray, flat: bool) -> np.ndarray:
-        """H of the QP's cost (module doc): D^-1 made exactly symmetric.
+        """H of the QP's cost (module doc): D^-1's upper triangle, mirrored (`_affine`).
 
         In foot flat (``flat``) with a last row and column for tau_1.
         """
-        H = 0.5 * (D_inv + D_inv.T)
+        upper = np.triu_indices(len(D_inv), 1)
+        H = D_inv.copy()
+        H[upper[::-1]] = D_inv[upper]
         if not flat:
             return H
         n = len(H)
