@@ -83,6 +83,10 @@ MIN_POINT_FORCE_N = 20.0
 #: How far [N, N m] every condition must hold for `ContactFilter._clears` to pass the torques
 #: unchanged without the exact slack (far above the rounding between the two sums).
 SCREEN_MARGIN = 1e-6
+#: How far from rest at 0 [rad, rad/s] a flat support sole's metatarsal may be (`_check_held`):
+#: above the plant's coordinate snaps (`biped9.hybrid.plant.ROOT_TOL`, 1e-8), far below a
+#: sole that turns.
+HELD_TOL = 1e-6
 #: The phases the filter acts in (the support foot on the ground).
 _PHASES = ("foot_flat", "kick")
 
@@ -193,8 +197,12 @@ class ContactFilter:
 
     @staticmethod
     def _check_held(phase: str, j: np.ndarray, jd: np.ndarray) -> None:
-        """Raise `UnheldFootError` for a foot-flat state whose metatarsal is not at rest at 0."""
-        if phase == "foot_flat" and (j[0] != 0.0 or jd[0] != 0.0):
+        """Raise `UnheldFootError` for a foot-flat state whose metatarsal is not at rest at 0.
+
+        To `HELD_TOL`: the plant holds a flat sole's metatarsal at exactly 0 (it is locked in
+        the mode's tree), but a sole held by constraint rows has it at 0 only to their residual.
+        """
+        if phase == "foot_flat" and not (abs(j[0]) <= HELD_TOL and abs(jd[0]) <= HELD_TOL):
             raise UnheldFootError(
                 f"foot flat with the support metatarsal at {j[0]!r} rad, {jd[0]!r} rad/s: "
                 "the flat sole's model holds it at rest at 0"

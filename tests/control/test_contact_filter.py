@@ -10,7 +10,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 from scipy.optimize import nnls
 
-from biped9.control.contact_filter import ContactFilter, UnheldFootError
+from biped9.control.contact_filter import HELD_TOL, ContactFilter, UnheldFootError
 from biped9.hybrid.ground_reaction import GroundReactionModel
 from biped9.model import Robot
 from biped9.sim.control_tick import phase_slice
@@ -66,7 +66,8 @@ def test_the_air_models_joint_rows_are_the_phase_models_bias(
 
 
 def test_a_flat_foot_whose_metatarsal_moves_is_refused(robot: Robot) -> None:
-    """In foot flat the air model's joint rows are h^ only with the metatarsal at rest at 0."""
+    """In foot flat the air model's joint rows are h^ only with the metatarsal at rest at 0 (to
+    HELD_TOL: a sole held by constraint rows has it there to their residual)."""
     contact = ContactFilter(robot)
     j, jd, cut = random_state(1, "foot_flat")
     tau_c = np.zeros(7)
@@ -74,8 +75,9 @@ def test_a_flat_foot_whose_metatarsal_moves_is_refused(robot: Robot) -> None:
         array[index] = 1e-3
         with pytest.raises(UnheldFootError, match="metatarsal at"):
             contact.filter("left", "foot_flat", j, jd, cut, tau_c, None)
+        array[index] = 0.5 * HELD_TOL
+        contact.filter("left", "foot_flat", j, jd, cut, tau_c, None)
         array[index] = 0.0
-    contact.filter("left", "foot_flat", j, jd, cut, tau_c, None)
 
 
 @settings(max_examples=12, deadline=None)
