@@ -3,17 +3,21 @@
  *
  * RK4 with ABA at its stages (the first given), then the guards' dynamics at the step's end:
  * ABA again, the heights and vertical rates of the points in the air (forward kinematics and
- * their frames), and the air model's RNEA of the motion minus the joint torques (what the
- * ground gives, J_c^T lambda). The twins make the same Pinocchio calls, with the same
- * arguments, through its Python bindings. Forward kinematics and RNEA are then the same
- * compiled functions of libpinocchio_default (PINOCCHIO_ENABLE_TEMPLATE_INSTANTIATION: its
- * extern templates, called with the bindings' argument types); ABA and the frames' placement
- * and velocity are the same source compiled twice, in the bindings and here. Their bits agree
- * where both builds do the same operations (x86-64 without fused multiply-adds: this build has
- * -ffp-contract=off, the wheel's baseline has no FMA); substep.py compares each kernel's calls
- * with its twin until one has read every term, and falls back to the twins if they differ.
- * RK4's arithmetic is _rk4.h's, which _rk4_kernel.c computes with too.
+ * their frames), the air model's RNEA of the motion minus the joint torques (what the ground
+ * gives, J_c^T lambda), and from it the contact forces lambda = (J J^T)^-1 J (RNEA - tau): the
+ * mode's constant solver times it, a sum in a fixed order (`Plant.forces_of`'s loop; not BLAS,
+ * whose kernels, and so bits, depend on the CPU). The twins make the same Pinocchio calls, with
+ * the same arguments, through its Python bindings, and the same loop in Python floats. Forward
+ * kinematics and RNEA are then the same compiled functions of libpinocchio_default
+ * (PINOCCHIO_ENABLE_TEMPLATE_INSTANTIATION: its extern templates, called with the bindings'
+ * argument types); ABA and the frames' placement and velocity are the same source compiled
+ * twice, in the bindings and here. Their bits agree where both builds do the same operations
+ * (x86-64 without fused multiply-adds: this build has -ffp-contract=off, the wheel's baseline
+ * has no FMA); substep.py compares each kernel's calls with its twin until one has read every
+ * term, and falls back to the twins if they differ. RK4's arithmetic is _rk4.h's, which
+ * _rk4_kernel.c computes with too.
  */
+#include <climits>
 #include <type_traits>
 #include <vector>
 
@@ -68,6 +72,27 @@ bool fits(const Model &model, const Data &data, const char *name) {
     return false;
 }
 
+/* The ints of tuple obj (named name), each in [0, bound), into out; else false with an
+ * exception set that says which is not (what: "frame id", "slot"). */
+template <typename Index>
+bool indices(PyObject *obj, long bound, const char *name, const char *what,
+             std::vector<Index> &out) {
+    if (!PyTuple_Check(obj)) {
+        PyErr_Format(PyExc_TypeError, "%s must be a tuple of %ss", name, what);
+        return false;
+    }
+    for (Py_ssize_t k = 0; k < PyTuple_GET_SIZE(obj); k++) {
+        const long id = PyLong_AsLong(PyTuple_GET_ITEM(obj, k));
+        if (id == -1 && PyErr_Occurred()) return false;
+        if (id < 0 || id >= bound) {
+            PyErr_Format(PyExc_ValueError, "%s %ld out of range", what, id);
+            return false;
+        }
+        out.push_back(static_cast<Index>(id));
+    }
+    return true;
+}
+
 /* Pinocchio's ABA at (q, v, tau) into out, as `pin.aba` returns it (a copy of data.ddq). */
 void aba(const Model &model, Data &data, const double *q, const double *v, const double *tau,
          double *out) {
@@ -79,7 +104,8 @@ void aba(const Model &model, Data &data, const double *q, const double *v, const
 }
 
 /* What both entry points take: the models, the points, the state and torques, the outputs of
- * the guards' terms (arguments 0-15 of each, in `guard_terms`' order; see substep.py). */
+ * the guards' terms, the forces' solver and their output (arguments 0-17 of each, in
+ * `guard_terms`' order; see substep.py). */
 struct Call {
     Views views = {};
     Model *tree = nullptr, *air = nullptr;
@@ -89,12 +115,17 @@ struct Call {
     Py_ssize_t n = 0, n_air = 0;
     const double *q = nullptr, *v = nullptr, *tau = nullptr, *tau_air = nullptr;
     double *a = nullptr, *heights = nullptr, *rates = nullptr;
-    double *q_air = nullptr, *v_air = nullptr, *generalized = nullptr;
+    double *q_air = nullptr, *v_air = nullptr;
+    /* the forces: forces[slots[r]] = solver row r . generalized, the other entries 0 */
+    std::vector<Py_ssize_t> slots;
+    const double *solver = nullptr;
+    double *forces = nullptr;
+    Py_ssize_t n_forces = 0;
 
     ~Call() { release(&views); }
 
-    /* Reads arguments 0-15 (the scalars and the points before any view: their conversions
-     * may run Python code). False with an exception set when one does not fit. */
+    /* Reads arguments 0-17 (the scalars, the points and the slots before any view: their
+     * conversions may run Python code). False with an exception set when one does not fit. */
     bool parse(PyObject *const *args) {
         tree = held<Model>(args[0], "tree_model");
         tree_data = tree ? held<Data>(args[1], "tree_data") : nullptr;
@@ -106,19 +137,10 @@ struct Call {
         }
         x_base = PyFloat_AsDouble(args[8]);
         if (x_base == -1.0 && PyErr_Occurred()) return false;
-        if (!PyTuple_Check(args[5])) {
-            PyErr_SetString(PyExc_TypeError, "points must be a tuple of frame ids");
+        if (!indices(args[5], static_cast<long>(tree->nframes), "points", "frame id", frames))
             return false;
-        }
-        for (Py_ssize_t k = 0; k < PyTuple_GET_SIZE(args[5]); k++) {
-            const long id = PyLong_AsLong(PyTuple_GET_ITEM(args[5], k));
-            if (id == -1 && PyErr_Occurred()) return false;
-            if (id < 0 || id >= static_cast<long>(tree->nframes)) {
-                PyErr_Format(PyExc_ValueError, "frame id %ld out of range", id);
-                return false;
-            }
-            frames.push_back(static_cast<pinocchio::FrameIndex>(id));
-        }
+        /* each slot is checked against the forces' length once their view gives it */
+        if (air && !indices(args[15], LONG_MAX, "slots", "slot", slots)) return false;
         n = tree->nv;
         if (tree->nq != n || (air && (air->nq != air->nv || air->nv < n || air->nv < 8))) {
             PyErr_SetString(PyExc_ValueError, "the models must be planar trees (nq = nv), the "
@@ -134,10 +156,24 @@ struct Call {
             return false;
         if (air == nullptr) return true;
         n_air = air->nv;
-        return (tau_air = vector(&views, args[9], 8, 0, "tau_air")) &&
-               (q_air = vector(&views, args[13], n_air, 1, "q_air")) &&
-               (v_air = vector(&views, args[14], n_air, 1, "v_air")) &&
-               (generalized = vector(&views, args[15], n_air, 1, "generalized"));
+        const Py_ssize_t rows = static_cast<Py_ssize_t>(slots.size());
+        if (!(tau_air = vector(&views, args[9], 8, 0, "tau_air")) ||
+            !(q_air = vector(&views, args[13], n_air, 1, "q_air")) ||
+            !(v_air = vector(&views, args[14], n_air, 1, "v_air")) ||
+            !(solver = vector(&views, args[16], rows * n_air, 0, "solver")))
+            return false;
+        const Py_buffer *out = view_of(&views, args[17], PyBUF_C_CONTIGUOUS | PyBUF_WRITABLE,
+                                       "d", "forces");
+        if (out == nullptr) return false;
+        forces = static_cast<double *>(out->buf);
+        n_forces = out->len / 8;
+        for (const Py_ssize_t slot : slots)
+            if (slot >= n_forces) {
+                PyErr_Format(PyExc_ValueError, "slot %zd out of range of %zd forces", slot,
+                             n_forces);
+                return false;
+            }
+        return true;
     }
 
     /* The guards' terms at (qs, vs): `substep.guard_terms_py`'s Pinocchio calls in its order. */
@@ -165,13 +201,21 @@ struct Call {
             aa[head + i] = a[i];
         }
         if (head > 0) qa[0] = x_base;
-        const Vector &f = pinocchio::rnea(*air, *air_data, ConstRef(qa), ConstRef(va), ConstRef(aa));
+        /* what the ground gives, J_c^T lambda = RNEA - tau (a copy, as `pin.rnea` returns) */
+        Vector generalized =
+            pinocchio::rnea(*air, *air_data, ConstRef(qa), ConstRef(va), ConstRef(aa));
         for (Py_ssize_t i = 0; i < n_air; i++) {
             q_air[i] = qa[i];
             v_air[i] = va[i];
-            generalized[i] = f[i];
         }
         for (Py_ssize_t i = 0; i < 8; i++) generalized[n_air - 8 + i] -= tau_air[i];
+        for (Py_ssize_t i = 0; i < n_forces; i++) forces[i] = 0.0;
+        for (size_t r = 0; r < slots.size(); r++) {
+            const double *row = solver + r * n_air;
+            double acc = 0.0;
+            for (Py_ssize_t k = 0; k < n_air; k++) acc += row[k] * generalized[k];
+            forces[slots[r]] = acc;
+        }
     }
 };
 
@@ -193,25 +237,26 @@ PyObject *run(PyObject *const *args, Py_ssize_t nargs, Py_ssize_t expected, cons
 }
 
 /* guard_terms(tree_model, tree_data, q, v, tau, points, air_model, air_data, x_base, tau_air,
- *             a, heights, rates, q_air, v_air, generalized): see `substep.guard_terms_py`. */
+ *             a, heights, rates, q_air, v_air, slots, solver, forces): see
+ * `substep.guard_terms_py`. */
 PyObject *py_guard_terms(PyObject *, PyObject *const *args, Py_ssize_t nargs) {
-    return run(args, nargs, 16, "guard_terms", [](Call &call) {
+    return run(args, nargs, 18, "guard_terms", [](Call &call) {
         call.guard_terms(call.q, call.v);
         return true;
     });
 }
 
-/* substep(<guard_terms' 16 arguments>, a1, h, q_end, v_end): RK4 over h from (q, v) with the
+/* substep(<guard_terms' 18 arguments>, a1, h, q_end, v_end): RK4 over h from (q, v) with the
  * first stage a1, then the guards' terms at its end; see `substep.substep_py`. */
 PyObject *py_substep(PyObject *, PyObject *const *args, Py_ssize_t nargs) {
-    if (check_nargs(nargs, 20, "substep") < 0) return nullptr;
-    const double h = PyFloat_AsDouble(args[17]); /* before any view, as `Call::parse`'s */
+    if (check_nargs(nargs, 22, "substep") < 0) return nullptr;
+    const double h = PyFloat_AsDouble(args[19]); /* before any view, as `Call::parse`'s */
     if (h == -1.0 && PyErr_Occurred()) return nullptr;
-    return run(args, nargs, 20, "substep", [args, h](Call &call) {
+    return run(args, nargs, 22, "substep", [args, h](Call &call) {
         const Py_ssize_t n = call.n;
-        const double *a1 = vector(&call.views, args[16], n, 0, "a1");
-        double *q_end = a1 ? vector(&call.views, args[18], n, 1, "q_end") : nullptr;
-        double *v_end = q_end ? vector(&call.views, args[19], n, 1, "v_end") : nullptr;
+        const double *a1 = vector(&call.views, args[18], n, 0, "a1");
+        double *q_end = a1 ? vector(&call.views, args[20], n, 1, "q_end") : nullptr;
+        double *v_end = q_end ? vector(&call.views, args[21], n, 1, "v_end") : nullptr;
         if (v_end == nullptr) return false;
         const double *q = call.q, *v = call.v, *tau = call.tau;
         const double half = 0.5 * h, sixth = h / 6.0;

@@ -125,7 +125,7 @@ class Plant:
         # the last state `to_air` converted, per side, and its (q, v) there
         self._world: dict[str, tuple[PlantState, np.ndarray, np.ndarray]] = {}
         # the last fixed-base mode's force slots and solver (`_force_solver`)
-        self._solver: tuple[PlantMode, np.ndarray, np.ndarray] | None = None
+        self._solver: tuple[PlantMode, tuple[int, ...], np.ndarray] | None = None
         # the last mode asked for its contact forces, and what they need of it (`force_plan`)
         self._plan: _ForcePlan | None = None
 
@@ -347,6 +347,11 @@ class Plant:
     ) -> dict[str, np.ndarray]:
         """`contact_forces` from the ground's generalized force J_c^T lambda (11,) at ``q_air``.
 
+        lambda = solver @ generalized (`_force_solver`) as a sum over the air model's joints in
+        their order, in Python floats: the compiled substep (`_substep.cpp`) computes the same
+        sums in the same order, and neither depends on the CPU, as BLAS's product does (its
+        kernels are chosen at run time).
+
         Args:
             mode: the mode; its contacts are the points.
             q_air: (11,) the air model's configuration, rooted at the mode's side.
@@ -354,11 +359,27 @@ class Plant:
         """
         points = mode.contacts.points
         slots, solver = self._force_solver(mode, q_air)
-        forces = np.zeros((len(points), 2))
-        forces.put(slots, np.dot(solver, generalized))  # `.flat[slots] =` costs twice as much
+        flat = [0.0] * (2 * len(points))
+        terms = generalized.tolist()
+        for slot, row in zip(slots, solver.tolist(), strict=True):
+            force = 0.0
+            for s, g in zip(row, terms, strict=True):
+                force += s * g
+            flat[slot] = force
+        forces = np.array(flat).reshape(len(points), 2)
         # forces has a row per point by construction; zip(strict=True) would index past the
         # array's end to check, an IndexError raised and caught at every call
         return dict(zip(points, forces, strict=False))
+
+    def force_solver(self, state: PlantState) -> tuple[tuple[int, ...], np.ndarray]:
+        """`_force_solver` of ``state``'s fixed-base mode without rows, for the compiled substep.
+
+        The mode's constant: ``state``'s air coordinates are computed only the first time.
+        """
+        known = self._solver
+        if known is not None and known[0] is state.mode:
+            return known[1], known[2]
+        return self._force_solver(state.mode, self._air_of(state, state.mode.side)[1])
 
     def force_plan(self, mode: PlantMode) -> _ForcePlan:
         """What the contact forces of ``mode`` need of it (`_ForcePlan`), kept while it lasts."""
@@ -375,13 +396,17 @@ class Plant:
         """
         self._world[state.mode.side] = (state, q_air, v_air)
 
-    def _force_solver(self, mode: PlantMode, q_air: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    def _force_solver(
+        self, mode: PlantMode, q_air: np.ndarray
+    ) -> tuple[tuple[int, ...], np.ndarray]:
         """The rows' places in the forces (`_force_slots`) and (J J^T)^-1 J: RNEA - tau to forces.
 
         J^T lambda = RNEA - tau holds exactly (the motion keeps the rows) and J has full row
         rank, so lambda = (J J^T)^-1 J (RNEA - tau). A fixed-base tree without extra rows has
         its contacts on its root foot, at rest on the ground with its metatarsal at 0 (locked)
         or its toe's points alone on the root: J is the mode's constant, computed once.
+        The factorization and solve stay LAPACK's (once per fixed-base mode; at each call in a
+        mode with rows); the solver is (rows, 11), C-ordered, as the compiled substep reads it.
 
         Raises:
             PlantStateError: if the rows are not independent (a bug in the contact set).
@@ -394,7 +419,8 @@ class Plant:
         factor, info = dpotrf(np.dot(J, J.T))
         if info != 0:
             raise PlantStateError(f"the contact rows {rows} are not independent (LAPACK {info})")
-        slots, solver = _force_slots(tuple(rows), points), dpotrs(factor, J)[0]
+        slots = _force_slots(tuple(rows), points)
+        solver = np.ascontiguousarray(dpotrs(factor, J)[0])
         if fixed:
             self._solver = (mode, slots, solver)
         return slots, solver
@@ -517,9 +543,9 @@ class _ForcePlan:
 
 
 @functools.cache
-def _force_slots(rows: tuple[Row, ...], points: tuple[str, ...]) -> np.ndarray:
+def _force_slots(rows: tuple[Row, ...], points: tuple[str, ...]) -> tuple[int, ...]:
     """Where each row's force goes in the (len(points), 2) array of (F_x, F_z), flattened."""
-    return np.array([2 * points.index(frame) + (0 if axis == X else 1) for frame, axis in rows])
+    return tuple(2 * points.index(frame) + (0 if axis == X else 1) for frame, axis in rows)
 
 
 def _padded(x: np.ndarray) -> np.ndarray:

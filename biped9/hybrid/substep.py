@@ -7,10 +7,11 @@ rates of the points in the air, and the ground's force on the points on the grou
 of the robot free: most of a walk) both are a fixed sequence of Pinocchio calls: RK4's three
 ABAs, one more ABA, forward kinematics and one RNEA, with RK4's arithmetic between them.
 
-`_substep` (C++) makes those calls without returning to Python in between; `guard_terms_py`
+`_substep` (C++) makes those calls without returning to Python in between, and takes the
+contact forces from the RNEA with the mode's solver (`Plant.force_solver`); `guard_terms_py`
 and `substep_py`, its Python twins, make them through Pinocchio's bindings, with the same
-arguments, and do the arithmetic in the same order (the forces' solve from the RNEA stays
-numpy's, `Plant.forces_of`, on both paths). Forward kinematics and RNEA are then the same
+arguments, and do the arithmetic in the same order (the forces' sums in `Plant.forces_of`, in
+Python floats: no BLAS on either path). Forward kinematics and RNEA are then the same
 compiled functions of Pinocchio's library; ABA and the frames' placement and velocity are the
 same source compiled twice (in the bindings and in `_substep`), which give the same bits where
 both builds do the same operations (x86-64 without fused multiply-adds: the wheel's and this
@@ -166,10 +167,10 @@ def compiled(state: PlantState) -> bool:
 
 
 class _Call:
-    """The arrays a kernel call reads and writes (`_substep.cpp`'s arguments 0-15).
+    """The arrays a kernel call reads and writes (`_substep.cpp`'s arguments 0-17).
 
     Attributes:
-        arguments: the kernel's first 16 arguments.
+        arguments: the kernel's first 18 arguments.
     """
 
     def __init__(
@@ -183,36 +184,38 @@ class _Call:
     ) -> None:
         mode = state.mode
         tree = plant.tree(mode)
-        self.in_air = in_air
+        self.in_air, self.points = in_air, mode.contacts.points
         self.a, self.heights, self.rates = (
             np.empty(tree.nv),
             np.empty(len(in_air)),
             np.empty(len(in_air)),
         )
         self.air: tuple[np.ndarray, np.ndarray, np.ndarray] | None = None
-        air_model = air_data = tau_air = None
-        if mode.contacts.points:
+        air_model = air_data = tau_air = slots = solver = None
+        if self.points:  # a fixed-base tree (an air mode's contacts are rows)
             plan = plant.force_plan(mode)
             air_model, air_data, n_air = plan.model, plan.data, plan.model.nv
             tau_air = np.ascontiguousarray(
                 tau if side_of_tau == mode.side else -tau[::-1], dtype=float
             )
-            self.air = (np.empty(n_air), np.empty(n_air), np.empty(n_air))
-        q_air, v_air, generalized = self.air if self.air is not None else (None, None, None)
+            slots, solver = plant.force_solver(state)
+            self.air = (np.empty(n_air), np.empty(n_air), np.empty((len(self.points), 2)))
+        q_air, v_air, forces = self.air if self.air is not None else (None, None, None)
         self.arguments = (
             tree.model, tree.data, np.ascontiguousarray(state.q, dtype=float),
             np.ascontiguousarray(state.v, dtype=float), np.ascontiguousarray(tau_tree, dtype=float),
-            tree.frame_ids(in_air), air_model, air_data,
-            state.x_base, tau_air, self.a, self.heights, self.rates, q_air, v_air, generalized,
+            tree.frame_ids(in_air), air_model, air_data, state.x_base, tau_air, self.a,
+            self.heights, self.rates, q_air, v_air, slots, solver, forces,
         )  # fmt: skip
 
     def terms(self, plant: Plant, state: PlantState) -> GuardTerms:
         """The `GuardTerms` the call wrote, at ``state`` (the state they are of)."""
         forces: dict[str, np.ndarray] = {}
         if self.air is not None:
-            q_air, v_air, generalized = self.air
+            q_air, v_air, rows = self.air
             plant.remember_air(state, q_air, v_air)
-            forces = plant.forces_of(state.mode, q_air, generalized)
+            # a row per point by construction (strict=True would index past the end to check)
+            forces = dict(zip(self.points, rows, strict=False))
         heights = dict(zip(self.in_air, self.heights.tolist(), strict=True))
         rates = dict(zip(self.in_air, self.rates.tolist(), strict=True))
         return self.a, heights, rates, forces

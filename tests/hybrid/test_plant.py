@@ -11,6 +11,7 @@ import dataclasses
 
 import numpy as np
 import pytest
+from bits import same_bits
 from drawn_robots import drawn_robot
 from hypothesis import given, settings
 from hypothesis import strategies as st
@@ -195,6 +196,32 @@ def test_a_fixed_tree_s_contact_forces_balance_the_motion_at_any_state(
         rows, J = constraint_rows(air, q, contacts.points, ("left",))
         lam = np.array([forces[p][0 if axis == X else 1] for p, axis in rows])
         np.testing.assert_allclose(J.T @ lam, residual, atol=1e-9 * np.abs(residual).max())
+
+
+@settings(max_examples=20, deadline=None)
+@given(robot=robots, seed=seeds, flat=st.booleans())
+def test_a_fixed_tree_s_force_solver_is_its_mode_s_constant_to_the_bit(
+    robot: tuple[int, bool], seed: int, flat: bool
+) -> None:
+    """The solver a fixed-base mode computes once is the same bits at any of its states (its
+    root and a flat foot's metatarsal are fixed; the other joints do not enter J): the compiled
+    substep may take it at a substep's start, its twin at the end."""
+    true = drawn_robot(*robot)
+    rng = np.random.default_rng(seed)
+    contacts = ContactSet.flat("left") if flat else ContactSet.of("left_M", "left_B")
+    x_base = rng.uniform(-1, 1)
+    mode = Plant(true).mode_for(contacts, ("left",), np.zeros(11), "left")
+    solvers = []
+    for _ in range(2):
+        q_air = np.concatenate(([x_base, 0.0, 0.0], rng.uniform(-0.5, 0.5, 8)))
+        v_air = np.concatenate((np.zeros(3), rng.uniform(-2.0, 2.0, 8)))
+        if flat:
+            q_air[3] = v_air[3] = 0.0
+        plant = Plant(true)  # nothing remembered
+        solvers.append(plant.force_solver(plant.from_air(mode, q_air, v_air, "left")))
+    (slots, solver), (slots_again, solver_again) = solvers
+    assert slots == slots_again
+    assert same_bits(solver, solver_again)
 
 
 def test_a_state_is_a_frozen_value_of_its_fields(robot: Robot) -> None:

@@ -135,12 +135,13 @@ def test_modes_with_rows_take_the_twin(monkeypatch: pytest.MonkeyPatch) -> None:
 
 
 def kernel_arguments(plant: Plant, state: PlantState) -> list:  # type: ignore[type-arg]
-    """`_substep.guard_terms`' 16 arguments for ``state`` (a flat sole: with the air model)."""
+    """`_substep.guard_terms`' 18 arguments for ``state`` (a flat sole: with the air model)."""
     tree, air = plant.tree(state.mode), plant.force_plan(state.mode)
+    slots, solver = plant.force_solver(state)
     return [
         tree.model, tree.data, state.q, state.v, np.zeros(tree.nv), tree.frame_ids(("right_A",)),
         air.model, air.data, state.x_base, np.zeros(8), np.empty(tree.nv), np.empty(1),
-        np.empty(1), np.empty(11), np.empty(11), np.empty(11),
+        np.empty(1), np.empty(11), np.empty(11), slots, solver, np.empty((3, 2)),
     ]  # fmt: skip
 
 
@@ -153,7 +154,13 @@ def kernel_arguments(plant: Plant, state: PlantState) -> list:  # type: ignore[t
         (2, np.zeros(8), ValueError, "q: expected 7 values, got 8"),
         (3, np.zeros(7, dtype=np.int64), ValueError, "v: expected an array of float64"),
         (9, None, TypeError, "NoneType"),
-        (15, np.empty(3), ValueError, "generalized: expected 11 values, got 3"),
+        (14, np.empty(3), ValueError, "v_air: expected 11 values, got 3"),
+        (15, [0, 1], TypeError, "slots must be a tuple of slots"),
+        (15, (0, -1, 2, 3), ValueError, "slot -1 out of range"),
+        (15, (0, 1, 2, 6), ValueError, "slot 6 out of range of 6 forces"),
+        (16, np.empty((3, 11)), ValueError, "solver: expected 44 values, got 33"),
+        (16, np.empty((11, 4)).T, ValueError, "ndarray is not C-contiguous"),
+        (17, np.empty((3, 2), dtype=np.int64), ValueError, "forces: expected an array of float"),
     ],
 )
 def test_the_kernel_refuses_what_does_not_fit(
@@ -168,14 +175,17 @@ def test_the_kernel_refuses_what_does_not_fit(
     args[index] = plant.force_plan(state.mode).data if isinstance(value, str) else value
     with pytest.raises(error, match=message):
         _substep.guard_terms(*args)
-    with pytest.raises(TypeError, match="takes 20 arguments"):
+    with pytest.raises(TypeError, match="takes 22 arguments"):
         _substep.substep(*args)
 
 
-def test_a_kernel_that_differs_from_its_twin_is_set_aside(monkeypatch: pytest.MonkeyPatch) -> None:
+@pytest.mark.parametrize("output", [20, 17], ids=["q_end", "forces"])
+def test_a_kernel_that_differs_from_its_twin_is_set_aside(
+    monkeypatch: pytest.MonkeyPatch, output: int
+) -> None:
     """A kernel's calls are checked against its twin until one reads every term: one that gives
-    other bits (another Pinocchio build or CPU) warns, returns the twin's values, and the
-    compiled substep is not called again."""
+    other bits (another Pinocchio build or CPU) in its state or its forces warns, returns the
+    twin's values, and the compiled substep is not called again."""
     from biped9.hybrid import _substep  # type: ignore[attr-defined]
 
     class Off:
@@ -185,9 +195,9 @@ def test_a_kernel_that_differs_from_its_twin_is_set_aside(monkeypatch: pytest.Mo
         @staticmethod
         def substep(*args: object) -> None:
             _substep.substep(*args)
-            q_end = args[18]
-            assert isinstance(q_end, np.ndarray)
-            q_end[0] = np.nextafter(q_end[0], np.inf)  # one bit off
+            written = args[output]
+            assert isinstance(written, np.ndarray)
+            written.flat[1] = np.nextafter(written.flat[1], np.inf)  # one bit off
 
     monkeypatch.setattr(substep_module._compiled, "module", Off())
     monkeypatch.setattr(substep_module._compiled, "unchecked", {"substep", "guard_terms"})
