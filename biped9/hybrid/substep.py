@@ -152,7 +152,7 @@ def substep(
         return substep_py(plant, state, tau, side_of_tau, tau_tree, in_air, h, a_start)
     call = _Call(plant, state, tau, side_of_tau, tau_tree, in_air)
     q_end, v_end = np.empty(len(state.q)), np.empty(len(state.v))
-    kernel.substep(*call.arguments, np.ascontiguousarray(a_start, dtype=float), h, q_end, v_end)
+    kernel.substep(*call.arguments, a_start, h, q_end, v_end)
     end = PlantState(mode, q_end, v_end, state.x_base, state.snap)
     stepped = end, call.terms(plant, end)
     if "substep" in _compiled.unchecked:
@@ -168,6 +168,9 @@ def compiled(state: PlantState) -> bool:
 
 class _Call:
     """The arrays a kernel call reads and writes (`_substep.cpp`'s arguments 0-17).
+
+    The state's arrays and RK4's first stage are the plant's own float64 vectors (the kernel
+    refuses any other, naming it); the torques come from a controller and are converted.
 
     Attributes:
         arguments: the kernel's first 18 arguments.
@@ -202,8 +205,7 @@ class _Call:
             self.air = (np.empty(n_air), np.empty(n_air), np.empty((len(self.points), 2)))
         q_air, v_air, forces = self.air if self.air is not None else (None, None, None)
         self.arguments = (
-            tree.model, tree.data, np.ascontiguousarray(state.q, dtype=float),
-            np.ascontiguousarray(state.v, dtype=float), np.ascontiguousarray(tau_tree, dtype=float),
+            tree.model, tree.data, state.q, state.v, np.ascontiguousarray(tau_tree, dtype=float),
             tree.frame_ids(in_air), air_model, air_data, state.x_base, tau_air, self.a,
             self.heights, self.rates, q_air, v_air, slots, solver, forces,
         )  # fmt: skip
