@@ -104,7 +104,7 @@ void aba(const Model &model, Data &data, const double *q, const double *v, const
 }
 
 /* What both entry points take: the models, the points, the state and torques, the outputs of
- * the guards' terms, the forces' solver and their output (arguments 0-17 of each, in
+ * the guards' terms, the forces' solver and their output (arguments 0-16 of each, in
  * `guard_terms`' order; see substep.py). */
 struct Call {
     Views views = {};
@@ -114,7 +114,11 @@ struct Call {
     double x_base = 0.0;
     Py_ssize_t n = 0, n_air = 0;
     const double *q = nullptr, *v = nullptr, *tau = nullptr, *tau_air = nullptr;
-    double *a = nullptr, *heights = nullptr, *rates = nullptr;
+    double *a = nullptr;
+    /* the points' names (args[11], a tuple as long as frames) and their heights and rates,
+     * returned as {name: value} dicts: built here, not zipped in Python at each call */
+    PyObject *names = nullptr;
+    std::vector<double> heights, rates;
     double *q_air = nullptr, *v_air = nullptr;
     /* the forces: forces[slots[r]] = solver row r . generalized, the other entries 0 */
     std::vector<Py_ssize_t> slots;
@@ -124,7 +128,7 @@ struct Call {
 
     ~Call() { release(&views); }
 
-    /* Reads arguments 0-17 (the scalars, the points and the slots before any view: their
+    /* Reads arguments 0-16 (the scalars, the points and the slots before any view: their
      * conversions may run Python code). False with an exception set when one does not fit. */
     bool parse(PyObject *const *args) {
         tree = held<Model>(args[0], "tree_model");
@@ -140,29 +144,34 @@ struct Call {
         if (!indices(args[5], static_cast<long>(tree->nframes), "points", "frame id", frames))
             return false;
         /* each slot is checked against the forces' length once their view gives it */
-        if (air && !indices(args[15], LONG_MAX, "slots", "slot", slots)) return false;
+        if (air && !indices(args[14], LONG_MAX, "slots", "slot", slots)) return false;
         n = tree->nv;
         if (tree->nq != n || (air && (air->nq != air->nv || air->nv < n || air->nv < 8))) {
             PyErr_SetString(PyExc_ValueError, "the models must be planar trees (nq = nv), the "
                                               "air model the whole robot");
             return false;
         }
-        const Py_ssize_t m = static_cast<Py_ssize_t>(frames.size());
+        names = args[11];
+        if (!PyTuple_Check(names) ||
+            PyTuple_GET_SIZE(names) != static_cast<Py_ssize_t>(frames.size())) {
+            PyErr_SetString(PyExc_ValueError, "names must be a tuple with a name per point");
+            return false;
+        }
+        heights.resize(frames.size());
+        rates.resize(frames.size());
         if (!(q = vector(&views, args[2], n, 0, "q")) || !(v = vector(&views, args[3], n, 0, "v")) ||
             !(tau = vector(&views, args[4], n, 0, "tau")) ||
-            !(a = vector(&views, args[10], n, 1, "a")) ||
-            !(heights = vector(&views, args[11], m, 1, "heights")) ||
-            !(rates = vector(&views, args[12], m, 1, "rates")))
+            !(a = vector(&views, args[10], n, 1, "a")))
             return false;
         if (air == nullptr) return true;
         n_air = air->nv;
         const Py_ssize_t rows = static_cast<Py_ssize_t>(slots.size());
         if (!(tau_air = vector(&views, args[9], 8, 0, "tau_air")) ||
-            !(q_air = vector(&views, args[13], n_air, 1, "q_air")) ||
-            !(v_air = vector(&views, args[14], n_air, 1, "v_air")) ||
-            !(solver = vector(&views, args[16], rows * n_air, 0, "solver")))
+            !(q_air = vector(&views, args[12], n_air, 1, "q_air")) ||
+            !(v_air = vector(&views, args[13], n_air, 1, "v_air")) ||
+            !(solver = vector(&views, args[15], rows * n_air, 0, "solver")))
             return false;
-        const Py_buffer *out = view_of(&views, args[17], PyBUF_C_CONTIGUOUS | PyBUF_WRITABLE,
+        const Py_buffer *out = view_of(&views, args[16], PyBUF_C_CONTIGUOUS | PyBUF_WRITABLE,
                                        "d", "forces");
         if (out == nullptr) return false;
         forces = static_cast<double *>(out->buf);
@@ -174,6 +183,30 @@ struct Call {
                 return false;
             }
         return true;
+    }
+
+    /* {point's name: value} of values (heights or rates): a new dict, or nullptr with an
+     * exception set. */
+    PyObject *by_name(const std::vector<double> &values) const {
+        PyObject *dict = PyDict_New();
+        for (size_t k = 0; dict != nullptr && k < values.size(); k++) {
+            PyObject *value = PyFloat_FromDouble(values[k]);
+            if (value == nullptr || PyDict_SetItem(dict, PyTuple_GET_ITEM(names, k), value) < 0)
+                Py_CLEAR(dict);
+            Py_XDECREF(value);
+        }
+        return dict;
+    }
+
+    /* The (heights, rates) dicts `guard_terms` returns, or nullptr with an exception set. */
+    PyObject *heights_and_rates() const {
+        PyObject *pair = PyTuple_New(2);
+        for (Py_ssize_t i = 0; pair != nullptr && i < 2; i++) {
+            PyObject *dict = by_name(i == 0 ? heights : rates);
+            if (dict == nullptr) Py_CLEAR(pair);
+            else PyTuple_SET_ITEM(pair, i, dict);
+        }
+        return pair;
     }
 
     /* The guards' terms at (qs, vs): `substep.guard_terms_py`'s Pinocchio calls in its order. */
@@ -219,7 +252,8 @@ struct Call {
     }
 };
 
-/* Runs body(call) on the parsed call; Python's exception on failure. */
+/* Runs body(call) on the parsed call and returns the points' (heights, rates); Python's
+ * exception on failure. */
 template <typename Body>
 PyObject *run(PyObject *const *args, Py_ssize_t nargs, Py_ssize_t expected, const char *name,
               Body body) {
@@ -227,7 +261,7 @@ PyObject *run(PyObject *const *args, Py_ssize_t nargs, Py_ssize_t expected, cons
     try {
         Call call;
         if (!call.parse(args) || !body(call)) return nullptr;
-        Py_RETURN_NONE;
+        return call.heights_and_rates();
     } catch (const bp::error_already_set &) {
         return nullptr;
     } catch (const std::exception &error) {
@@ -237,26 +271,27 @@ PyObject *run(PyObject *const *args, Py_ssize_t nargs, Py_ssize_t expected, cons
 }
 
 /* guard_terms(tree_model, tree_data, q, v, tau, points, air_model, air_data, x_base, tau_air,
- *             a, heights, rates, q_air, v_air, slots, solver, forces): see
+ *             a, names, q_air, v_air, slots, solver, forces) -> (heights, rates): see
  * `substep.guard_terms_py`. */
 PyObject *py_guard_terms(PyObject *, PyObject *const *args, Py_ssize_t nargs) {
-    return run(args, nargs, 18, "guard_terms", [](Call &call) {
+    return run(args, nargs, 17, "guard_terms", [](Call &call) {
         call.guard_terms(call.q, call.v);
         return true;
     });
 }
 
-/* substep(<guard_terms' 18 arguments>, a1, h, q_end, v_end): RK4 over h from (q, v) with the
- * first stage a1, then the guards' terms at its end; see `substep.substep_py`. */
+/* substep(<guard_terms' 17 arguments>, a1, h, q_end, v_end) -> (heights, rates): RK4 over h
+ * from (q, v) with the first stage a1, then the guards' terms at its end; see
+ * `substep.substep_py`. */
 PyObject *py_substep(PyObject *, PyObject *const *args, Py_ssize_t nargs) {
-    if (check_nargs(nargs, 22, "substep") < 0) return nullptr;
-    const double h = PyFloat_AsDouble(args[19]); /* before any view, as `Call::parse`'s */
+    if (check_nargs(nargs, 21, "substep") < 0) return nullptr;
+    const double h = PyFloat_AsDouble(args[18]); /* before any view, as `Call::parse`'s */
     if (h == -1.0 && PyErr_Occurred()) return nullptr;
-    return run(args, nargs, 22, "substep", [args, h](Call &call) {
+    return run(args, nargs, 21, "substep", [args, h](Call &call) {
         const Py_ssize_t n = call.n;
-        const double *a1 = vector(&call.views, args[18], n, 0, "a1");
-        double *q_end = a1 ? vector(&call.views, args[20], n, 1, "q_end") : nullptr;
-        double *v_end = q_end ? vector(&call.views, args[21], n, 1, "v_end") : nullptr;
+        const double *a1 = vector(&call.views, args[17], n, 0, "a1");
+        double *q_end = a1 ? vector(&call.views, args[19], n, 1, "q_end") : nullptr;
+        double *v_end = q_end ? vector(&call.views, args[20], n, 1, "v_end") : nullptr;
         if (v_end == nullptr) return false;
         const double *q = call.q, *v = call.v, *tau = call.tau;
         const double half = 0.5 * h, sixth = h / 6.0;

@@ -121,8 +121,7 @@ def guard_terms(
     if kernel is None or state.mode.rows:
         return guard_terms_py(plant, state, tau, side_of_tau, tau_tree, in_air)
     call = _Call(plant, state, tau, side_of_tau, tau_tree, in_air)
-    kernel.guard_terms(*call.arguments)
-    terms = call.terms(plant, state)
+    terms = call.terms(plant, state, *kernel.guard_terms(*call.arguments))
     if "guard_terms" in _compiled.unchecked:
         twin = guard_terms_py(plant, state, tau, side_of_tau, tau_tree, in_air)
         return terms if _compiled.agrees("guard_terms", (state, terms), (state, twin)) else twin
@@ -152,9 +151,9 @@ def substep(
         return substep_py(plant, state, tau, side_of_tau, tau_tree, in_air, h, a_start)
     call = _Call(plant, state, tau, side_of_tau, tau_tree, in_air)
     q_end, v_end = np.empty(len(state.q)), np.empty(len(state.v))
-    kernel.substep(*call.arguments, a_start, h, q_end, v_end)
+    heights, rates = kernel.substep(*call.arguments, a_start, h, q_end, v_end)
     end = PlantState(mode, q_end, v_end, state.x_base, state.snap)
-    stepped = end, call.terms(plant, end)
+    stepped = end, call.terms(plant, end, heights, rates)
     if "substep" in _compiled.unchecked:
         twin = substep_py(plant, state, tau, side_of_tau, tau_tree, in_air, h, a_start)
         return stepped if _compiled.agrees("substep", stepped, twin) else twin
@@ -167,13 +166,15 @@ def compiled(state: PlantState) -> bool:
 
 
 class _Call:
-    """The arrays a kernel call reads and writes (`_substep.cpp`'s arguments 0-17).
+    """The arrays a kernel call reads and writes (`_substep.cpp`'s arguments 0-16).
 
     The state's arrays and RK4's first stage are the plant's own float64 vectors (the kernel
-    refuses any other, naming it); the torques come from a controller and are converted.
+    refuses any other, naming it); the torques come from a controller and are converted. The
+    kernel returns the heights and rates as {point: value} dicts (built in C++, not zipped
+    here at each call).
 
     Attributes:
-        arguments: the kernel's first 18 arguments.
+        arguments: the kernel's first 17 arguments.
     """
 
     def __init__(
@@ -187,12 +188,7 @@ class _Call:
     ) -> None:
         mode = state.mode
         tree = plant.tree(mode)
-        self.in_air, self.points = in_air, mode.contacts.points
-        self.a, self.heights, self.rates = (
-            np.empty(tree.nv),
-            np.empty(len(in_air)),
-            np.empty(len(in_air)),
-        )
+        self.points, self.a = mode.contacts.points, np.empty(tree.nv)
         self.air: tuple[np.ndarray, np.ndarray, np.ndarray] | None = None
         air_model = air_data = tau_air = slots = solver = None
         if self.points:  # a fixed-base tree (an air mode's contacts are rows)
@@ -206,20 +202,20 @@ class _Call:
         q_air, v_air, forces = self.air if self.air is not None else (None, None, None)
         self.arguments = (
             tree.model, tree.data, state.q, state.v, np.ascontiguousarray(tau_tree, dtype=float),
-            tree.frame_ids(in_air), air_model, air_data, state.x_base, tau_air, self.a,
-            self.heights, self.rates, q_air, v_air, slots, solver, forces,
+            tree.frame_ids(in_air), air_model, air_data, state.x_base, tau_air, self.a, in_air,
+            q_air, v_air, slots, solver, forces,
         )  # fmt: skip
 
-    def terms(self, plant: Plant, state: PlantState) -> GuardTerms:
-        """The `GuardTerms` the call wrote, at ``state`` (the state they are of)."""
+    def terms(
+        self, plant: Plant, state: PlantState, heights: dict[str, float], rates: dict[str, float]
+    ) -> GuardTerms:
+        """The `GuardTerms` the call wrote and returned (``heights``, ``rates``), at ``state``."""
         forces: dict[str, np.ndarray] = {}
         if self.air is not None:
             q_air, v_air, rows = self.air
             plant.remember_air(state, q_air, v_air)
             # a row per point by construction (strict=True would index past the end to check)
             forces = dict(zip(self.points, rows, strict=False))
-        heights = dict(zip(self.in_air, self.heights.tolist(), strict=True))
-        rates = dict(zip(self.in_air, self.rates.tolist(), strict=True))
         return self.a, heights, rates, forces
 
 

@@ -135,13 +135,13 @@ def test_modes_with_rows_take_the_twin(monkeypatch: pytest.MonkeyPatch) -> None:
 
 
 def kernel_arguments(plant: Plant, state: PlantState) -> list:  # type: ignore[type-arg]
-    """`_substep.guard_terms`' 18 arguments for ``state`` (a flat sole: with the air model)."""
+    """`_substep.guard_terms`' 17 arguments for ``state`` (a flat sole: with the air model)."""
     tree, air = plant.tree(state.mode), plant.force_plan(state.mode)
     slots, solver = plant.force_solver(state)
     return [
         tree.model, tree.data, state.q, state.v, np.zeros(tree.nv), tree.frame_ids(("right_A",)),
-        air.model, air.data, state.x_base, np.zeros(8), np.empty(tree.nv), np.empty(1),
-        np.empty(1), np.empty(11), np.empty(11), slots, solver, np.empty((3, 2)),
+        air.model, air.data, state.x_base, np.zeros(8), np.empty(tree.nv), ("right_A",),
+        np.empty(11), np.empty(11), slots, solver, np.empty((3, 2)),
     ]  # fmt: skip
 
 
@@ -154,13 +154,14 @@ def kernel_arguments(plant: Plant, state: PlantState) -> list:  # type: ignore[t
         (2, np.zeros(8), ValueError, "q: expected 7 values, got 8"),
         (3, np.zeros(7, dtype=np.int64), ValueError, "v: expected an array of float64"),
         (9, None, TypeError, "NoneType"),
-        (14, np.empty(3), ValueError, "v_air: expected 11 values, got 3"),
-        (15, [0, 1], TypeError, "slots must be a tuple of slots"),
-        (15, (0, -1, 2, 3), ValueError, "slot -1 out of range"),
-        (15, (0, 1, 2, 6), ValueError, "slot 6 out of range of 6 forces"),
-        (16, np.empty((3, 11)), ValueError, "solver: expected 44 values, got 33"),
-        (16, np.empty((11, 4)).T, ValueError, "ndarray is not C-contiguous"),
-        (17, np.empty((3, 2), dtype=np.int64), ValueError, "forces: expected an array of float"),
+        (11, ("right_A", "right_M"), ValueError, "names must be a tuple with a name per point"),
+        (13, np.empty(3), ValueError, "v_air: expected 11 values, got 3"),
+        (14, [0, 1], TypeError, "slots must be a tuple of slots"),
+        (14, (0, -1, 2, 3), ValueError, "slot -1 out of range"),
+        (14, (0, 1, 2, 6), ValueError, "slot 6 out of range of 6 forces"),
+        (15, np.empty((3, 11)), ValueError, "solver: expected 44 values, got 33"),
+        (15, np.empty((11, 4)).T, ValueError, "ndarray is not C-contiguous"),
+        (16, np.empty((3, 2), dtype=np.int64), ValueError, "forces: expected an array of float"),
     ],
 )
 def test_the_kernel_refuses_what_does_not_fit(
@@ -175,11 +176,11 @@ def test_the_kernel_refuses_what_does_not_fit(
     args[index] = plant.force_plan(state.mode).data if isinstance(value, str) else value
     with pytest.raises(error, match=message):
         _substep.guard_terms(*args)
-    with pytest.raises(TypeError, match="takes 22 arguments"):
+    with pytest.raises(TypeError, match="takes 21 arguments"):
         _substep.substep(*args)
 
 
-@pytest.mark.parametrize("output", [20, 17], ids=["q_end", "forces"])
+@pytest.mark.parametrize("output", [19, 16], ids=["q_end", "forces"])
 def test_a_kernel_that_differs_from_its_twin_is_set_aside(
     monkeypatch: pytest.MonkeyPatch, output: int
 ) -> None:
@@ -193,11 +194,12 @@ def test_a_kernel_that_differs_from_its_twin_is_set_aside(
         guard_terms = staticmethod(_substep.guard_terms)
 
         @staticmethod
-        def substep(*args: object) -> None:
-            _substep.substep(*args)
+        def substep(*args: object) -> object:
+            heights_and_rates = _substep.substep(*args)
             written = args[output]
             assert isinstance(written, np.ndarray)
             written.flat[1] = np.nextafter(written.flat[1], np.inf)  # one bit off
+            return heights_and_rates
 
     monkeypatch.setattr(substep_module._compiled, "module", Off())
     monkeypatch.setattr(substep_module._compiled, "unchecked", {"substep", "guard_terms"})
