@@ -274,14 +274,21 @@ class Plant:
         return tau[1:].copy() if mode.phase == "foot_flat" else tau.copy()
 
     # --- dynamics ------------------------------------------------------------------------------
-    def _rows(self, mode: PlantMode, q: np.ndarray, v: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """J (rows, nv) and J' v (rows,) of the mode's rows at (q, v)."""
+    def _jacobian(self, mode: PlantMode, q: np.ndarray) -> np.ndarray:
+        """J (rows, nv) of the mode's rows at q."""
         model = self.tree(mode)
         pm, data = model.model, model.data
         pin.computeJointJacobians(pm, data, q)
         J = np.empty((len(mode.rows), model.nv))
         for i, (frame, axis) in enumerate(mode.rows):
             J[i] = pin.getFrameJacobian(pm, data, model.frame_id(frame), _WORLD)[axis]
+        return J
+
+    def _rows(self, mode: PlantMode, q: np.ndarray, v: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """J (rows, nv) and J' v (rows,) of the mode's rows at (q, v)."""
+        J = self._jacobian(mode, q)
+        model = self.tree(mode)
+        pm, data = model.model, model.data
         pin.forwardKinematics(pm, data, q, v, np.zeros(model.nv))
         drift = np.array(
             [
@@ -492,20 +499,20 @@ class Plant:
         anchors = np.array(mode.anchors)
         q = state.q
         for _ in range(2):
-            J, _ = self._rows(mode, q, state.v)
+            J = self._jacobian(mode, q)
             residual = self._row_positions(mode, q) - anchors
             q = q - np.linalg.lstsq(J, residual, rcond=None)[0]
-        J, _ = self._rows(mode, q, state.v)
+        J = self._jacobian(mode, q)
         D = model.mass_matrix(q)
         Dinv_JT = np.linalg.solve(D, J.T)
         v = state.v - Dinv_JT @ np.linalg.solve(J @ Dinv_JT, J @ state.v)
         return replace(state, q=q, v=v)
 
     def _row_positions(self, mode: PlantMode, q: np.ndarray) -> np.ndarray:
-        model = self.tree(mode)
-        return np.array(
-            [model.frame_position(q, f)[0 if axis == X else 1] for f, axis in mode.rows]
-        )
+        """The rows' coordinates (x or z of each row's frame) at q, in one kinematics pass."""
+        points = self.tree(mode).frame_points(q, tuple(f for f, _ in mode.rows))
+        return np.array([point[0 if axis == X else 1] for point, (_, axis) in
+                         zip(points, mode.rows, strict=True)])  # fmt: skip
 
     def row_residual(self, state: PlantState) -> float:
         """Largest distance of a row from its anchor [m] (0 without rows)."""
