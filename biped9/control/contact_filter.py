@@ -18,9 +18,7 @@ root held,
 
     w(tau) = w_0(q, q') + W(q) D^^-1 (tau - h^),
 
-(W = the root rows of the air model's mass matrix, w_0 its bias at zero joint acceleration;
-h^ is the same RNEA's joint rows: the root, and in foot flat the metatarsal, are at rest, the
-metatarsal at 0 where the sole is flat).
+(W = the root rows of the air model's mass matrix, w_0 its bias at zero joint acceleration).
 The nominal model's w_0 is off on a robot that is not the nominal one (by up to 45 % of the
 weight in F_z). The sole's load sensors (the paper's Section 4) correct it: the wrench measured
 under the last tick's torques minus the one the model predicted for them is a bias b, added to
@@ -67,7 +65,6 @@ import quadprog
 
 from biped9.control import filter_kernel
 from biped9.control.gains import inverse_mass_matrix
-from biped9.errors import Biped9Error
 from biped9.hybrid.ground_reaction import GroundReactionModel
 from biped9.model.parameters import SIDES
 from biped9.model.robot import Robot
@@ -80,19 +77,13 @@ FRICTION = 0.6
 MIN_NORMAL_FORCE_N = 60.0
 #: The least load [N] the filter keeps on the heel A and on the toe tip B of a flat foot.
 MIN_POINT_FORCE_N = 20.0
-#: How far [N, N m] every condition must hold for `ContactFilter._clears` to pass the torques
-#: unchanged without the exact slack (far above the rounding between the two sums).
+#: How far [N, N m] every condition must hold for `ContactFilter._screen` to pass the torques
+#: unchanged without the exact slack: this, plus `SCREEN_RELATIVE` of the wrench's scale (far
+#: above the rounding between the two computations, about 2e-12 of it).
 SCREEN_MARGIN = 1e-6
-#: How far from rest at 0 [rad, rad/s] a flat support sole's metatarsal may be (`_check_held`):
-#: above the plant's coordinate snaps (`biped9.hybrid.plant.ROOT_TOL`, 1e-8), far below a
-#: sole that turns.
-HELD_TOL = 1e-6
+SCREEN_RELATIVE = 1e-9
 #: The phases the filter acts in (the support foot on the ground).
 _PHASES = ("foot_flat", "kick")
-
-
-class UnheldFootError(Biped9Error, ValueError):
-    """A foot-flat state whose support metatarsal is not at rest at 0: the sole is not flat."""
 
 
 class FilterResult(NamedTuple):
@@ -149,6 +140,7 @@ class ContactFilter:
             (side, phase): self._wrench_bounds(side, phase) for side in SIDES for phase in _PHASES
         }
         self._screens = {key: (G.tolist(), h.tolist()) for key, (G, h) in self._bounds.items()}
+        self._no_acceleration = np.zeros(8)
         self.reset()
 
     def reset(self) -> None:
@@ -195,40 +187,25 @@ class ContactFilter:
         G, h = self._bounds[support, phase]
         return S[:3], c[:3], G, h
 
-    @staticmethod
-    def _check_held(phase: str, j: np.ndarray, jd: np.ndarray) -> None:
-        """Raise `UnheldFootError` for a foot-flat state whose metatarsal is not at rest at 0.
-
-        To `HELD_TOL`: the plant holds a flat sole's metatarsal at exactly 0 (it is locked in
-        the mode's tree), but a sole held by constraint rows has it at 0 only to their residual.
-        """
-        if phase == "foot_flat" and not (abs(j[0]) <= HELD_TOL and abs(jd[0]) <= HELD_TOL):
-            raise UnheldFootError(
-                f"foot flat with the support metatarsal at {j[0]!r} rad, {jd[0]!r} rad/s: "
-                "the flat sole's model holds it at rest at 0"
-            )
-
     def _affine(
         self, support: str, phase: str, j: np.ndarray, jd: np.ndarray, cut: slice
     ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """(S, c) of (w, tau_lock)(tau) = S tau + c, and the D^-1 (n, n) they come from.
 
         Four rows: the wrench, then the support metatarsal's lock torque. D^-1 is Pinocchio's
-        computeMinverse, valid in its upper triangle and diagonal (`inverse_mass_matrix`); w_0,
-        h^ and W are one RNEA and one CRBA of the air model; the products are
-        `filter_kernel.wrench_map`'s fixed-order sums, not BLAS's.
-
-        Raises:
-            UnheldFootError: in foot flat, for a metatarsal not at rest at 0 (the air model's
-                joint rows are then not the phase model's h^).
+        computeMinverse, valid in its upper triangle and diagonal (`inverse_mass_matrix`); w_0
+        and W are an RNEA and a CRBA of the air model, h^ the phase model's own (so that S tau +
+        c is `_prediction`'s wrench to rounding at any metatarsal state: a soft floor's flat sole
+        is not exactly at 0); the products are `filter_kernel.wrench_map`'s fixed-order sums.
         """
-        self._check_held(phase, j, jd)
-        D_inv = inverse_mass_matrix(self._models[support, phase], j[cut])
+        model = self._models[support, phase]
+        q, v = j[cut], jd[cut]
+        D_inv = inverse_mass_matrix(model, q)
         ground = self._ground[support]
-        bias = ground.bias(j, jd)  # (11,): the wrench's rows, then the joints'
+        w0 = ground.wrench(j, jd, self._no_acceleration, rows=4)
         W = ground.wrench_rows(j, rows=4)[:, cut]  # (4, n)
         S, c = np.empty(W.shape), np.empty(4)
-        filter_kernel.wrench_map(W, D_inv, bias[:4], bias[3:][cut], S, c)
+        filter_kernel.wrench_map(W, D_inv, w0, model.nonlinear_effects(q, v), S, c)
         return S, c, D_inv
 
     def _prediction(
@@ -239,11 +216,7 @@ class ContactFilter:
         The air model's RNEA at the phase model's accelerations under tau (its ABA): S tau + c
         of `_affine` to rounding, without S (two Pinocchio calls where S takes three and the
         kernel), so that a tick the screen passes needs no S.
-
-        Raises:
-            UnheldFootError: as `_affine`.
         """
-        self._check_held(phase, j, jd)
         a = np.zeros(8)
         a[cut] = self._models[support, phase].forward_dynamics(j[cut], jd[cut], tau)
         return self._ground[support].wrench(j, jd, a, rows=4).tolist()
@@ -313,9 +286,6 @@ class ContactFilter:
                 (`FlatFootSharing`); the filter may move it too, so that the heel A and the toe
                 tip B each keep `MIN_POINT_FORCE_N` (it moves the loads between the foot's
                 segments, not the body). None: the metatarsal is not the filter's.
-
-        Raises:
-            UnheldFootError: in foot flat, for a support metatarsal not at rest at 0.
         """
         predicted = self._prediction(support, phase, j, jd, cut, tau_c)  # the model's alone
         bias = None
@@ -326,27 +296,30 @@ class ContactFilter:
         if phase != "foot_flat":
             tau_1c = None  # in the kick the metatarsal is a driven joint, in tau_c
         tau = tau_c.copy()
-        if self._clears(support, phase, predicted, bias, tau_1c):  # most ticks
+        slack, margin = self._screen(support, phase, predicted, bias, tau_1c)
+        if all(s > margin for s in slack):  # most ticks
             self._tau_1 = None if tau_1c is None else float(tau_1c)
             self._predicted = predicted
             return FilterResult(tau, False, 0.0, self._tau_1)
-        return self._moved(support, phase, j, jd, cut, bias, tau_c, tau_1c)
+        return self._moved(support, phase, j, jd, cut, bias, tau_c, tau_1c, predicted)
 
-    def _clears(
+    def _screen(
         self,
         support: str,
         phase: str,
         predicted: list[float],
         bias: list[float] | None,
         tau_1c: float | None,
-    ) -> bool:
-        """Whether every condition holds for tau_c with `SCREEN_MARGIN` to spare.
+    ) -> tuple[list[float], float]:
+        """(the conditions' slack for tau_c, the margin): tau_c passes if every slack exceeds it.
 
         The conditions evaluated at the wrench the model predicts for tau_c (plus the bias), on
         Python floats: most ticks the sole gives what the feedback asks, and this costs a small
         part of `_moved`'s (which needs S). Its wrench (`_prediction`'s) and its sums round
-        otherwise than `_moved`'s slack (b - A x), so it decides only where it is clear by far
-        more than that rounding; `_moved` decides the rest.
+        otherwise than `_moved`'s slack (b - A x), by about 2e-12 of the wrench (more in the
+        loads, divided by the heel's and the toe's arms), so it decides only where it is clear
+        by far more: `SCREEN_MARGIN` plus `SCREEN_RELATIVE` of that scale. `_moved` decides the
+        rest.
         """
         seen = predicted if bias is None else [p + b for p, b in zip(predicted, bias, strict=True)]
         F_x, F_z, M_y, lock = seen
@@ -355,12 +328,13 @@ class ContactFilter:
             h_i - (g_x * F_x + g_z * F_z + g_m * M_y)
             for (g_x, g_z, g_m), h_i in zip(G, h, strict=True)
         ]
+        x_A, x_B = self._feet[support]
         if tau_1c is not None:  # the heel's and the toe tip's loads (`_point_loads`)
-            x_A, x_B = self._feet[support]
             f_A = (lock - tau_1c) / -x_A
             f_B = (lock - tau_1c - M_y) / x_B
             slack += [f_A - MIN_POINT_FORCE_N, f_B - MIN_POINT_FORCE_N]
-        return all(s > SCREEN_MARGIN for s in slack)
+        scale = max(abs(F_x), abs(F_z), abs(M_y), abs(lock), abs(tau_1c or 0.0)) / min(-x_A, x_B)
+        return slack, SCREEN_MARGIN + SCREEN_RELATIVE * scale
 
     def _moved(
         self,
@@ -372,8 +346,12 @@ class ContactFilter:
         bias: list[float] | None,
         tau_c: np.ndarray,
         tau_1c: float | None,
+        predicted: list[float],
     ) -> FilterResult:
-        """`filter` where `_clears` does not decide: the exact slack, and the QP if one is < 0."""
+        """`filter` where `_screen` does not decide: the exact slack, and the QP if one is < 0.
+
+        ``predicted`` is `_prediction`'s for tau_c: the next tick's prediction if it passes.
+        """
         S, c, D_inv = self._affine(support, phase, j, jd, cut)
         G, h = self._bounds[support, phase]
         c_seen = c
@@ -401,7 +379,9 @@ class ContactFilter:
             change = float(np.abs(x - x_c).max())
         tau = x[:n]
         self._tau_1 = float(x[n]) if flat else None
-        self._predicted = self._prediction(support, phase, j, jd, cut, tau)
+        if change > 0.0:
+            predicted = self._prediction(support, phase, j, jd, cut, tau)
+        self._predicted = predicted
         return FilterResult(tau, change > 0.0, change, self._tau_1)
 
     @staticmethod

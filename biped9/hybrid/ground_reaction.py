@@ -94,16 +94,6 @@ class GroundReactionModel:
         self._q[3:], self._v[3:], self._a[3:] = j, jd, jdd
         return pin.rnea(self._model, self._data, self._q, self._v, self._a)[:rows].copy()
 
-    def bias(self, j: np.ndarray, jd: np.ndarray) -> np.ndarray:
-        """(11,) the RNEA at joint angles and rates (8,) each, zero accelerations, the root held.
-
-        Rows :4 are `wrench` at jdd = 0 (``rows=4``); rows 3: are the joints' C v + G, those of
-        a fixed-base phase model whose root the ground holds at rest (in foot flat, with the
-        metatarsal at rest at 0 too: the flat sole's model has it locked there).
-        """
-        self._q[3:], self._v[3:], self._a[3:] = j, jd, 0.0
-        return pin.rnea(self._model, self._data, self._q, self._v, self._a)
-
     def wrench_rows(self, j: np.ndarray, rows: int = 3) -> np.ndarray:
         """d(F_x, F_z, M_y)/d(a): (rows, 8) at joint angles j (8,), a view of the CRBA's rows.
 

@@ -10,7 +10,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 from scipy.optimize import nnls
 
-from biped9.control.contact_filter import HELD_TOL, ContactFilter, UnheldFootError
+from biped9.control.contact_filter import ContactFilter
 from biped9.hybrid.ground_reaction import GroundReactionModel
 from biped9.model import Robot
 from biped9.sim.control_tick import phase_slice
@@ -34,8 +34,8 @@ def test_the_wrench_map_is_the_air_models_inverse_dynamics(
     seed: int, phase: str, symmetric: bool
 ) -> None:
     """S tau + c is the root wrench of the air model at the phase model's accelerations under
-    tau, for robots drawn across the box (the filter's model may be any robot); the filter's
-    prediction for tau is that wrench (its own arithmetic)."""
+    tau, for robots drawn across the box (the filter's model may be any robot), and so is the
+    prediction the screen reads (`_prediction`, computed without S), the lock row too."""
     robot = drawn_robot(seed, symmetric)
     j, jd, cut = random_state(seed, phase)
     model = robot.model("left", phase)
@@ -45,39 +45,12 @@ def test_the_wrench_map_is_the_air_models_inverse_dynamics(
     a[cut] = model.forward_dynamics(j[cut], jd[cut], tau)
     expected = GroundReactionModel(robot, "left").wrench(j, jd, a)
     np.testing.assert_allclose(S @ tau + c, expected, atol=1e-8 * np.abs(expected).max())
-    predicted = ContactFilter(robot)._prediction("left", phase, j, jd, cut, tau)
-    assert np.array(predicted[:3]).tobytes() == expected.tobytes()
-
-
-@settings(max_examples=12, deadline=None)
-@given(seed=seeds, phase=phases, symmetric=st.booleans())
-def test_the_air_models_joint_rows_are_the_phase_models_bias(
-    seed: int, phase: str, symmetric: bool
-) -> None:
-    """h^ from the air model's RNEA (the wrench's one): with the root, and in foot flat the
-    metatarsal, at rest (at 0), its driven joints' rows are the phase model's C v + G."""
-    robot = drawn_robot(seed, symmetric)
-    j, jd, cut = random_state(seed, phase)
-    ground = GroundReactionModel(robot, "left")
-    bias = ground.bias(j, jd)
-    h = robot.model("left", phase).nonlinear_effects(j[cut], jd[cut])
-    np.testing.assert_allclose(bias[3:][cut], h, rtol=0, atol=1e-12 * np.abs(h).max())
-    assert bias[:4].tobytes() == ground.wrench(j, jd, np.zeros(8), rows=4).tobytes()
-
-
-def test_a_flat_foot_whose_metatarsal_moves_is_refused(robot: Robot) -> None:
-    """In foot flat the air model's joint rows are h^ only with the metatarsal at rest at 0 (to
-    HELD_TOL: a sole held by constraint rows has it there to their residual)."""
     contact = ContactFilter(robot)
-    j, jd, cut = random_state(1, "foot_flat")
-    tau_c = np.zeros(7)
-    for index, array in ((0, j), (0, jd)):
-        array[index] = 1e-3
-        with pytest.raises(UnheldFootError, match="metatarsal at"):
-            contact.filter("left", "foot_flat", j, jd, cut, tau_c, None)
-        array[index] = 0.5 * HELD_TOL
-        contact.filter("left", "foot_flat", j, jd, cut, tau_c, None)
-        array[index] = 0.0
+    S4, c4, _ = contact._affine("left", phase, j, jd, cut)
+    predicted = np.array(contact._prediction("left", phase, j, jd, cut, tau))
+    np.testing.assert_allclose(
+        predicted, S4 @ tau + c4, rtol=0, atol=1e-11 * np.abs(predicted).max()
+    )
 
 
 @settings(max_examples=12, deadline=None)
@@ -234,7 +207,7 @@ def test_a_sharing_that_would_lift_the_heel_is_moved(robot: Robot) -> None:
 def test_the_screen_changes_nothing(
     seed: int, phase: str, symmetric: bool, spread: float, lean: float, measured: bool
 ) -> None:
-    """`filter` (which passes most ticks' torques after `_clears`' screen) gives the exact
+    """`filter` (which passes most ticks' torques after `_screen`) gives the exact
     path's torques, metatarsal torque and next prediction to the bit, feasible or not, for
     robots drawn across the box (``lean`` scales the state: near upright, most pass)."""
     robot = drawn_robot(seed, symmetric)
@@ -255,7 +228,8 @@ def test_the_screen_changes_nothing(
     bias = None
     if sole is not None:
         bias = [m - p for m, p in zip(exact._measured("left", sole), exact._predicted, strict=True)]
-    expected = exact._moved("left", phase, j, jd, cut, bias, tau_c, tau_1c)
+    predicted = exact._prediction("left", phase, j, jd, cut, tau_c)
+    expected = exact._moved("left", phase, j, jd, cut, bias, tau_c, tau_1c, predicted)
     assert result.tau.tobytes() == expected.tau.tobytes()
     assert (result.active, result.change, result.tau_1) == (
         expected.active, expected.change, expected.tau_1,
@@ -272,6 +246,92 @@ def test_the_screen_passes_a_feasible_flat_stance(robot: Robot) -> None:
     F_x, F_z, M_y, lock = contact._prediction("left", "foot_flat", j, jd, cut, tau_c)
     assert M_y > 0.0  # the c.o.g. behind M
     share = lock - 2.0 * M_y  # heel A: 2 M_y / -x_A, toe tip B: M_y / x_B (`_point_loads`)
-    assert contact._clears("left", "foot_flat", [F_x, F_z, M_y, lock], None, share)
+    slack, margin = contact._screen("left", "foot_flat", [F_x, F_z, M_y, lock], None, share)
+    assert min(slack) > margin
     result = contact.filter("left", "foot_flat", j, jd, cut, tau_c, None, share)
     assert not result.active and result.tau.tobytes() == tau_c.tobytes()
+
+
+def _exact_slack(
+    contact: ContactFilter,
+    phase: str,
+    j: np.ndarray,
+    jd: np.ndarray,
+    cut: slice,
+    tau: np.ndarray,
+    tau_1: float | None,
+) -> np.ndarray:
+    """The conditions' slack for (tau, tau_1) from S and c, with numpy (the exact path's)."""
+    S, c, _ = contact._affine("left", phase, j, jd, cut)
+    G, h = contact._bounds["left", phase]
+    slack = h - G @ (S[:3] @ tau + c[:3])
+    if tau_1 is None:
+        return slack
+    L, l = map(np.array, contact._point_loads("left", S, c))
+    return np.concatenate([slack, L @ np.append(tau, tau_1) + l - 20.0])
+
+
+@settings(max_examples=40, deadline=None)
+@given(
+    seed=seeds, phase=phases, symmetric=st.booleans(), wide=st.sampled_from([1.0, 5.0, 30.0]),
+)  # fmt: skip
+def test_the_screens_slack_is_the_exact_one_far_within_its_margin(
+    seed: int, phase: str, symmetric: bool, wide: float
+) -> None:
+    """The screen's slack (from `_prediction`, on floats) and the exact one (from S and c)
+    differ by less than a hundredth of the screen's margin, for robots drawn across the box, a
+    flat sole's metatarsal off 0 (a soft floor), and states up to 30x a walk's rates and
+    torques (a diverging walk's)."""
+    robot = drawn_robot(seed, symmetric)
+    j, jd, cut = random_state(seed, phase)
+    jd = wide * jd
+    if phase == "foot_flat":  # a soft floor's flat sole: its metatarsal near 0, not at it
+        j[0], jd[0] = 1.6e-4, 5.7e-3
+    rng = np.random.default_rng(seed + 5)
+    model = robot.model("left", phase)
+    tau = model.nonlinear_effects(j[cut], jd[cut]) + wide * rng.uniform(-100.0, 100.0, model.nv)
+    tau_1 = float(rng.uniform(-50.0, 50.0)) if phase == "foot_flat" else None
+    contact = ContactFilter(robot)
+    predicted = contact._prediction("left", phase, j, jd, cut, tau)
+    slack, margin = contact._screen("left", phase, predicted, None, tau_1)
+    exact = _exact_slack(contact, phase, j, jd, cut, tau, tau_1)
+    assert np.abs(np.array(slack) - exact).max() < margin / 100
+
+
+@pytest.mark.parametrize("phase", ["foot_flat", "kick"])
+def test_the_screen_leaves_the_boundary_to_the_exact_path(robot: Robot, phase: str) -> None:
+    """The tightest wrench condition's bound moved until its exact slack is -1e-9 .. 2x the
+    margin: the screen passes none whose exact slack is < 0, nor one within its margin, and
+    passes one clear of it by twice that."""
+    j, jd, cut = np.zeros(8), np.zeros(8), phase_slice(phase)
+    # stances the sole holds well inside every condition (found by a scan of two joints)
+    if phase == "kick":
+        j[0], j[1] = -0.4, 0.5  # the heel up, the body over the toe segment
+    else:
+        j[1], j[2] = 0.35, -0.6
+    contact = ContactFilter(robot)
+    model = robot.model("left", phase)
+    tau = model.nonlinear_effects(j[cut], jd[cut])
+    tau_1 = None
+    if phase == "foot_flat":  # the heel and the toe tip each loaded 30 N m / arm above the least
+        *_, M_y, lock = contact._prediction("left", phase, j, jd, cut, tau)
+        x_A, x_B = contact._feet["left"]
+        tau_1 = lock - max(20.0 * -x_A, M_y + 20.0 * x_B) - 30.0
+    slack_0 = _exact_slack(contact, phase, j, jd, cut, tau, tau_1)
+    assert slack_0.min() > 10.0  # well inside
+    tight = int(np.argmin(slack_0[:5]))  # of the wrench's conditions (G w <= h)
+    predicted = contact._prediction("left", phase, j, jd, cut, tau)
+    G, h = contact._bounds["left", phase]
+    for target, passes in ((-1e-9, False), (0.0, False), (1e-9, False), (0.5, False), (2.0, True)):
+        shifted = h.copy()
+        _, margin = contact._screen("left", phase, predicted, None, tau_1)
+        value = target * margin if abs(target) >= 0.5 else target
+        shifted[tight] -= slack_0[tight] - value
+        contact._bounds["left", phase] = (G, shifted)
+        contact._screens["left", phase] = (G.tolist(), shifted.tolist())
+        exact = _exact_slack(contact, phase, j, jd, cut, tau, tau_1)
+        assert abs(exact[tight] - value) < 1e-3 * margin and exact.argmin() == tight
+        slack, margin = contact._screen("left", phase, predicted, None, tau_1)
+        assert (min(slack) > margin) == passes
+        assert contact.filter("left", phase, j, jd, cut, tau, None, tau_1).active == (value < 0)
+        contact.reset()
