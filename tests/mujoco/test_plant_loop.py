@@ -114,3 +114,13 @@ def test_agreement_needs_recorded_walks(one_step: tuple) -> None:
     unrecorded = dataclasses.replace(mujoco, trajectory=None)
     with pytest.raises(ParameterError, match="must be recorded"):
         first_step_agreement(ideal, unrecorded)
+
+
+def test_a_free_stance_walk_ends_with_its_floor_s_outcome() -> None:
+    """On the soft floor the free stance's flat sole is not exactly at 0 (its metatarsal off
+    by ~1e-4 rad): the contact filter still runs, and the walk ends with what the floor did
+    (the nominal robot slips at 16 ms, docs/contact.md), not with an exception."""
+    config = WalkConfig(steps=1)
+    result = walk_mujoco(config, dataclasses.replace(mujoco_settings(config), stance="free"))
+    assert result.metrics.status == "slipped", result.metrics.reason
+    assert result.trajectory is not None and len(result.trajectory.t) >= 5  # past its 2nd tick
