@@ -1,6 +1,6 @@
-/* The buffer-protocol plumbing of biped9's C kernels (control/_smc_kernel.c,
- * hybrid/_rk4_kernel.c, sim/_watch_kernel.c): the views a call takes, released together, and
- * checked vectors.
+/* The buffer-protocol plumbing of biped9's C and C++ kernels (control/_smc_kernel.c,
+ * control/_filter_kernel.c, hybrid/_rk4_kernel.c, sim/_watch_kernel.c, hybrid/_substep.cpp):
+ * the views a call takes, released together, and checked vectors and strided matrices.
  */
 #ifndef BIPED9_BUFFERS_H
 #define BIPED9_BUFFERS_H
@@ -56,6 +56,49 @@ static double *vector(Views *views, PyObject *obj, Py_ssize_t n, int writable, c
     return (double *)view->buf;
 }
 
+
+#define MAX_MATRIX 64 /* rows and columns of a matrix argument (the biped's: 3 to 11) */
+
+/* A float64 matrix, any strides: element (i, j) at base + i s0 + j s1 (bytes). */
+typedef struct {
+    char *base;
+    Py_ssize_t rows, columns, s0, s1;
+} Matrix;
+
+#define AT(m, i, j) (*(double *)((m).base + (i) * (m).s0 + (j) * (m).s1))
+
+/* The 2-D float64 matrix obj (writable if asked) of at most MAX_MATRIX rows and columns, any
+ * strides, or -1 with an exception set. */
+static inline int matrix(Views *views, PyObject *obj, int writable, const char *name, Matrix *m) {
+    int flags = PyBUF_STRIDES | (writable ? PyBUF_WRITABLE : 0);
+    Py_buffer *view = view_of(views, obj, flags, "d", name);
+    if (view == NULL) return -1;
+    if (view->ndim != 2) {
+        PyErr_Format(PyExc_ValueError, "%s: expected a matrix, got %d dimensions", name,
+                     view->ndim);
+        return -1;
+    }
+    if (view->shape[0] > MAX_MATRIX || view->shape[1] > MAX_MATRIX) {
+        PyErr_Format(PyExc_ValueError, "%s: expected at most %d rows and columns, got (%zd, %zd)",
+                     name, MAX_MATRIX, view->shape[0], view->shape[1]);
+        return -1;
+    }
+    m->base = (char *)view->buf;
+    m->rows = view->shape[0];
+    m->columns = view->shape[1];
+    m->s0 = view->strides[0];
+    m->s1 = view->strides[1];
+    return 0;
+}
+
+/* 0 if m is (rows, columns), else -1 with a ValueError naming it. */
+static inline int check_shape(const Matrix *m, Py_ssize_t rows, Py_ssize_t columns,
+                              const char *name) {
+    if (m->rows == rows && m->columns == columns) return 0;
+    PyErr_Format(PyExc_ValueError, "%s: expected a (%zd, %zd) matrix, got (%zd, %zd)", name, rows,
+                 columns, m->rows, m->columns);
+    return -1;
+}
 
 static int check_nargs(Py_ssize_t nargs, Py_ssize_t expected, const char *name) {
     if (nargs == expected) return 0;

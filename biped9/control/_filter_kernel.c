@@ -13,40 +13,7 @@
  */
 #include "../_buffers.h"
 
-#define MAX_N 64 /* the biped's phase models drive 7 or 8 joints */
-
-/* A float64 matrix, any strides: element (i, j) at base + i s0 + j s1 (bytes). */
-typedef struct {
-    char *base;
-    Py_ssize_t rows, columns, s0, s1;
-} Matrix;
-
-#define AT(m, i, j) (*(double *)((m).base + (i) * (m).s0 + (j) * (m).s1))
-
-/* The matrix obj (writable if asked), or -1 with an exception set. */
-static int matrix(Views *views, PyObject *obj, int writable, const char *name, Matrix *m) {
-    int flags = PyBUF_STRIDES | (writable ? PyBUF_WRITABLE : 0);
-    Py_buffer *view = view_of(views, obj, flags, "d", name);
-    if (view == NULL) return -1;
-    if (view->ndim != 2 || view->shape[0] > MAX_N || view->shape[1] > MAX_N) {
-        PyErr_Format(PyExc_ValueError, "%s: expected a matrix of at most %d rows and columns",
-                     name, MAX_N);
-        return -1;
-    }
-    m->base = (char *)view->buf;
-    m->rows = view->shape[0];
-    m->columns = view->shape[1];
-    m->s0 = view->strides[0];
-    m->s1 = view->strides[1];
-    return 0;
-}
-
-static int check_shape(const Matrix *m, Py_ssize_t rows, Py_ssize_t columns, const char *name) {
-    if (m->rows == rows && m->columns == columns) return 0;
-    PyErr_Format(PyExc_ValueError, "%s: expected a (%zd, %zd) matrix, got (%zd, %zd)", name, rows,
-                 columns, m->rows, m->columns);
-    return -1;
-}
+#define MAX_N MAX_MATRIX /* the local buffers' rows and columns (_buffers.h) */
 
 /* sum_k M_ik x_k, k ascending, for a row-major M (n columns). */
 static double dot(const double *row, const double *x, Py_ssize_t n) {

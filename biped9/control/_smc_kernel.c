@@ -17,27 +17,6 @@
 
 #define MAX_NV 64 /* the biped's chains have 7 or 8 joints */
 
-/* An (n, n) float64 matrix, any strides: element (i, j) at base + i s0 + j s1 (bytes). */
-typedef struct {
-    const char *base;
-    Py_ssize_t s0, s1;
-} Matrix;
-
-#define AT(m, i, j) (*(const double *)((m).base + (i) * (m).s0 + (j) * (m).s1))
-
-static int matrix(Views *views, PyObject *obj, Py_ssize_t n, const char *name, Matrix *m) {
-    Py_buffer *view = view_of(views, obj, PyBUF_STRIDES, "d", name);
-    if (view == NULL) return -1;
-    if (view->ndim != 2 || view->shape[0] != n || view->shape[1] != n) {
-        PyErr_Format(PyExc_ValueError, "%s: expected a (%zd, %zd) matrix", name, n, n);
-        return -1;
-    }
-    m->base = (const char *)view->buf;
-    m->s0 = view->strides[0];
-    m->s1 = view->strides[1];
-    return 0;
-}
-
 /* The bound's tables (smc_kernel.pack_tables): sizes checked, indices checked where read. */
 typedef struct {
     Py_ssize_t n, terms, nnz;
@@ -229,7 +208,7 @@ static PyObject *py_reference_torque(PyObject *self, PyObject *const *args, Py_s
         goto fail;
     }
     const double *rnea = (const double *)first->buf;
-    if (matrix(&views, args[1], n, "C", &C) < 0) goto fail;
+    if (matrix(&views, args[1], 0, "C", &C) < 0 || check_shape(&C, n, n, "C") < 0) goto fail;
     const double *v = vector(&views, args[2], n, 0, "v");
     const double *qd_r = v ? vector(&views, args[3], n, 0, "qd_r") : NULL;
     double *out = qd_r ? vector(&views, args[4], n, 1, "out") : NULL;
@@ -290,7 +269,9 @@ static PyObject *py_balanced_law(PyObject *self, PyObject *const *args, Py_ssize
     const double *tau_hat = (const double *)first->buf;
     const double *K = vector(&views, args[1], n, 0, "K");
     const double *s = K ? vector(&views, args[2], n, 0, "s") : NULL;
-    if (s == NULL || matrix(&views, args[3], n, "Minv", &Minv) < 0) goto fail;
+    if (s == NULL || matrix(&views, args[3], 0, "Minv", &Minv) < 0 ||
+        check_shape(&Minv, n, n, "Minv") < 0)
+        goto fail;
     const double *lam = vector(&views, args[4], n, 0, "lambda");
     const double *light = lam ? vector(&views, args[5], n, 0, "light_lambda") : NULL;
     if (light == NULL) goto fail;

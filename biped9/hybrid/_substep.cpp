@@ -5,17 +5,17 @@
  * ABA again, the heights and vertical rates of the points in the air (forward kinematics and
  * their frames), the air model's RNEA of the motion minus the joint torques (what the ground
  * gives, J_c^T lambda), and from it the contact forces lambda = (J J^T)^-1 J (RNEA - tau): the
- * mode's constant solver times it, a sum in a fixed order (`Plant.forces_of`'s loop; not BLAS,
- * whose kernels, and so bits, depend on the CPU). The twins make the same Pinocchio calls, with
- * the same arguments, through its Python bindings, and the same loop in Python floats. Forward
- * kinematics and RNEA are then the same compiled functions of libpinocchio_default
- * (PINOCCHIO_ENABLE_TEMPLATE_INSTANTIATION: its extern templates, called with the bindings'
- * argument types); ABA and the frames' placement and velocity are the same source compiled
- * twice, in the bindings and here. Their bits agree where both builds do the same operations
- * (x86-64 without fused multiply-adds: this build has -ffp-contract=off, the wheel's baseline
- * has no FMA); substep.py compares each kernel's calls with its twin until one has read every
- * term, and falls back to the twins if they differ. RK4's arithmetic is _rk4.h's, which
- * _rk4_kernel.c computes with too.
+ * mode's constant solver (LAPACK's, made once per mode in Python) times it, a sum in a fixed
+ * order (`Plant.forces_of`'s loop; not BLAS, whose kernels, and so bits, depend on the CPU).
+ * The twins make the same Pinocchio calls, with the same arguments, through its Python
+ * bindings, and the same loop in Python floats. Forward kinematics and RNEA are then the same
+ * compiled functions of libpinocchio_default (PINOCCHIO_ENABLE_TEMPLATE_INSTANTIATION: its
+ * extern templates, called with the bindings' argument types); ABA and the frames' placement
+ * and velocity are the same source compiled twice, in the bindings and here. Their bits agree
+ * where both builds do the same operations (x86-64 without fused multiply-adds: this build has
+ * -ffp-contract=off, the wheel's baseline has no FMA); substep.py compares each kernel's calls
+ * with its twin until one has read every term, and falls back to the twins if they differ.
+ * RK4's arithmetic is _rk4.h's, which _rk4_kernel.c computes with too.
  */
 #include <climits>
 #include <type_traits>
@@ -168,9 +168,15 @@ struct Call {
         const Py_ssize_t rows = static_cast<Py_ssize_t>(slots.size());
         if (!(tau_air = vector(&views, args[9], 8, 0, "tau_air")) ||
             !(q_air = vector(&views, args[12], n_air, 1, "q_air")) ||
-            !(v_air = vector(&views, args[13], n_air, 1, "v_air")) ||
-            !(solver = vector(&views, args[15], rows * n_air, 0, "solver")))
+            !(v_air = vector(&views, args[13], n_air, 1, "v_air")))
             return false;
+        const Py_buffer *matrix = view_of(&views, args[15], PyBUF_C_CONTIGUOUS, "d", "solver");
+        if (matrix == nullptr) return false;
+        if (matrix->ndim != 2 || matrix->shape[0] != rows || matrix->shape[1] != n_air) {
+            PyErr_Format(PyExc_ValueError, "solver: expected a (%zd, %zd) matrix", rows, n_air);
+            return false;
+        }
+        solver = static_cast<const double *>(matrix->buf);
         const Py_buffer *out = view_of(&views, args[16], PyBUF_C_CONTIGUOUS | PyBUF_WRITABLE,
                                        "d", "forces");
         if (out == nullptr) return false;

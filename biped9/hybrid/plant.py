@@ -356,8 +356,9 @@ class Plant:
 
         lambda = solver @ generalized (`_force_solver`) as a sum over the air model's joints in
         their order, in Python floats: the compiled substep (`_substep.cpp`) computes the same
-        sums in the same order, and neither depends on the CPU, as BLAS's product does (its
-        kernels are chosen at run time).
+        sums in the same order, and this product no longer depends on the CPU, as BLAS's does
+        (its kernels are chosen at run time). The solver itself still is LAPACK's (OpenBLAS):
+        computed once per fixed-base mode, at each call in a mode with rows.
 
         Args:
             mode: the mode; its contacts are the points.

@@ -11,16 +11,17 @@ ABAs, one more ABA, forward kinematics and one RNEA, with RK4's arithmetic betwe
 contact forces from the RNEA with the mode's solver (`Plant.force_solver`); `guard_terms_py`
 and `substep_py`, its Python twins, make them through Pinocchio's bindings, with the same
 arguments, and do the arithmetic in the same order (the forces' sums in `Plant.forces_of`, in
-Python floats: no BLAS on either path). Forward kinematics and RNEA are then the same
-compiled functions of Pinocchio's library; ABA and the frames' placement and velocity are the
-same source compiled twice (in the bindings and in `_substep`), which give the same bits where
-both builds do the same operations (x86-64 without fused multiply-adds: the wheel's and this
-build; tests/hybrid/test_substep.py compares them on drawn robots). Because that rests on how
-two builds came out, not on one function, each kernel's calls in a process are checked
-against its twin until one has read the heights and the forces (`_Compiled`); if it differs,
-or was compiled against another Pinocchio than the one imported, the compiled substep is set
-aside with a warning and the twins run: the same results. Modes with rows (their drift
-projection solves least squares with LAPACK) always take the twins.
+Python floats: no BLAS product on either path; the solver, once per mode, is LAPACK's). Forward
+kinematics and RNEA are then the same compiled functions of Pinocchio's library; ABA and the
+frames' placement and velocity are the same source compiled twice (in the bindings and in
+`_substep`), which give the same bits where both builds do the same operations (x86-64 without
+fused multiply-adds: the wheel's and this build; tests/hybrid/test_substep.py compares them on
+drawn robots). Because that rests on how two builds came out, not on one function, each
+kernel's calls in a process are checked against its twin until one has read the heights and the
+forces (`_Compiled`); if it differs, or was compiled against another Pinocchio than the one
+imported, the compiled substep is set aside with a warning and the twins run: the same results.
+Modes with rows (their drift projection solves least squares with LAPACK) always take the
+twins.
 """
 
 from __future__ import annotations
