@@ -228,28 +228,6 @@ fail:
     return NULL;
 }
 
-/* premise_violations(tau_hat, tau, K, eta): how many i have |tau_hat_i - tau_i| > K_i - eta_i
- * (sliding_mode.premise_violations of the model error tau_hat - tau, eq. 18's premise). */
-static PyObject *py_premise_violations(PyObject *self, PyObject *const *args, Py_ssize_t nargs) {
-    Views views = {.count = 0};
-    if (check_nargs(nargs, 4, "premise_violations") < 0) goto fail;
-    Py_buffer *first = view_of(&views, args[0], PyBUF_C_CONTIGUOUS, "d", "tau_hat");
-    if (first == NULL) goto fail;
-    const Py_ssize_t n = first->len / 8;
-    const double *tau_hat = (const double *)first->buf;
-    const double *tau = vector(&views, args[1], n, 0, "tau");
-    const double *K = tau ? vector(&views, args[2], n, 0, "K") : NULL;
-    const double *eta = K ? vector(&views, args[3], n, 0, "eta") : NULL;
-    if (eta == NULL) goto fail;
-    long count = 0;
-    for (Py_ssize_t i = 0; i < n; i++) count += fabs(tau_hat[i] - tau[i]) > K[i] - eta[i];
-    release(&views);
-    return PyLong_FromLong(count);
-fail:
-    release(&views);
-    return NULL;
-}
-
 /* numpy's maximum and minimum: a NaN first argument wins, the second wins ties (+0 and -0). */
 static double maximum(double x, double y) { return (x > y || isnan(x)) ? x : y; }
 static double minimum(double x, double y) { return (x < y || isnan(x)) ? x : y; }
@@ -300,8 +278,6 @@ static PyMethodDef methods[] = {
      "smc_kernel.reference_motion_py."},
     {"reference_torque", (PyCFunction)(void (*)(void))py_reference_torque, METH_FASTCALL,
      "reference_torque(rnea, C, v, qd_r, out): see smc_kernel.reference_torque_py."},
-    {"premise_violations", (PyCFunction)(void (*)(void))py_premise_violations, METH_FASTCALL,
-     "premise_violations(tau_hat, tau, K, eta): see smc_kernel.premise_violations_py."},
     {"balanced_law", (PyCFunction)(void (*)(void))py_balanced_law, METH_FASTCALL,
      "balanced_law(tau_hat, K, s, Minv, lambda, light_lambda, light_inertia, tau): see "
      "smc_kernel.balanced_law_py."},

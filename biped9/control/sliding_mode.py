@@ -245,8 +245,8 @@ def _at_own_state(plant: RigidBodyDynamics, state: SlidingModeState) -> Controll
     The nominal part of the model error is that call's own tau^ (the same model at the same
     state): one inverse dynamics of the plant, not two.
     """
-    tau = reference_torque(plant, state.q, state.v, state.qd_r, state.qdd_r)
-    return _diagnostics(smc_kernel.premise_violations(state.tau_hat, tau, state.K, state.eta))
+    error = state.tau_hat - reference_torque(plant, state.q, state.v, state.qd_r, state.qdd_r)
+    return _diagnostics(state.premise_violations(error))
 
 
 @cache

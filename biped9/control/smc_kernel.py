@@ -9,8 +9,7 @@ each equation's arithmetic is one call:
 - `bound_terms`, `torque_error`: the bound of eq. (18) and K (`ModelErrorBound`);
 - `reference_torque`: tau^ = RNEA(q, q', q_r'') - C (q' - q_r'), eq. (17), from the two
   Pinocchio terms;
-- `balanced_law`: tau = tau^ - clip(lambda m s, -K, K), eq. (21) with the balanced layer;
-- `premise_violations`: how many joints break eq. (18)'s premise (the walk's diagnostics).
+- `balanced_law`: tau = tau^ - clip(lambda m s, -K, K), eq. (21) with the balanced layer.
 
 The product C (q' - q_r') was numpy's (OpenBLAS's) before 2026-12-22: OpenBLAS picks its
 kernels by CPU (AVX2, AVX-512), so its bits held on one kind of CPU only, and moving to the loop
@@ -246,19 +245,6 @@ def reference_torque_py(
     out[:] = row
 
 
-def premise_violations_py(
-    tau_hat: np.ndarray, tau: np.ndarray, K: np.ndarray, eta: np.ndarray
-) -> int:
-    """How many i have |tau_hat_i - tau_i| > K_i - eta_i (eq. 18's premise; all (n,)).
-
-    `sliding_mode.premise_violations` of the model error tau_hat - tau, in one call.
-    """
-    if not len(tau_hat) == len(tau) == len(K) == len(eta):
-        raise ValueError("premise_violations: the arrays differ in length")
-    rows = zip(tau_hat.tolist(), tau.tolist(), K.tolist(), eta.tolist(), strict=True)
-    return sum(abs(h - t) > k - e for h, t, k, e in rows)
-
-
 def _maximum(x: float, y: float) -> float:
     """The maximum as numpy's: a NaN x wins, y wins ties (+0 and -0)."""
     return x if (x > y or math.isnan(x)) else y
@@ -308,5 +294,4 @@ bound_terms = _native.bound_terms if _native else bound_terms_py
 torque_error = _native.torque_error if _native else torque_error_py
 reference_motion = _native.reference_motion if _native else reference_motion_py
 reference_torque = _native.reference_torque if _native else reference_torque_py
-premise_violations = _native.premise_violations if _native else premise_violations_py
 balanced_law = _native.balanced_law if _native else balanced_law_py

@@ -68,9 +68,6 @@ def test_the_twins_give_the_same_bits(tick: tuple) -> None:
     native.reference_torque(rnea, C, v, w, hat)
     smc_kernel.reference_torque_py(rnea, C, v, w, hat_py)
     assert same_bits(hat, hat_py)
-    assert native.premise_violations(hat, rnea, K, eta) == smc_kernel.premise_violations_py(
-        hat, rnea, K, eta
-    )
     Minv = inverse_mass_matrix(model, q)
     tau, tau_py = np.empty(n), np.empty(n)
     native.balanced_law(w, K, s, Minv, eta, 3 * eta, 1e-2, tau)
@@ -135,9 +132,6 @@ def test_the_law_is_numpys_to_the_bit(tick: tuple) -> None:
     bandwidth = np.where(inertia < 1e-2, 3 * lam, lam)
     want = qd_r - np.minimum(np.maximum(bandwidth * inertia * s, -K), K)
     assert same_bits(tau, want) and np.isnan(tau[1])
-    # the premise count is numpy's comparison of the same differences (a NaN breaks nothing)
-    for kernel in (native.premise_violations, smc_kernel.premise_violations_py):
-        assert kernel(tau, qd_r, K, 0.5 * K) == np.count_nonzero(np.abs(tau - qd_r) > K - 0.5 * K)
 
 
 @settings(max_examples=25, deadline=None)
