@@ -2,10 +2,12 @@
 
 A few hot paths of the closed loop are small extensions, each beside a Python twin that does
 the same operations in the same order and so gives the same bits (their tests compare the two):
-the sliding-mode controller's arithmetic (`biped9.control.smc_kernel`), RK4's
-(`biped9.hybrid.integrator`), the walk's divergence check per substep
-(`biped9.sim.simulator.divergence_py`), all in C, and the plant's substep with its guards'
-dynamics (`biped9.hybrid.substep`), in C++ around Pinocchio's library. They are built when
+the sliding-mode controller's arithmetic (`biped9.control.smc_kernel`), the contact filter's
+products (`biped9.control.filter_kernel`), RK4's (`biped9.hybrid.integrator`), the walk's
+divergence check per substep (`biped9.sim.simulator.divergence_py`), all in C, and the plant's
+substep with its guards' dynamics and contact forces (`biped9.hybrid.substep`), in C++ around
+Pinocchio's library. Their sums run in a fixed order, not through BLAS (whose kernels, and so
+bits, are picked per CPU). They are built when
 biped9 is installed (setup.py). The twins run instead when ``BIPED9_PURE_PYTHON=1`` is in the
 environment at import, or when a build failed (no compiler), with a warning: the same results,
 a slower walk.
