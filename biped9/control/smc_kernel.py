@@ -12,8 +12,9 @@ each equation's arithmetic is one call:
 - `balanced_law`: tau = tau^ - clip(lambda m s, -K, K), eq. (21) with the balanced layer.
 
 The product C (q' - q_r') was numpy's (OpenBLAS's) before 2026-12-22: OpenBLAS picks its
-kernels by CPU (AVX2, AVX-512), so its bits held on one kind of CPU only, and moving to the loop
-moved box robots' walks once, by up to 5e-9 rad (docs/sweeps.md).
+kernels by CPU (AVX2, AVX-512), so its bits held on one kind of CPU only; moving it and the
+round's other products to fixed-order loops moved the walks once (docs/sweeps.md, "Cost",
+sixth round: box robots that walk by up to 6.9e-8 rad).
 
 Each kernel exists twice, with the same signature: in C (``_smc_kernel.c``, built when biped9
 is installed) and below in Python, operation for operation in the same order, so that the two
