@@ -88,3 +88,17 @@ def test_the_pinocchio_floor_replays_a_walks_calls() -> None:
     else:  # 52.5 a tick, all from Python
         assert 47 < floor["calls"] < 58 and floor["compiled"] == 0.0
     assert 0 < floor["ms"] < 1000
+
+
+@pytest.mark.slow
+def test_rounding_sensitivity_moves_a_walking_robot_a_little(
+    capsys: pytest.CaptureFixture[str],
+) -> None:
+    """One ulp on one torque at one tick moves a walking box robot, and only a little."""
+    assert (
+        load("rounding_sensitivity.py")["main"](["--seeds", "0", "--steps", "1", "--workers", "1"])
+        == 0
+    )
+    row = capsys.readouterr().out.splitlines()[-1].split(" | ")
+    assert row[1:3] == ["ok", "ok"] and row[3] == row[4]  # the same status and events
+    assert 0.0 < float(row[5]) < 1e-6
