@@ -7,7 +7,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from hypothesis import given, settings
+from hypothesis import example, given, settings
 from hypothesis import strategies as st
 
 from biped9.errors import ParameterError
@@ -121,6 +121,7 @@ def test_the_numbers_a_seed_gives() -> None:
     mismatch=st.floats(min_value=0.0, max_value=1.0),
     draw=st.sampled_from(["uniform", "log-uniform", "upper"]),
 )
+@example(seed=0, mismatch=8.426423090612074e-16, draw="uniform")  # found by CI: a few ulps
 def test_mismatch_respects_its_bound_around_the_symmetric_robot(
     seed: int, mismatch: float, draw: str
 ) -> None:
@@ -130,8 +131,10 @@ def test_mismatch_respects_its_bound_around_the_symmetric_robot(
     for segment in LEG_SEGMENTS:
         left = table(split, (f"left_{segment}",))
         right = table(split, (f"right_{segment}",))
-        # the relative difference of a link and its counterpart, to their mean, is <= mismatch
-        assert np.all(np.abs(left - right) / ((left + right) / 2) <= mismatch * (1 + 1e-12))
+        # the relative difference of a link and its counterpart, to their mean, is <= mismatch,
+        # to the rounding of the factors (pair (1 +- u/2): a few ulps of each)
+        relative = np.abs(left - right) / ((left + right) / 2)
+        assert np.all(relative <= mismatch * (1 + 1e-12) + 8 * np.finfo(float).eps)
         # and the pair's mean is the symmetric robot's factor (common random numbers)
         np.testing.assert_allclose((left + right) / 2, table(pairs, (f"left_{segment}",)))
     assert split["trunk"] == pairs["trunk"]
