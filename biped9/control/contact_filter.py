@@ -221,25 +221,34 @@ class ContactFilter:
         a[cut] = self._models[support, phase].forward_dynamics(j[cut], jd[cut], tau)
         return self._ground[support].wrench(j, jd, a, rows=4).tolist()
 
+    def _sole_loads(
+        self, support: str, lock: float, M_y: float, tau_1: float
+    ) -> tuple[float, float]:
+        """(f_A, f_B): the loads of a flat sole's heel A and toe tip B, from tau_lock, M_y, tau_1.
+
+        The heel segment's balance about M gives f_A = (tau_lock - tau_1) / (-x_A); the sole's
+        moment about M, M_y = -(x_A f_A + x_B f_B), gives f_B = (tau_lock - tau_1 - M_y) / x_B (M,
+        on the joint's axis, takes what is left of F_z; held both ways by the sole's stop, it
+        may pull). Linear in the three: `_point_loads` takes its coefficients from it.
+        """
+        x_A, x_B = self._feet[support]
+        return (lock - tau_1) / -x_A, (lock - tau_1 - M_y) / x_B
+
     def _point_loads(
         self, support: str, S: np.ndarray, c: np.ndarray
     ) -> tuple[list[list[float]], list[float]]:
-        """(L, l): the loads (f_A, f_B) of a flat sole = L (tau, tau_1) + l.
+        """(L, l): the loads (f_A, f_B) of a flat sole = L (tau, tau_1) + l (`_sole_loads`).
 
         L (2 rows of n + 1) and l (2,) as Python floats: two dozen divisions cost less than the
-        arrays. The heel segment's balance about M gives f_A = (tau_lock - tau_1) / (-x_A); the
-        sole's moment about M, M_y = -(x_A f_A + x_B f_B), gives f_B (M, on the joint's axis,
-        takes what is left of F_z; held both ways by the sole's stop, it may pull).
+        arrays. Column k of L is `_sole_loads` of (S_lock,k, S_M,k, 0), the last of (0, 0, 1),
+        and l of (c_lock, c_M, 0).
         """
-        x_A, x_B = self._feet[support]
         S_M, S_lock = S[2:].tolist()  # the rows of M_y and tau_lock
         c_M, c_lock = c[2:].tolist()
-        heel = [s / -x_A for s in S_lock]
-        heel.append(1.0 / x_A)
-        # f_B = (-M_y - x_A f_A) / x_B = (tau_lock - tau_1 - M_y) / x_B
-        toe = [(s - m) / x_B for s, m in zip(S_lock, S_M, strict=True)]
-        toe.append(-1.0 / x_B)
-        return [heel, toe], [c_lock / -x_A, (c_lock - c_M) / x_B]
+        columns = [self._sole_loads(support, s, m, 0.0) for s, m in zip(S_lock, S_M, strict=True)]
+        columns.append(self._sole_loads(support, 0.0, 0.0, 1.0))
+        heel, toe = (list(row) for row in zip(*columns, strict=True))
+        return [heel, toe], list(self._sole_loads(support, c_lock, c_M, 0.0))
 
     def _wrench_bounds(self, support: str, phase: str) -> tuple[np.ndarray, np.ndarray]:
         """The conditions G w <= h on the wrench (G (5, 3), h (5,))."""
@@ -328,11 +337,10 @@ class ContactFilter:
             h_i - (g_x * F_x + g_z * F_z + g_m * M_y)
             for (g_x, g_z, g_m), h_i in zip(G, h, strict=True)
         ]
-        x_A, x_B = self._feet[support]
-        if tau_1c is not None:  # the heel's and the toe tip's loads (`_point_loads`)
-            f_A = (lock - tau_1c) / -x_A
-            f_B = (lock - tau_1c - M_y) / x_B
+        if tau_1c is not None:  # the heel's and the toe tip's loads
+            f_A, f_B = self._sole_loads(support, lock, M_y, tau_1c)
             slack += [f_A - MIN_POINT_FORCE_N, f_B - MIN_POINT_FORCE_N]
+        x_A, x_B = self._feet[support]
         scale = max(abs(F_x), abs(F_z), abs(M_y), abs(lock), abs(tau_1c or 0.0)) / min(-x_A, x_B)
         return slack, SCREEN_MARGIN + SCREEN_RELATIVE * scale
 
