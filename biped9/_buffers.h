@@ -91,6 +91,21 @@ static inline int matrix(Views *views, PyObject *obj, int writable, const char *
     return 0;
 }
 
+/* sum_k row_k x_k for k ascending from 0, one product added at a time: the fixed order of every
+ * kernel's sums, which their Python twins repeat (`biped9.native.dot_in_order`). */
+static inline double dot(const double *row, const double *x, Py_ssize_t n) {
+    double acc = 0.0;
+    for (Py_ssize_t k = 0; k < n; k++) acc += row[k] * x[k];
+    return acc;
+}
+
+/* `dot` of row i of a strided matrix m (its columns) and x. */
+static inline double row_dot(const Matrix *m, Py_ssize_t i, const double *x) {
+    double acc = 0.0;
+    for (Py_ssize_t k = 0; k < m->columns; k++) acc += AT(*m, i, k) * x[k];
+    return acc;
+}
+
 /* 0 if m is (rows, columns), else -1 with a ValueError naming it. */
 static inline int check_shape(const Matrix *m, Py_ssize_t rows, Py_ssize_t columns,
                               const char *name) {

@@ -18,10 +18,26 @@ from __future__ import annotations
 import importlib
 import os
 import warnings
+from collections.abc import Iterable
 from types import ModuleType
 
 #: Whether ``BIPED9_PURE_PYTHON=1`` asked for the Python twins.
 PURE_PYTHON = os.environ.get("BIPED9_PURE_PYTHON", "") == "1"
+
+
+def dot_in_order(a: Iterable[float], b: Iterable[float]) -> float:
+    """sum_k a_k b_k for k ascending from 0, one product added at a time, in Python floats.
+
+    The fixed order of the kernels' sums (``dot`` in ``biped9/_buffers.h``), which their twins
+    repeat to the bit: not numpy's dot, whose BLAS kernels, and so bits, are picked per CPU.
+
+    Raises:
+        ValueError: for sequences of different lengths.
+    """
+    acc = 0.0
+    for a_k, b_k in zip(a, b, strict=True):
+        acc += a_k * b_k
+    return acc
 
 
 def load(name: str) -> ModuleType | None:

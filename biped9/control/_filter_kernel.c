@@ -15,20 +15,6 @@
 
 #define MAX_N MAX_MATRIX /* the local buffers' rows and columns (_buffers.h) */
 
-/* sum_k M_ik x_k, k ascending, for a row-major M (n columns). */
-static double dot(const double *row, const double *x, Py_ssize_t n) {
-    double acc = 0.0;
-    for (Py_ssize_t k = 0; k < n; k++) acc += row[k] * x[k];
-    return acc;
-}
-
-/* The same for a strided M. */
-static double row_dot(const Matrix *m, Py_ssize_t i, const double *x) {
-    double acc = 0.0;
-    for (Py_ssize_t k = 0; k < m->columns; k++) acc += AT(*m, i, k) * x[k];
-    return acc;
-}
-
 static void store(const Matrix *m, const double *values) {
     for (Py_ssize_t i = 0; i < m->rows; i++)
         for (Py_ssize_t j = 0; j < m->columns; j++) AT(*m, i, j) = values[i * m->columns + j];

@@ -215,11 +215,7 @@ static PyObject *py_reference_torque(PyObject *self, PyObject *const *args, Py_s
     if (out == NULL) goto fail;
     double w[MAX_NV], row[MAX_NV]; /* every input read before out is written */
     for (Py_ssize_t k = 0; k < n; k++) w[k] = v[k] - qd_r[k];
-    for (Py_ssize_t i = 0; i < n; i++) {
-        double acc = 0.0;
-        for (Py_ssize_t k = 0; k < n; k++) acc += AT(C, i, k) * w[k];
-        row[i] = rnea[i] - acc;
-    }
+    for (Py_ssize_t i = 0; i < n; i++) row[i] = rnea[i] - row_dot(&C, i, w);
     memcpy(out, row, n * sizeof(double));
     release(&views);
     Py_RETURN_NONE;

@@ -26,14 +26,7 @@ from __future__ import annotations
 import numpy as np
 
 from biped9 import native
-
-
-def _dot(row: list[float], x: list[float]) -> float:
-    """sum_k row_k x_k, k ascending."""
-    acc = 0.0
-    for r_k, x_k in zip(row, x, strict=True):
-        acc += r_k * x_k
-    return acc
+from biped9.native import dot_in_order
 
 
 def _shape(name: str, matrix: np.ndarray, rows: int, columns: int) -> None:
@@ -76,9 +69,9 @@ def wrench_map_py(
     h_ = h.tolist()
     S_, c_ = [], []
     for W_i, w0_i in zip(W.tolist(), w0.tolist(), strict=True):
-        S_i = [_dot(W_i, column) for column in mirrored]
+        S_i = [dot_in_order(W_i, column) for column in mirrored]
         S_.append(S_i)
-        c_.append(w0_i - _dot(S_i, h_))
+        c_.append(w0_i - dot_in_order(S_i, h_))
     S[:], c[:] = S_, c_
 
 
@@ -89,7 +82,7 @@ def affine_py(M: np.ndarray, x: np.ndarray, c: np.ndarray, out: np.ndarray) -> N
     _length("c", c, m)
     _length("out", out, m)
     x_ = x.tolist()
-    out[:] = [_dot(M_i, x_) + c_i for M_i, c_i in zip(M.tolist(), c.tolist(), strict=True)]
+    out[:] = [dot_in_order(M_i, x_) + c_i for M_i, c_i in zip(M.tolist(), c.tolist(), strict=True)]
 
 
 def conditions_py(
@@ -118,10 +111,10 @@ def conditions_py(
     c_, x_ = c.tolist(), x.tolist()
     A_, slack_ = [], []
     for G_i, h_i in zip(G.tolist(), h.tolist(), strict=True):
-        A_i = [_dot(G_i, column) for column in columns]
-        b_i = h_i - _dot(G_i, c_)
+        A_i = [dot_in_order(G_i, column) for column in columns]
+        b_i = h_i - dot_in_order(G_i, c_)
         A_.append(A_i)
-        slack_.append(b_i - _dot(A_i, x_))
+        slack_.append(b_i - dot_in_order(A_i, x_))
     A[:], slack[:] = A_, slack_
 
 

@@ -36,6 +36,7 @@ import numpy as np
 
 from biped9 import native
 from biped9.errors import ShapeError
+from biped9.native import dot_in_order
 
 #: The most joints a chain may have (the C kernels' fixed buffers; the biped's have 7 or 8).
 MAX_NV = 64
@@ -237,13 +238,9 @@ def reference_torque_py(
     if n > MAX_NV:
         raise ValueError(f"reference_torque: at most {MAX_NV} joints")
     w = [v_k - r_k for v_k, r_k in zip(v.tolist(), qd_r.tolist(), strict=True)]
-    row = []
-    for rnea_i, C_i in zip(rnea.tolist(), C.tolist(), strict=True):
-        acc = 0.0
-        for c, w_k in zip(C_i, w, strict=True):
-            acc += c * w_k
-        row.append(rnea_i - acc)
-    out[:] = row
+    out[:] = [
+        rnea_i - dot_in_order(C_i, w) for rnea_i, C_i in zip(rnea.tolist(), C.tolist(), strict=True)
+    ]
 
 
 def _maximum(x: float, y: float) -> float:

@@ -249,12 +249,8 @@ struct Call {
         }
         for (Py_ssize_t i = 0; i < 8; i++) generalized[n_air - 8 + i] -= tau_air[i];
         for (Py_ssize_t i = 0; i < n_forces; i++) forces[i] = 0.0;
-        for (size_t r = 0; r < slots.size(); r++) {
-            const double *row = solver + r * n_air;
-            double acc = 0.0;
-            for (Py_ssize_t k = 0; k < n_air; k++) acc += row[k] * generalized[k];
-            forces[slots[r]] = acc;
-        }
+        for (size_t r = 0; r < slots.size(); r++)
+            forces[slots[r]] = dot(solver + r * n_air, generalized.data(), n_air);
     }
 };
 

@@ -42,6 +42,7 @@ from biped9.model.coordinates import swap_support
 from biped9.model.phase_model import PhaseModel
 from biped9.model.robot import Robot
 from biped9.model.urdf import other_side
+from biped9.native import dot_in_order
 
 _WORLD = pin.ReferenceFrame.LOCAL_WORLD_ALIGNED
 #: A fixed-base tree is entered only from a state whose root is at rest on the ground: setting
@@ -370,14 +371,8 @@ class Plant:
         flat = [0.0] * (2 * len(points))
         terms = generalized.tolist()
         for slot, row in zip(slots, solver.tolist(), strict=True):
-            force = 0.0
-            for s, g in zip(row, terms, strict=True):
-                force += s * g
-            flat[slot] = force
-        forces = np.array(flat).reshape(len(points), 2)
-        # forces has a row per point by construction; zip(strict=True) would index past the
-        # array's end to check, an IndexError raised and caught at every call
-        return dict(zip(points, forces, strict=False))
+            flat[slot] = dot_in_order(row, terms)
+        return forces_by_point(points, np.array(flat).reshape(len(points), 2))
 
     def force_solver(self, state: PlantState) -> tuple[tuple[int, ...], np.ndarray]:
         """`_force_solver` of ``state``'s fixed-base mode without rows, for the compiled substep.
@@ -521,6 +516,13 @@ class Plant:
         if not mode.rows:
             return 0.0
         return float(np.abs(self._row_positions(mode, state.q) - np.array(mode.anchors)).max())
+
+
+def forces_by_point(points: tuple[str, ...], rows: np.ndarray) -> dict[str, np.ndarray]:
+    """{point: its (F_x, F_z) row} of the forces (len(points), 2), one row per point."""
+    # a row per point by construction; zip(strict=True) would index past the array's end to
+    # check, an IndexError raised and caught at every call
+    return dict(zip(points, rows, strict=False))
 
 
 class _ForcePlan:

@@ -34,7 +34,7 @@ import pinocchio  # loaded before the extension, which links to its libraries
 from biped9 import native
 from biped9.hybrid.contacts import heights_and_rates
 from biped9.hybrid.integrator import rk4_step
-from biped9.hybrid.plant import Plant, PlantState
+from biped9.hybrid.plant import Plant, PlantState, forces_by_point
 
 
 class _Compiled:
@@ -215,8 +215,7 @@ class _Call:
         if self.air is not None:
             q_air, v_air, rows = self.air
             plant.remember_air(state, q_air, v_air)
-            # a row per point by construction (strict=True would index past the end to check)
-            forces = dict(zip(self.points, rows, strict=False))
+            forces = forces_by_point(self.points, rows)
         return self.a, heights, rates, forces
 
 
